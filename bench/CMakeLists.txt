@@ -1,0 +1,9 @@
+# Benchmark programs (not tests): each bench/<name>/ folder with a CMakeLists.txt adds one or more
+# programs that land in ${SIMTUNE_BIN_DIR}. Their figures go into docs/performance.md.
+file(GLOB bench_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+list(SORT bench_dirs)
+foreach(dir ${bench_dirs})
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
