@@ -194,10 +194,13 @@ namespace {
 std::string check_number(const ParamSpec& spec, double v) {
   if (!std::isfinite(v)) return "value " + format_number(v) + " is not finite";
   if ((spec.min && v < *spec.min) || (spec.max && v > *spec.max)) {
-    std::string range = "[" + (spec.min ? format_number(*spec.min) : std::string("-inf")) + ", " +
-                        (spec.max ? format_number(*spec.max) : std::string("inf")) + "]";
-    return "value " + format_number(v) + " is out of range; allowed: " + range +
-           (spec.unit.empty() ? "" : " " + spec.unit);
+    // Built with append() rather than a chain of operator+ (GCC 12 -Wrestrict false positive).
+    std::string out = "value ";
+    out.append(format_number(v)).append(" is out of range; allowed: [");
+    out.append(spec.min ? format_number(*spec.min) : std::string("-inf")).append(", ");
+    out.append(spec.max ? format_number(*spec.max) : std::string("inf")).append("]");
+    if (!spec.unit.empty()) out.append(" ").append(spec.unit);
+    return out;
   }
   return {};
 }

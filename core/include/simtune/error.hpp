@@ -3,6 +3,7 @@
 // episode loop uses status values instead.
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "simtune/export.hpp"
@@ -11,6 +12,9 @@ namespace simtune {
 
 // Where a value came from: a file and a 1-based line and column (0 when unknown).
 struct SourceMark {
+  SourceMark() = default;
+  SourceMark(std::string file_, int line_, int column_)
+      : file(std::move(file_)), line(line_), column(column_) {}
   std::string file;
   int line = 0;
   int column = 0;
@@ -19,6 +23,9 @@ struct SourceMark {
 
 // One problem found in user input: where, which key, what was found, what is allowed.
 struct Diagnostic {
+  Diagnostic() = default;
+  Diagnostic(SourceMark mark_, std::string key_path_, std::string message_)
+      : mark(std::move(mark_)), key_path(std::move(key_path_)), message(std::move(message_)) {}
   SourceMark mark;
   std::string key_path;  // e.g. "study[1].candidate.search.tau_p"
   std::string message;   // what is wrong, including the value found and what is allowed

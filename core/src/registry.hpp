@@ -1,0 +1,102 @@
+#pragma once
+// Plugin discovery and loading (internal to libsimtune and the CLI; plugins never see this).
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "simtune/parameters.hpp"
+#include "simtune/plugin.hpp"
+
+namespace boost::dll {
+class shared_library;
+}
+
+namespace simtune {
+
+SIMTUNE_API const char* kind_name(std::uint32_t kind);  // "plant", "controller", ...
+
+// A structured load error: the reason, the requested name, the file tried, what exists instead.
+class SIMTUNE_API PluginLoadError : public std::runtime_error {
+ public:
+  PluginLoadError(std::string reason, std::string requested, std::string file,
+                  std::string available);
+  ~PluginLoadError() override;
+  std::string reason, requested, file, available;
+};
+
+// Deletes a plugin object inside the library that created it.
+struct PluginDeleter {
+  void (*destroy)(void*) = nullptr;
+  template <class T>
+  void operator()(T* p) const {
+    if (destroy) destroy(static_cast<void*>(p));
+    else delete p;
+  }
+};
+template <class T>
+using Instance = std::unique_ptr<T, PluginDeleter>;
+
+struct PluginRecord {
+  std::uint32_t kind = 0;
+  std::string name;
+  std::string version;
+  std::string summary;
+  std::string library;  // absolute path of the .so
+  std::string library_name;
+  Schema schema;
+  const simtune_entry_v1* entry = nullptr;
+};
+
+struct SearchDir {
+  std::filesystem::path path;
+  std::string origin;  // "--plugin-path", "SIMTUNE_PLUGIN_PATH", "build tree", "install prefix"
+};
+
+struct RegistryOptions {
+  std::vector<std::string> plugin_paths;  // --plugin-path, searched first
+  bool use_environment = true;            // SIMTUNE_PLUGIN_PATH (colon-separated)
+  bool use_default_dirs = true;           // build tree / install prefix next to the binary
+  bool allow_unsafe = false;              // accept world-writable or foreign-owned plugin files
+};
+
+class SIMTUNE_API Registry {
+ public:
+  explicit Registry(RegistryOptions options = {});
+  ~Registry();
+  Registry(const Registry&) = delete;
+  Registry& operator=(const Registry&) = delete;
+
+  // Discovers and loads every plugin library in the search directories, in order. Libraries that
+  // cannot be loaded are kept as problems (shown by `simtune plugins -v` and in lookup errors);
+  // two plugins of one kind and name in different files is an error naming both files.
+  void discover();
+  // Loads one library file; throws PluginLoadError.
+  void load_file(const std::filesystem::path& file);
+
+  [[nodiscard]] std::vector<SearchDir> search_dirs() const;
+  [[nodiscard]] const std::vector<PluginRecord>& plugins() const { return records_; }
+  [[nodiscard]] const std::vector<PluginLoadError>& problems() const { return problems_; }
+
+  // Finds a plugin by kind and name; throws PluginLoadError listing what exists.
+  [[nodiscard]] const PluginRecord& find(std::uint32_t kind, const std::string& name) const;
+  [[nodiscard]] const PluginRecord* find_any(const std::string& name) const;
+
+  template <class T>
+  [[nodiscard]] Instance<T> create(const PluginRecord& record, const Parameters& params) const {
+    void* raw = record.entry->create(&params);
+    return Instance<T>(static_cast<T*>(raw), PluginDeleter{record.entry->destroy});
+  }
+
+ private:
+  void check_file_safety(const std::filesystem::path& file) const;
+  RegistryOptions options_;
+  std::vector<std::shared_ptr<boost::dll::shared_library>> libraries_;  // never unloaded early
+  std::vector<PluginRecord> records_;
+  std::vector<PluginLoadError> problems_;
+  std::vector<std::string> loaded_files_;
+};
+
+}  // namespace simtune

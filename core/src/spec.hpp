@@ -1,0 +1,108 @@
+#pragma once
+// The study spec: YAML with spec_version 1 (docs/spec.md). Loading is two steps: load_spec()
+// checks the structure; validate_spec() checks every component's parameters against its plugin's
+// schema. Both collect every problem and throw one InputError.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "registry.hpp"
+#include "simtune/error.hpp"
+#include "simtune/parameters.hpp"
+
+namespace simtune {
+
+inline constexpr int kSpecVersion = 1;
+
+// `plugin:` plus parameters. `raw` keeps the user's YAML (flattened to dotted names) until the
+// plugin's schema tells how to read it; `params` is the validated result.
+struct ComponentSpec {
+  std::string plugin;
+  std::string key_path;  // e.g. "controllers.baseline[0]"
+  SourceMark mark;
+  std::vector<std::pair<std::string, YAML::Node>> raw;
+  Parameters params;     // filled by validate_spec
+  const PluginRecord* record = nullptr;
+};
+
+struct ControllerEntry {
+  ComponentSpec component;
+  bool all_joints = false;
+  std::vector<std::string> joints;
+  SourceMark joints_mark;
+};
+
+struct ControllerSetSpec {
+  std::string name;
+  SourceMark mark;
+  std::vector<ControllerEntry> entries;
+};
+
+struct SearchParamSpec {
+  std::string name;
+  double lower = 0;
+  double upper = 1;
+  bool log = false;
+  SourceMark mark;
+};
+
+enum class StageKind { kCalibrate, kTune, kTuneSequential, kCompare };
+const char* to_string(StageKind kind);
+
+struct StageSpec {
+  StageKind kind = StageKind::kCompare;
+  std::string key_path;  // "study[1]"
+  SourceMark mark;
+  std::vector<std::string> sets;  // calibrate, compare
+  std::string from;               // tune*: the set to start from
+  std::string output;             // tune*: the name of the resulting set (default "tuned")
+  std::vector<std::string> joints;
+  ComponentSpec candidate;        // tune*: the controller placed on the joint(s)
+  std::vector<SearchParamSpec> search;
+  bool seed_from_baseline = true;  // pass the replaced controller's linear gains as init.*
+  ComponentSpec optimizer;
+  std::int64_t evaluations = 20;
+  std::int64_t batch = 1;          // points asked at once
+};
+
+struct EpisodeSettings {
+  std::int64_t record_every = 1;        // record one sample per this many control ticks
+  double max_saturation_time = 1e300;   // [s] continuous saturation before the trial fails
+  double divergence_margin = 3.14159;   // [rad] beyond a joint's limits that counts as diverged
+  double trial_timeout = 0;             // [s] wall time per trial; 0 = none
+};
+
+struct Spec {
+  std::filesystem::path file;
+  std::filesystem::path dir;
+  std::string hash;  // of the spec file's bytes
+  std::string name;
+  std::string description;
+  std::uint64_t seed = 0;
+  ComponentSpec plant;
+  std::vector<ControllerSetSpec> controllers;
+  ComponentSpec objective;
+  EpisodeSettings episode;
+  std::vector<StageSpec> study;
+
+  [[nodiscard]] const ControllerSetSpec* find_set(const std::string& name) const;
+};
+
+// Parses and checks the structure; throws InputError with every problem.
+SIMTUNE_API Spec load_spec(const std::filesystem::path& file);
+// Checks plugins exist and parameters against their schemas; fills params/record.
+SIMTUNE_API void validate_spec(Spec& spec, const Registry& registry);
+
+// Converts a component's raw YAML to Parameters against a schema; appends problems. Paths are
+// resolved relative to `base_dir`. Used for specs, suites and candidates.
+SIMTUNE_API Parameters read_parameters(const ComponentSpec& component, const Schema& schema,
+                                       const std::filesystem::path& base_dir,
+                                       std::vector<Diagnostic>& problems);
+SIMTUNE_API SourceMark mark_of(const YAML::Node& node, const std::string& file);
+SIMTUNE_API std::string fnv1a_hex(const std::string& bytes);
+
+}  // namespace simtune
