@@ -1,0 +1,853 @@
+#!/usr/bin/python3
+"""Draw the figures and write report.md for a simtune run or bench directory.
+
+Usage: /usr/bin/python3 simtune_report.py DIR [--formats png,svg] [--quiet]
+
+DIR is what `simtune run` or `simtune bench` wrote:
+  summary.json         kind ("run" | "bench"), name, seed, stages, compare, table, ...
+  journal.sqlite       table trials(stage_index, stage, trial, joint, controller_set, case_name,
+                       parameters, ok, cost, reason, message, metrics, wall_seconds)
+  traces/<name>.csv    "time", then per channel <ch>.q, <ch>.q_ref, <ch>.qd, <ch>.effort, then
+                       controller telemetry (<ch>.kp, <ch>.kd for nonlinear_pid) and plant extras;
+                       compare stages write traces/compare_<set>.csv
+
+Figures go to DIR/figures/ (PNG and SVG), the report to DIR/report.md. Every piece but
+summary.json is optional: what is missing is skipped and the report says so.
+
+Exit codes: 0 written; 1 written, but some figure failed (the report says which); 2 DIR missing or
+invalid; 3 matplotlib missing.
+"""
+
+import argparse
+import csv
+import json
+import math
+import os
+import sqlite3
+import sys
+
+EXIT_OK, EXIT_PARTIAL, EXIT_BAD_INPUT, EXIT_NO_MATPLOTLIB = 0, 1, 2, 3
+
+# The study's load-bearing joints (DESIGN.md section 2): the paper plots these three.
+STUDY_JOINTS = ["shoulder_pan", "shoulder_lift", "elbow"]
+TUNE_STAGES = ("tune", "tune_sequential")
+# Lines longer than this are reduced to a min/max envelope before plotting: keeps peaks, keeps the
+# SVG files small.
+MAX_PLOT_POINTS = 4000
+
+
+class BadInput(Exception):
+    """DIR is missing or its summary cannot be read: exit code 2."""
+
+
+def log(message):
+    print("simtune report: " + message, file=sys.stderr)
+
+
+# ----------------------------------------------------------------------------------------------
+# Reading the run directory
+
+
+def load_summary(run_dir):
+    if not os.path.isdir(run_dir):
+        raise BadInput(f"'{run_dir}' is not a directory; give a run or bench directory written by "
+                       "`simtune run ... --out DIR` or `simtune bench ... --out DIR`")
+    path = os.path.join(run_dir, "summary.json")
+    if not os.path.isfile(path):
+        raise BadInput(f"'{path}' does not exist; '{run_dir}' is not a simtune run or bench "
+                       "directory (or the run has not finished its first stage)")
+    try:
+        with open(path, encoding="utf-8") as f:
+            summary = json.load(f)
+    except json.JSONDecodeError as e:
+        raise BadInput(f"{path}:{e.lineno}:{e.colno}: invalid JSON: {e.msg}") from None
+    except OSError as e:
+        raise BadInput(f"cannot read '{path}': {e.strerror}") from None
+    if not isinstance(summary, dict):
+        raise BadInput(f"{path}: expected a JSON object at the top level, found "
+                       f"{type(summary).__name__}")
+    kind = summary.get("kind", "run")
+    if kind not in ("run", "bench"):
+        raise BadInput(f"{path}: key 'kind' is '{kind}'; allowed: 'run', 'bench'")
+    return summary
+
+
+def load_trials(run_dir):
+    """Rows of the journal's trials table as dicts, or None when there is no journal."""
+    path = os.path.join(run_dir, "journal.sqlite")
+    if not os.path.isfile(path):
+        return None
+    try:
+        db = sqlite3.connect(path)
+        db.row_factory = sqlite3.Row
+        try:
+            rows = db.execute("SELECT * FROM trials ORDER BY id").fetchall()
+        finally:
+            db.close()
+    except sqlite3.Error as e:
+        log(f"cannot read the journal '{path}': {e}; figures from the journal are skipped")
+        return None
+    trials = []
+    for row in rows:
+        trial = dict(row)
+        for key in ("parameters", "metrics"):
+            try:
+                trial[key] = json.loads(trial.get(key) or "{}")
+            except (TypeError, json.JSONDecodeError):
+                trial[key] = {}
+        trial["ok"] = bool(trial.get("ok"))
+        cost = trial.get("cost")
+        trial["cost"] = float(cost) if cost is not None and math.isfinite(float(cost)) else None
+        trials.append(trial)
+    return trials
+
+
+def load_trace(path):
+    """A trace CSV as {column name: list of floats}, in column order."""
+    with open(path, newline="", encoding="utf-8") as f:
+        reader = csv.reader(f)
+        try:
+            header = [h.strip() for h in next(reader)]
+        except StopIteration:
+            raise ValueError(f"{path}: empty file (no header row)") from None
+        columns = [[] for _ in header]
+        for line_number, row in enumerate(reader, start=2):
+            if not row:
+                continue
+            if len(row) != len(header):
+                raise ValueError(f"{path}:{line_number}: {len(row)} values for {len(header)} "
+                                 "columns")
+            for i, value in enumerate(row):
+                try:
+                    columns[i].append(float(value))
+                except ValueError:
+                    raise ValueError(f"{path}:{line_number}: column '{header[i]}': '{value}' is "
+                                     "not a number") from None
+    if "time" not in header:
+        raise ValueError(f"{path}: no 'time' column (found: {', '.join(header[:8])}...)")
+    return dict(zip(header, columns))
+
+
+def trace_channels(trace):
+    """Channel names, in column order, of a trace that has <ch>.q and <ch>.q_ref columns."""
+    return [name[:-2] for name in trace if name.endswith(".q") and name[:-2] + ".q_ref" in trace]
+
+
+def load_compare_traces(run_dir, summary):
+    """{set name: trace} for the compare stage, baseline first, plus problems found."""
+    traces_dir = os.path.join(run_dir, "traces")
+    names = list((summary.get("compare") or {}).keys())
+    if os.path.isdir(traces_dir):
+        for file in sorted(os.listdir(traces_dir)):
+            if file.startswith("compare_") and file.endswith(".csv"):
+                name = file[len("compare_"):-len(".csv")]
+                if name not in names:
+                    names.append(name)
+    if "baseline" in names:
+        names.remove("baseline")
+        names.insert(0, "baseline")
+    traces, problems = {}, []
+    for name in names:
+        path = os.path.join(traces_dir, f"compare_{name}.csv")
+        if not os.path.isfile(path):
+            problems.append(f"no trace for controller set '{name}' (expected {path})")
+            continue
+        try:
+            traces[name] = load_trace(path)
+        except (OSError, ValueError) as e:
+            problems.append(f"trace of '{name}' skipped: {e}")
+    return traces, problems
+
+
+# ----------------------------------------------------------------------------------------------
+# Small helpers
+
+
+def decimate(x, y, max_points=MAX_PLOT_POINTS):
+    """A min/max envelope of (x, y) with at most about max_points points, keeping every peak."""
+    n = len(x)
+    if n <= max_points:
+        return x, y
+    buckets = max_points // 2
+    out_x, out_y = [], []
+    for b in range(buckets):
+        lo, hi = b * n // buckets, (b + 1) * n // buckets
+        if hi <= lo:
+            continue
+        segment = range(lo, hi)
+        finite = [i for i in segment if math.isfinite(y[i])]
+        if not finite:
+            out_x.append(x[lo])
+            out_y.append(float("nan"))
+            continue
+        i_min = min(finite, key=lambda i: y[i])
+        i_max = max(finite, key=lambda i: y[i])
+        for i in sorted({i_min, i_max}):
+            out_x.append(x[i])
+            out_y.append(y[i])
+    return out_x, out_y
+
+
+def fmt(value, digits=4):
+    if value is None:
+        return "–"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            return str(value)
+        if value != 0 and (abs(value) >= 1e5 or abs(value) < 1e-3):
+            return f"{value:.{digits - 1}e}"
+        return f"{value:.{digits}g}"
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(fmt(v, digits) for v in value) + "]"
+    if isinstance(value, dict):
+        return ", ".join(f"{k}={fmt(v, digits)}" for k, v in value.items())
+    return str(value).replace("|", "\\|").replace("\n", " ")
+
+
+def relative_change(value, reference):
+    if value is None or reference is None or not isinstance(value, (int, float)) or \
+            not isinstance(reference, (int, float)) or reference == 0:
+        return "–"
+    return f"{100.0 * (value - reference) / abs(reference):+.1f} %"
+
+
+def md_table(header, rows):
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(fmt(c) if not isinstance(c, str) else c for c in row) + " |"
+              for row in rows]
+    return "\n".join(lines)
+
+
+def channel_limits(summary):
+    limits = {}
+    for ch in (summary.get("plant") or {}).get("channels") or []:
+        if isinstance(ch, dict) and "name" in ch and isinstance(ch.get("effort_limit"),
+                                                                (int, float)):
+            limits[ch["name"]] = float(ch["effort_limit"])
+    return limits
+
+
+def plotted_joints(traces):
+    """The study's three joints where the traces have them, else the first three channels."""
+    channels = []
+    for trace in traces.values():
+        for ch in trace_channels(trace):
+            if ch not in channels:
+                channels.append(ch)
+    chosen = [j for j in STUDY_JOINTS if j in channels]
+    return chosen or channels[:3]
+
+
+# ----------------------------------------------------------------------------------------------
+# Figures
+
+
+class Figures:
+    """Saves matplotlib figures in every requested format and remembers what was written."""
+
+    def __init__(self, run_dir, formats, plt):
+        self.dir = os.path.join(run_dir, "figures")
+        self.formats = formats
+        self.plt = plt
+        self.written = []  # (name, caption)
+        os.makedirs(self.dir, exist_ok=True)
+
+    def save(self, fig, name, caption):
+        for ext in self.formats:
+            fig.savefig(os.path.join(self.dir, f"{name}.{ext}"), dpi=130, bbox_inches="tight")
+        self.plt.close(fig)
+        self.written.append((name, caption))
+
+
+def tuning_runs(trials):
+    """{(stage_index, stage, joint): [trial, ...] in iteration order} for tuning stages, in the
+    order the study ran them (a sequential study tunes shoulder_pan, then shoulder_lift, ...)."""
+    runs = {}
+    for t in trials or []:  # journal order (by id)
+        if t.get("stage") in TUNE_STAGES:
+            runs.setdefault((t.get("stage_index", 0), t["stage"], t.get("joint") or ""),
+                            []).append(t)
+    for key in runs:
+        runs[key].sort(key=lambda t: t.get("trial", 0))
+    return dict(sorted(runs.items(), key=lambda kv: kv[0][0]))  # stable: keeps journal order
+
+
+def best_so_far(costs):
+    best, out = None, []
+    for c in costs:
+        if c is not None and (best is None or c < best):
+            best = c
+        out.append(best)
+    return out
+
+
+def plot_cost_vs_iteration(figures, runs):
+    from matplotlib.ticker import MaxNLocator  # matplotlib is loaded by now
+
+    plt = figures.plt
+    n = len(runs)
+    cols = min(n, 3)
+    rows = (n + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(4.6 * cols, 3.4 * rows), squeeze=False)
+    for ax in axes.flat[n:]:
+        ax.set_visible(False)
+    for ax, ((stage_index, stage, joint), run) in zip(axes.flat, runs.items()):
+        iterations = list(range(1, len(run) + 1))
+        costs = [t["cost"] if t["ok"] else None for t in run]
+        ok_x = [i for i, c in zip(iterations, costs) if c is not None]
+        ok_y = [c for c in costs if c is not None]
+        ax.plot(ok_x, ok_y, "o", color="tab:blue", markersize=4, label="trial cost")
+        best = best_so_far(costs)
+        bx = [i for i, b in zip(iterations, best) if b is not None]
+        by = [b for b in best if b is not None]
+        ax.step(bx, by, where="post", color="tab:orange", linewidth=1.8, label="best so far")
+        if ok_y and min(ok_y) > 0 and max(ok_y) / min(ok_y) > 100:
+            ax.set_yscale("log")
+        failed = [i for i, t in zip(iterations, run) if not t["ok"]]
+        if failed:
+            # Failed trials have no cost: mark them on the upper edge of the axes.
+            ax.plot(failed, [0.97] * len(failed), "x", color="tab:red", markersize=7,
+                    markeredgewidth=2, transform=ax.get_xaxis_transform(), clip_on=False,
+                    label=f"failed ({len(failed)})")
+        title = joint or f"stage {stage_index}"
+        if by:
+            title += f" (best {fmt(by[-1])})"
+        ax.set_title(title, fontsize=10)
+        ax.set_xlabel("iteration")
+        ax.set_ylabel("cost J")
+        ax.set_xlim(0.5, len(run) + 0.5)
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7, loc="upper right" if not failed else "center right")
+    fig.suptitle("Cost vs optimisation iteration", fontsize=11)
+    fig.tight_layout()
+    figures.save(fig, "cost_vs_iteration",
+                 "Cost per optimisation iteration for each tuned joint, with the best so far; "
+                 "failed trials are marked with red crosses on the upper edge.")
+
+
+def set_style(index):
+    colors = ["tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink"]
+    return {"color": colors[index % len(colors)], "linewidth": 1.2}
+
+
+def scenario_events(summary):
+    """[(time, label)] from summary.plant.events when the core provides them (optional)."""
+    events = []
+    for e in (summary.get("plant") or {}).get("events") or []:
+        if isinstance(e, dict) and isinstance(e.get("time"), (int, float)):
+            events.append((float(e["time"]), str(e.get("label") or "")))
+    return events
+
+
+def mark_events(ax, events):
+    for time, label in events:
+        ax.axvline(time, color="grey", linestyle="-.", linewidth=0.8, alpha=0.7)
+        if label:
+            ax.text(time, 0.98, " " + label, transform=ax.get_xaxis_transform(), fontsize=6,
+                    color="grey", va="top", rotation=90)
+
+
+def plot_joint_signals(figures, traces, joints, signal, limits=None, events=()):
+    plt = figures.plt
+    fig, axes = plt.subplots(len(joints), 1, figsize=(9, 2.6 * len(joints)), sharex=True,
+                             squeeze=False)
+    for ax, joint in zip(axes[:, 0], joints):
+        reference_drawn = False
+        for i, (name, trace) in enumerate(traces.items()):
+            column = f"{joint}.{signal}"
+            if column not in trace:
+                continue
+            if signal == "q" and not reference_drawn and f"{joint}.q_ref" in trace:
+                ax.plot(*decimate(trace["time"], trace[f"{joint}.q_ref"]), "--", color="black",
+                        linewidth=1.0, label="reference")
+                reference_drawn = True
+            ax.plot(*decimate(trace["time"], trace[column]), label=name, **set_style(i))
+        if limits and joint in limits:
+            for sign in (1, -1):
+                ax.axhline(sign * limits[joint], color="tab:red", linestyle=":", linewidth=1.0,
+                           label="torque limit" if sign > 0 else None)
+        mark_events(ax, events)
+        ax.set_ylabel(f"{joint}\n" + ("angle [rad]" if signal == "q" else "effort [N·m]"),
+                      fontsize=9)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7, loc="upper right")
+    axes[-1, 0].set_xlabel("time [s]")
+    return fig
+
+
+def plot_angles(figures, traces, joints, events):
+    fig = plot_joint_signals(figures, traces, joints, "q", events=events)
+    fig.suptitle("Joint angles vs reference: " + " vs ".join(traces), fontsize=11)
+    fig.tight_layout()
+    figures.save(fig, "joint_angles",
+                 "Joint angles and their references over time, " + " vs ".join(traces) + ".")
+
+
+def plot_errors(figures, traces, joints, events):
+    plt = figures.plt
+    fig, axes = plt.subplots(len(joints), 1, figsize=(9, 2.3 * len(joints)), sharex=True,
+                             squeeze=False)
+    for ax, joint in zip(axes[:, 0], joints):
+        for i, (name, trace) in enumerate(traces.items()):
+            if f"{joint}.q" in trace and f"{joint}.q_ref" in trace:
+                error = [r - q for r, q in zip(trace[f"{joint}.q_ref"], trace[f"{joint}.q"])]
+                ax.plot(*decimate(trace["time"], error), label=name, **set_style(i))
+        ax.axhline(0, color="black", linewidth=0.6)
+        mark_events(ax, events)
+        ax.set_ylabel(f"{joint}\nerror [rad]", fontsize=9)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7, loc="upper right")
+    axes[-1, 0].set_xlabel("time [s]")
+    fig.suptitle("Tracking error q_ref − q", fontsize=11)
+    fig.tight_layout()
+    figures.save(fig, "tracking_errors", "Tracking error q_ref − q over time.")
+
+
+def plot_efforts(figures, traces, joints, limits, events):
+    fig = plot_joint_signals(figures, traces, joints, "effort", limits, events)
+    fig.suptitle("Control efforts: " + " vs ".join(traces), fontsize=11)
+    fig.tight_layout()
+    figures.save(fig, "control_efforts",
+                 "Control efforts (joint torques) over time with the ±torque limit (dotted red).")
+
+
+def nlpid_joints(traces):
+    """{set name: [joint, ...]} for traces with <joint>.kp and <joint>.kd telemetry."""
+    found = {}
+    for name, trace in traces.items():
+        joints = [ch for ch in trace_channels(trace)
+                  if f"{ch}.kp" in trace and f"{ch}.kd" in trace]
+        if joints:
+            found[name] = joints
+    return found
+
+
+def plot_gains(figures, traces, gains):
+    plt = figures.plt
+    pairs = [(name, joint) for name, joints in gains.items() for joint in joints]
+    fig, axes = plt.subplots(len(pairs), 2, figsize=(10, 2.4 * len(pairs)), sharex=True,
+                             squeeze=False)
+    for row, (name, joint) in enumerate(pairs):
+        trace = traces[name]
+        for col, gain in enumerate(("kp", "kd")):
+            ax = axes[row, col]
+            ax.plot(*decimate(trace["time"], trace[f"{joint}.{gain}"]), color="tab:green"
+                    if gain == "kp" else "tab:purple", linewidth=1.2)
+            label = "Kp(e(t))" if gain == "kp" else "Kd(e(t))"
+            ax.set_ylabel(f"{joint}\n{label}", fontsize=9)
+            ax.grid(True, alpha=0.3)
+            if row == 0:
+                ax.set_title(("Proportional" if gain == "kp" else "Derivative") + " gain" +
+                             (f" ({name})" if len(gains) > 1 else ""), fontsize=10)
+    for col in range(2):
+        axes[-1, col].set_xlabel("time [s]")
+    fig.suptitle("Nonlinear PID gains over time: " + ", ".join(gains), fontsize=11)
+    fig.tight_layout()
+    figures.save(fig, "nlpid_gains", "Gains Kp(e(t)) and Kd(e(t)) of the nonlinear PID joints.")
+
+
+def bench_costs(trials):
+    """{controller set: {case: cost or None (failed)}} from bench trials."""
+    table = {}
+    for t in trials or []:
+        if not t.get("case_name"):
+            continue
+        cost = t["cost"] if t["ok"] else None
+        cases = table.setdefault(t.get("controller_set") or "?", {})
+        # Several trials per case (seeds): keep the list.
+        cases.setdefault(t["case_name"], []).append(cost)
+    return table
+
+
+def bench_cases(costs):
+    """Case names in the order the suite ran them (first appearance in the journal)."""
+    cases = []
+    for per_case in costs.values():
+        for case in per_case:
+            if case not in cases:
+                cases.append(case)
+    return cases
+
+
+def ordered_sets(costs, baseline):
+    sets = list(costs)
+    if baseline in sets:
+        sets.remove(baseline)
+        sets.insert(0, baseline)
+    return sets
+
+
+def median(values):
+    values = sorted(values)
+    if not values:
+        return None
+    mid = len(values) // 2
+    return values[mid] if len(values) % 2 else 0.5 * (values[mid - 1] + values[mid])
+
+
+def plot_bench(figures, costs, baseline):
+    plt = figures.plt
+    sets = ordered_sets(costs, baseline)
+    # Box plot over cases (finite costs only; failures counted in the labels).
+    fig, ax = plt.subplots(figsize=(max(5, 1.6 * len(sets) + 2), 4))
+    data, labels = [], []
+    for s in sets:
+        values = [c for runs in costs[s].values() for c in runs if c is not None]
+        failures = sum(1 for runs in costs[s].values() for c in runs if c is None)
+        data.append(values or [float("nan")])
+        labels.append(s + (f"\n({failures} failed)" if failures else ""))
+    ax.boxplot(data, showmeans=True)
+    ax.set_xticks(range(1, len(labels) + 1), labels)
+    finite = [v for d in data for v in d if math.isfinite(v)]
+    if finite and min(finite) > 0 and max(finite) / min(finite) > 100:
+        ax.set_yscale("log")
+    ax.set_ylabel("cost J")
+    ax.set_title("Cost over the suite's cases per controller set", fontsize=11)
+    ax.grid(True, axis="y", alpha=0.3)
+    fig.tight_layout()
+    figures.save(fig, "bench_cost_boxplot",
+                 "Distribution of the cost over every case of the suite, per controller set "
+                 "(box: quartiles, line: median, triangle: mean).")
+
+    # Grouped bars per case (median over repeated trials of a case).
+    cases = bench_cases(costs)
+    width = 0.8 / max(1, len(sets))
+    fig, ax = plt.subplots(figsize=(max(7, 0.55 * len(cases) * len(sets) + 2), 4.5))
+    top = max(finite) if finite else 1.0
+    failed_labelled = False
+    for i, s in enumerate(sets):
+        xs, heights, failed_x = [], [], []
+        for k, case in enumerate(cases):
+            runs = costs[s].get(case, [])
+            values = [c for c in runs if c is not None]
+            x = k + (i - (len(sets) - 1) / 2) * width
+            if values:
+                xs.append(x)
+                heights.append(median(values))
+            if any(c is None for c in runs):
+                failed_x.append(x)
+        ax.bar(xs, heights, width=width, label=s, color=set_style(i)["color"])
+        if failed_x:
+            ax.plot(failed_x, [0.97] * len(failed_x), "x", color="tab:red", markersize=7,
+                    markeredgewidth=2, transform=ax.get_xaxis_transform(), clip_on=False,
+                    label=None if failed_labelled else "failed")
+            failed_labelled = True
+    ax.set_xticks(range(len(cases)), cases, rotation=45, ha="right", fontsize=8)
+    if finite and min(finite) > 0 and top / min(finite) > 100:
+        ax.set_yscale("log")
+    ax.set_ylabel("cost J")
+    ax.set_title("Cost per case and controller set", fontsize=11)
+    ax.grid(True, axis="y", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    figures.save(fig, "bench_cost_by_case",
+                 "Cost of each case of the suite per controller set (median over repeated "
+                 "trials; red crosses: failed trials).")
+
+
+# ----------------------------------------------------------------------------------------------
+# The report
+
+
+METRIC_ORDER = ["cost", "iae", "ise", "itae", "overshoot", "rise_time", "settling_time",
+                "peak_error_after_events", "max_abs_error", "peak_effort", "rms_effort",
+                "saturated_fraction", "peak_effort_ratio", "min_clearance", "cost_error",
+                "cost_effort"]
+
+
+def key_metric_names(metric_maps, joints):
+    """Metric names worth a row: totals and the plotted joints' figures, in a fixed order."""
+    present = set()
+    for m in metric_maps:
+        present.update(k for k, v in m.items() if isinstance(v, (int, float)))
+    names = []
+    for base in METRIC_ORDER:
+        if base in present:
+            names.append(base)
+        for joint in joints:
+            if f"{base}.{joint}" in present:
+                names.append(f"{base}.{joint}")
+    return names
+
+
+def stage_section(stage):
+    lines = []
+    index, kind = stage.get("index", "?"), stage.get("stage", "?")
+    lines.append(f"### Stage {index}: {kind}")
+    lines.append("")
+    if kind == "tune_sequential" and isinstance(stage.get("joints"), list):
+        rows = []
+        for j in stage["joints"]:
+            rows.append([j.get("joint", "?"), j.get("best_cost"), j.get("trials"),
+                         fmt(j.get("best_parameters") or {})])
+        lines += [md_table(["joint", "best cost", "trials", "best parameters"], rows), ""]
+    scalars = [(k, v) for k, v in stage.items()
+               if k not in ("index", "stage", "joints") and not isinstance(v, (dict, list))]
+    if scalars:
+        lines += [md_table(["key", "value"], [[k, v] for k, v in scalars]), ""]
+    nested = {k: v for k, v in stage.items()
+              if k not in ("index", "stage", "joints") and isinstance(v, (dict, list))}
+    if nested:
+        text = json.dumps(nested, indent=1, sort_keys=True)
+        if len(text) > 4000:
+            text = text[:4000] + "\n... (truncated; see summary.json)"
+        lines += ["<details><summary>stage details</summary>", "", "```json", text, "```", "",
+                  "</details>", ""]
+    return lines
+
+
+def tuning_table(runs):
+    rows = []
+    for (stage_index, stage, joint), run in runs.items():
+        costs = [t["cost"] if t["ok"] else None for t in run]
+        ok = [c for c in costs if c is not None]
+        best = min(ok) if ok else None
+        best_at = costs.index(best) + 1 if ok else None
+        first = costs[0] if costs else None
+        rows.append([joint or "–", stage_index, len(run), len(run) - len(ok), first, best,
+                     best_at, relative_change(best, first)])
+    return md_table(["joint", "stage", "iterations", "failed", "first cost", "best cost",
+                     "best at iteration", "best vs first"], rows)
+
+
+def compare_section(compare, joints):
+    names = list(compare)
+    if "baseline" in names:
+        names.remove("baseline")
+        names.insert(0, "baseline")
+    metric_maps = []
+    for n in names:
+        entry = compare[n] if isinstance(compare[n], dict) else {}
+        metrics = dict(entry.get("metrics") or {})
+        if "cost" in entry:
+            metrics["cost"] = entry["cost"]
+        metric_maps.append(metrics)
+    rows = []
+    for key in key_metric_names(metric_maps, joints):
+        row = [key] + [m.get(key) for m in metric_maps]
+        if len(names) > 1:
+            row += [relative_change(m.get(key), metric_maps[0].get(key)) for m in metric_maps[1:]]
+        rows.append(row)
+    header = ["metric"] + names + [f"{n} vs {names[0]}" for n in names[1:]]
+    lines = [md_table(header, rows), ""]
+    all_keys = sorted({k for m in metric_maps for k in m})
+    if len(all_keys) > len(rows):
+        lines += ["<details><summary>all metrics</summary>", "",
+                  md_table(["metric"] + names, [[k] + [m.get(k) for m in metric_maps]
+                                                for k in all_keys]), "", "</details>", ""]
+    return lines
+
+
+def bench_case_table(costs, baseline):
+    """Median cost per case and controller set, with the change against the baseline set."""
+    sets = ordered_sets(costs, baseline)
+    has_baseline = baseline in costs
+    header = ["case"] + sets + [f"{s} vs {baseline}" for s in sets if has_baseline and
+                                s != baseline]
+    rows = []
+    for case in bench_cases(costs):
+        medians, row = {}, [case]
+        for s in sets:
+            runs = costs[s].get(case, [])
+            values = [c for c in runs if c is not None]
+            failed = len(runs) - len(values)
+            medians[s] = median(values)
+            cell = fmt(medians[s])
+            if failed:
+                cell += f" ({failed} failed)"
+            row.append(cell if runs else "–")
+        if has_baseline:
+            row += [relative_change(medians[s], medians[baseline]) for s in sets if s != baseline]
+        rows.append(row)
+    return [md_table(header, rows), ""]
+
+
+def bench_section(summary):
+    table = summary.get("table") or []
+    baseline = summary.get("baseline")
+    if not table:
+        return ["The summary has no bench table.", ""]
+    columns = ["controller_set", "cost_mean", "cost_median", "cost_worst", "failures"]
+    extra = []
+    for row in table:
+        for k in row:
+            if k not in columns and k not in extra:
+                extra.append(k)
+    base_row = next((r for r in table if r.get("controller_set") == baseline), None)
+    header = columns + extra + ([f"cost_mean vs {baseline}"] if base_row else [])
+    rows = []
+    for r in table:
+        row = [r.get(c) for c in columns + extra]
+        if base_row:
+            row.append(relative_change(r.get("cost_mean"), base_row.get("cost_mean")))
+        rows.append(row)
+    return [md_table(header, rows), ""]
+
+
+def figure_lines(figures, name):
+    for written, caption in figures.written:
+        if written == name:
+            links = " ".join(f"[{ext.upper()}](figures/{name}.{ext})" for ext in figures.formats)
+            first = "png" if "png" in figures.formats else figures.formats[0]
+            return [f"![{name}](figures/{name}.{first})", "", f"*{caption}* ({links})", ""]
+    return []
+
+
+def write_report(run_dir, summary, trials, traces, trace_problems, figures, notes):
+    kind = summary.get("kind", "run")
+    joints = plotted_joints(traces) if traces else STUDY_JOINTS
+    lines = [f"# simtune {kind} report: {summary.get('name', os.path.basename(run_dir))}", ""]
+    info = [["kind", kind], ["name", summary.get("name")], ["seed", summary.get("seed")],
+            ["spec hash", summary.get("spec_hash")],
+            ["simtune version", summary.get("simtune_version")],
+            ["wall time [s]", summary.get("wall_seconds")], ["trials", summary.get("trials")]]
+    lines += [md_table(["", ""], [[k, v] for k, v in info if v is not None]), ""]
+
+    plant = summary.get("plant") or {}
+    if plant:
+        lines += ["## Plant", "", f"Plugin: `{plant.get('plugin', '?')}`", ""]
+        channels = [c for c in plant.get("channels") or [] if isinstance(c, dict)]
+        if channels:
+            lines += [md_table(["channel", "effort limit"],
+                               [[c.get("name"), c.get("effort_limit")] for c in channels]), ""]
+
+    runs = tuning_runs(trials)
+    if kind == "bench":
+        lines += ["## Benchmark", ""] + bench_section(summary)
+        costs = bench_costs(trials)
+        if costs:
+            lines += ["### Cost per case (median over repeated trials)", ""]
+            lines += bench_case_table(costs, summary.get("baseline"))
+        lines += figure_lines(figures, "bench_cost_boxplot")
+        lines += figure_lines(figures, "bench_cost_by_case")
+    else:
+        stages = summary.get("stages") or []
+        lines += ["## Stages", ""]
+        if not stages:
+            lines += ["The summary lists no stages.", ""]
+        for stage in stages:
+            if isinstance(stage, dict):
+                lines += stage_section(stage)
+
+        lines += ["## Optimisation", ""]
+        if runs:
+            lines += [tuning_table(runs), ""] + figure_lines(figures, "cost_vs_iteration")
+
+        lines += ["## Comparison", ""]
+        compare = summary.get("compare") or {}
+        if compare:
+            lines += compare_section(compare, joints)
+        for name in ("joint_angles", "tracking_errors", "control_efforts", "nlpid_gains"):
+            lines += figure_lines(figures, name)
+
+    if notes or trace_problems:
+        lines += ["## Skipped", ""] + [f"- {n}" for n in notes + trace_problems] + [""]
+    path = os.path.join(run_dir, "report.md")
+    with open(path, "w", encoding="utf-8") as f:
+        f.write("\n".join(lines).rstrip() + "\n")
+    return path
+
+
+# ----------------------------------------------------------------------------------------------
+
+
+def import_matplotlib():
+    try:
+        import matplotlib
+        matplotlib.use("Agg")  # files only; no display needed
+        import matplotlib.pyplot as plt
+    except ImportError as e:
+        print(f"simtune report: matplotlib is not available to {sys.executable} ({e}); "
+              "install python3-matplotlib (scripts/setup.sh)", file=sys.stderr)
+        sys.exit(EXIT_NO_MATPLOTLIB)
+    plt.rcParams.update({"svg.hashsalt": "simtune", "path.simplify": True})
+    return plt
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description="Draw simtune figures and write report.md.")
+    parser.add_argument("dir", help="run or bench directory (has summary.json)")
+    parser.add_argument("--formats", default="png,svg",
+                        help="comma-separated figure formats (default: png,svg)")
+    parser.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
+    args = parser.parse_args(argv)
+    formats = [f.strip().lower() for f in args.formats.split(",") if f.strip()]
+    unknown = [f for f in formats if f not in ("png", "svg", "pdf")]
+    if not formats or unknown:
+        print(f"simtune report: --formats '{args.formats}': allowed formats are png, svg, pdf",
+              file=sys.stderr)
+        return EXIT_BAD_INPUT
+
+    try:
+        summary = load_summary(args.dir)
+    except BadInput as e:
+        print(f"simtune report: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    plt = import_matplotlib()
+
+    run_dir = args.dir
+    kind = summary.get("kind", "run")
+    trials = load_trials(run_dir)
+    figures = Figures(run_dir, formats, plt)
+    notes, failures = [], []
+
+    def draw(what, function, *fargs):
+        try:
+            function(figures, *fargs)
+        except Exception as e:  # one broken figure must not lose the others
+            failures.append(f"{what}: {type(e).__name__}: {e}")
+            plt.close("all")
+
+    if trials is None:
+        notes.append("no journal.sqlite: the cost-vs-iteration and bench figures are skipped")
+
+    traces, trace_problems = {}, []
+    if kind == "bench":
+        costs = bench_costs(trials)
+        if costs:
+            draw("bench cost figures", plot_bench, costs, summary.get("baseline"))
+        elif trials is not None:
+            notes.append("the journal holds no bench trials (no case_name): bench figures skipped")
+    else:
+        runs = tuning_runs(trials)
+        if runs:
+            draw("cost vs iteration", plot_cost_vs_iteration, runs)
+        elif trials is not None:
+            notes.append("no tune or tune_sequential trials in the journal: the cost-vs-iteration "
+                         "figure is skipped")
+        traces, trace_problems = load_compare_traces(run_dir, summary)
+        joints = plotted_joints(traces)
+        if traces and joints:
+            events = scenario_events(summary)
+            draw("joint angles", plot_angles, traces, joints, events)
+            draw("tracking errors", plot_errors, traces, joints, events)
+            draw("control efforts", plot_efforts, traces, joints, channel_limits(summary), events)
+            gains = nlpid_joints(traces)
+            if gains:
+                draw("NLPID gains", plot_gains, traces, gains)
+            else:
+                notes.append("no trace has <joint>.kp and <joint>.kd telemetry: the nonlinear "
+                             "PID gain figure is skipped")
+        else:
+            notes.append("no compare traces (traces/compare_<set>.csv): the angle, error, effort "
+                         "and gain figures are skipped")
+
+    for f in failures:
+        notes.append("figure failed: " + f)
+        log("figure failed: " + f)
+    report = write_report(run_dir, summary, trials, traces, trace_problems, figures, notes)
+    if not args.quiet:
+        for name, _ in figures.written:
+            for ext in formats:
+                print(os.path.join(figures.dir, f"{name}.{ext}"))
+        print(report)
+    return EXIT_PARTIAL if failures else EXIT_OK
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,328 @@
+#!/usr/bin/python3
+"""Tests of simtune_report.py on run and bench directories generated here.
+
+Run with Debian's interpreter (it has python3-matplotlib):
+  /usr/bin/python3 core/report/tests/test_simtune_report.py
+"""
+
+import importlib.util
+import json
+import math
+import os
+import sqlite3
+import struct
+import subprocess
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SCRIPT = os.path.join(os.path.dirname(HERE), "simtune_report.py")
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+
+UR5_JOINTS = ["shoulder_pan", "shoulder_lift", "elbow", "wrist_1", "wrist_2", "wrist_3"]
+LIMITS = [150, 150, 150, 28, 28, 28]
+TUNED = ["shoulder_pan", "shoulder_lift", "elbow"]
+
+
+def second_order_step(zeta, omega, t):
+    if t <= 0:
+        return 0.0
+    root = math.sqrt(1 - zeta * zeta)
+    return 1 - math.exp(-zeta * omega * t) / root * math.sin(omega * root * t + math.acos(zeta))
+
+
+def write_trace(path, zeta, nlpid, duration=10.0, dt=1e-3):
+    """A trace with steps of the three study joints; nlpid adds <ch>.kp / <ch>.kd telemetry."""
+    header = ["time"]
+    for ch in UR5_JOINTS:
+        header += [f"{ch}.q", f"{ch}.q_ref", f"{ch}.qd", f"{ch}.effort"]
+    for ch in UR5_JOINTS:
+        if nlpid and ch in TUNED:
+            header += [f"{ch}.kp", f"{ch}.kd"]
+        else:
+            header += [f"{ch}.p", f"{ch}.i", f"{ch}.d", f"{ch}.u"]
+    header += ["base_x", "clearance"]
+    n = int(round(duration / dt)) + 1
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(",".join(header) + "\n")
+        for k in range(n):
+            t = k * dt
+            row = [t]
+            telemetry = []
+            for j, ch in enumerate(UR5_JOINTS):
+                size = 0.5 * (j + 1) if ch in TUNED else 0.0
+                t_step = 1.0 + j
+                ref = size if t >= t_step else 0.0
+                q = size * second_order_step(zeta, 4.0, t - t_step)
+                e = ref - q
+                effort = max(-LIMITS[j], min(LIMITS[j], 400 * e))
+                row += [q, ref, 0.0, effort]
+                if nlpid and ch in TUNED:
+                    kp = 300 - (300 - 100) / math.cosh(5 * e)
+                    kd = 20 * math.exp(-3 * e * e)
+                    telemetry += [kp, kd]
+                else:
+                    telemetry += [200 * e, 0.0, 0.0, 200 * e]
+            row += telemetry + [0.5 * t, 0.4 - 0.01 * t]
+            f.write(",".join(f"{v:.9g}" for v in row) + "\n")
+
+
+def create_journal(path):
+    db = sqlite3.connect(path)
+    db.execute("CREATE TABLE trials(id INTEGER PRIMARY KEY, stage_index INTEGER NOT NULL, stage "
+               "TEXT NOT NULL, trial INTEGER NOT NULL, joint TEXT NOT NULL, controller_set TEXT "
+               "NOT NULL, case_name TEXT NOT NULL, parameters TEXT NOT NULL, ok INTEGER NOT NULL, "
+               "cost REAL, reason TEXT NOT NULL, message TEXT NOT NULL, metrics TEXT NOT NULL, "
+               "wall_seconds REAL NOT NULL)")
+    return db
+
+
+def insert_trial(db, stage_index, stage, trial, joint, controller_set, case_name, ok, cost,
+                 parameters=None, reason="", metrics=None):
+    db.execute("INSERT INTO trials(stage_index, stage, trial, joint, controller_set, case_name, "
+               "parameters, ok, cost, reason, message, metrics, wall_seconds) VALUES "
+               "(?,?,?,?,?,?,?,?,?,?,?,?,?)",
+               (stage_index, stage, trial, joint, controller_set, case_name,
+                json.dumps(parameters or {}), 1 if ok else 0, cost, reason,
+                "" if ok else "joint shoulder_lift diverged", json.dumps(metrics or {}), 0.5))
+
+
+def tuning_costs(joint_index):
+    """20 costs for a joint, with known failures (None) at trials 4 and 11 of the first joint."""
+    costs = []
+    for k in range(20):
+        base = 1000.0 * (joint_index + 1)
+        costs.append(base * (1.5 + math.sin(1.7 * k + joint_index)) / (1 + 0.1 * k))
+    if joint_index == 0:
+        costs[3] = None
+        costs[10] = None
+    return costs
+
+
+def make_run_dir(root, with_traces=True, with_journal=True):
+    os.makedirs(root, exist_ok=True)
+    best = {}
+    if with_journal:
+        db = create_journal(os.path.join(root, "journal.sqlite"))
+        for j, joint in enumerate(TUNED):
+            costs = tuning_costs(j)
+            for k, cost in enumerate(costs):
+                insert_trial(db, 1, "tune_sequential", k, joint, "tuned", "", cost is not None,
+                             cost, {"kp_min": 0.5, "kp_max": 2.0},
+                             "" if cost is not None else "diverged")
+            finite = [c for c in costs if c is not None]
+            best[joint] = (min(finite), costs.index(min(finite)) + 1)
+        for i, name in enumerate(["baseline", "tuned"]):
+            insert_trial(db, 2, "compare", 0, "", name, "", True, 5000.0 - 1000 * i)
+        db.commit()
+        db.close()
+    summary = {
+        "kind": "run", "name": "paper-grab-and-go", "seed": 7, "spec_hash": "abc123",
+        "simtune_version": "0.1.0", "wall_seconds": 12.5, "trials": 62,
+        "plant": {"plugin": "simbody.mobile_manipulator",
+                  "events": [{"time": 4.0, "label": "base_stop"}, {"time": 6.5, "label": "turn"}],
+                  "channels": [{"name": n, "effort_limit": l}
+                               for n, l in zip(UR5_JOINTS, LIMITS)]},
+        "stages": [
+            {"index": 0, "stage": "calibrate", "controllers": "baseline",
+             "gains": {"shoulder_pan": {"kp": 200, "ki": 10, "kd": 5}}},
+            {"index": 1, "stage": "tune_sequential",
+             "joints": [{"joint": j, "best_cost": best.get(j, (None,))[0],
+                         "best_parameters": {"kp_min": 0.5, "tau_p": 3.0}, "trials": 20}
+                        for j in TUNED]},
+            {"index": 2, "stage": "compare", "controllers": ["baseline", "tuned"]},
+        ],
+        "compare": {
+            "baseline": {"cost": 5000.0, "metrics": {"iae": 2.0, "iae.shoulder_pan": 0.5,
+                                                     "overshoot.elbow": 0.3}},
+            "tuned": {"cost": 4000.0, "metrics": {"iae": 1.5, "iae.shoulder_pan": 0.25,
+                                                  "overshoot.elbow": 0.1}},
+        },
+    }
+    with open(os.path.join(root, "summary.json"), "w", encoding="utf-8") as f:
+        json.dump(summary, f, indent=1)
+    if with_traces:
+        os.makedirs(os.path.join(root, "traces"), exist_ok=True)
+        write_trace(os.path.join(root, "traces", "compare_baseline.csv"), 0.3, nlpid=False)
+        write_trace(os.path.join(root, "traces", "compare_tuned.csv"), 0.8, nlpid=True)
+    return best
+
+
+BENCH_SETS = ["baseline", "tuned"]
+BENCH_CASES = [f"payload_{m}kg" for m in (0, 1, 2.5, 3.5, 5)]
+
+
+def make_bench_dir(root):
+    os.makedirs(root, exist_ok=True)
+    db = create_journal(os.path.join(root, "journal.sqlite"))
+    for s, name in enumerate(BENCH_SETS):
+        for c, case in enumerate(BENCH_CASES):
+            failed = name == "tuned" and case == "payload_5kg"
+            insert_trial(db, 0, "bench", 0, "", name, case, not failed,
+                         None if failed else 1000.0 * (c + 1) * (1.0 - 0.2 * s))
+    db.commit()
+    db.close()
+    summary = {"kind": "bench", "name": "grab_and_go_robustness", "seed": 3, "trials": 10,
+               "wall_seconds": 3.0, "baseline": "baseline",
+               "table": [{"controller_set": "baseline", "cost_mean": 3000.0, "cost_median": 3000.0,
+                          "cost_worst": 5000.0, "failures": 0, "iae": 2.0},
+                         {"controller_set": "tuned", "cost_mean": 2000.0, "cost_median": 2000.0,
+                          "cost_worst": 3200.0, "failures": 1, "iae": 1.5}]}
+    with open(os.path.join(root, "summary.json"), "w", encoding="utf-8") as f:
+        json.dump(summary, f)
+
+
+def run_report(run_dir, env=None):
+    return subprocess.run([sys.executable, SCRIPT, run_dir], capture_output=True, text=True,
+                          env=env, timeout=300)
+
+
+def png_size(path):
+    """(width, height) from the IHDR chunk; fails the test unless the file is a PNG."""
+    with open(path, "rb") as f:
+        head = f.read(24)
+    if head[:8] != PNG_MAGIC or head[12:16] != b"IHDR":
+        raise AssertionError(f"{path} is not a PNG (starts with {head[:8]!r})")
+    return struct.unpack(">II", head[16:24])
+
+
+class ReportOnRunDirectory(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.dir = os.path.join(cls.tmp.name, "run")
+        cls.best = make_run_dir(cls.dir)
+        cls.result = run_report(cls.dir)
+        with open(os.path.join(cls.dir, "report.md"), encoding="utf-8") as f:
+            cls.report = f.read()
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_exit_code_is_zero(self):
+        self.assertEqual(self.result.returncode, 0, self.result.stderr)
+
+    def test_every_figure_is_a_png_and_an_svg_referenced_by_the_report(self):
+        for name in ("cost_vs_iteration", "joint_angles", "tracking_errors", "control_efforts",
+                     "nlpid_gains"):
+            with self.subTest(figure=name):
+                png = os.path.join(self.dir, "figures", name + ".png")
+                width, height = png_size(png)
+                self.assertGreater(width, 300)
+                self.assertGreater(height, 200)
+                with open(os.path.join(self.dir, "figures", name + ".svg"),
+                          encoding="utf-8") as f:
+                    self.assertIn("<svg", f.read(4096))
+                self.assertIn(f"](figures/{name}.png)", self.report)
+                self.assertIn(f"(figures/{name}.svg)", self.report)
+
+    def test_tuning_runs_keep_the_study_order(self):
+        rows = [l.split("|")[1].strip() for l in self.report.splitlines()
+                if l.startswith("| ") and l.split("|")[1].strip() in TUNED and "| 1 |" in l]
+        self.assertEqual(rows, TUNED)
+
+    def test_tuning_table_has_the_journal_best_costs(self):
+        for joint, (best, at) in self.best.items():
+            line = next((l for l in self.report.splitlines() if l.startswith(f"| {joint} | 1 |")),
+                        None)
+            self.assertIsNotNone(line, f"no tuning row for {joint}")
+            cells = [c.strip() for c in line.strip("|").split("|")]
+            self.assertAlmostEqual(float(cells[5]), best, delta=best * 1e-3)
+            self.assertEqual(int(cells[6]), at)
+            self.assertEqual(int(cells[3]), 2 if joint == "shoulder_pan" else 0)  # failures
+
+    def test_comparison_table_shows_relative_change(self):
+        row = next(l for l in self.report.splitlines() if l.startswith("| cost |"))
+        self.assertIn("-20.0 %", row)
+        self.assertIn("| overshoot.elbow |", self.report)
+
+    def test_calibrate_stage_details_are_kept(self):
+        self.assertIn("### Stage 0: calibrate", self.report)
+        self.assertIn('"shoulder_pan"', self.report)
+
+
+class ReportOnBenchDirectory(unittest.TestCase):
+    def test_bench_figures_and_table(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            make_bench_dir(tmp)
+            result = run_report(tmp)
+            self.assertEqual(result.returncode, 0, result.stderr)
+            with open(os.path.join(tmp, "report.md"), encoding="utf-8") as f:
+                report = f.read()
+            for name in ("bench_cost_boxplot", "bench_cost_by_case"):
+                png_size(os.path.join(tmp, "figures", name + ".png"))
+                self.assertIn(f"](figures/{name}.png)", report)
+            tuned_row = next(l for l in report.splitlines() if l.startswith("| tuned |"))
+            self.assertIn("-33.3 %", tuned_row)  # 2000 vs 3000
+            # Per-case table from the journal: tuned costs 0.8 of baseline, failed at 5 kg.
+            case_row = next(l for l in report.splitlines() if l.startswith("| payload_2.5kg |"))
+            self.assertIn("| 3000 | 2400 | -20.0 % |", case_row)
+            failed_row = next(l for l in report.splitlines() if l.startswith("| payload_5kg |"))
+            self.assertIn("(1 failed)", failed_row)
+
+
+class ReportOnIncompleteDirectories(unittest.TestCase):
+    def test_summary_only_skips_figures_and_says_so(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            make_run_dir(tmp, with_traces=False, with_journal=False)
+            result = run_report(tmp)
+            self.assertEqual(result.returncode, 0, result.stderr)
+            with open(os.path.join(tmp, "report.md"), encoding="utf-8") as f:
+                report = f.read()
+            self.assertIn("## Skipped", report)
+            self.assertIn("no journal.sqlite", report)
+            self.assertIn("no compare traces", report)
+            self.assertEqual(os.listdir(os.path.join(tmp, "figures")), [])
+
+    def test_missing_directory_is_exit_2(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            result = run_report(os.path.join(tmp, "nope"))
+            self.assertEqual(result.returncode, 2)
+            self.assertIn("is not a directory", result.stderr)
+
+    def test_directory_without_summary_is_exit_2(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            result = run_report(tmp)
+            self.assertEqual(result.returncode, 2)
+            self.assertIn("summary.json", result.stderr)
+
+    def test_invalid_summary_is_exit_2_with_its_position(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            with open(os.path.join(tmp, "summary.json"), "w", encoding="utf-8") as f:
+                f.write('{"kind": "run",\n "name": }')
+            result = run_report(tmp)
+            self.assertEqual(result.returncode, 2)
+            self.assertIn("summary.json:2:", result.stderr)
+
+    def test_missing_matplotlib_is_exit_3(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            fake = os.path.join(tmp, "fake", "matplotlib")
+            os.makedirs(fake)
+            with open(os.path.join(fake, "__init__.py"), "w", encoding="utf-8") as f:
+                f.write("raise ImportError('No module named matplotlib (simulated)')\n")
+            run_dir = os.path.join(tmp, "run")
+            make_run_dir(run_dir, with_traces=False, with_journal=False)
+            env = dict(os.environ, PYTHONPATH=os.path.join(tmp, "fake"))
+            result = run_report(run_dir, env)
+            self.assertEqual(result.returncode, 3)
+            self.assertIn("install python3-matplotlib (scripts/setup.sh)", result.stderr)
+
+
+class Decimation(unittest.TestCase):
+    def test_envelope_keeps_the_extremes(self):
+        spec = importlib.util.spec_from_file_location("simtune_report", SCRIPT)
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+        x = [i * 1e-3 for i in range(100001)]
+        y = [math.sin(50 * t) + (3.0 if i == 54321 else 0.0) for i, t in enumerate(x)]
+        dx, dy = module.decimate(x, y, 4000)
+        self.assertLessEqual(len(dx), 4000)
+        self.assertEqual(max(dy), max(y))
+        self.assertEqual(min(dy), min(y))
+        self.assertEqual(dx, sorted(dx))
+
+
+if __name__ == "__main__":
+    unittest.main()
