@@ -675,18 +675,28 @@ def bench_section(summary):
     columns = ["controller_set", "cost_mean", "cost_median", "cost_worst", "failures"]
     extra = []
     for row in table:
-        for k in row:
-            if k not in columns and k not in extra:
+        for k, v in row.items():
+            if k not in columns and k not in extra and not isinstance(v, (dict, list)):
                 extra.append(k)
+    # Keep the main table readable: aggregate metrics (no per-joint dot) first, at most 8 more
+    # columns; everything is in the full table below it.
+    shown = ([k for k in extra if "." not in k] + [k for k in extra if "." in k])[:8]
     base_row = next((r for r in table if r.get("controller_set") == baseline), None)
-    header = columns + extra + ([f"cost_mean vs {baseline}"] if base_row else [])
+    header = columns + shown + ([f"cost_mean vs {baseline}"] if base_row else [])
     rows = []
     for r in table:
-        row = [r.get(c) for c in columns + extra]
+        row = [r.get(c) for c in columns + shown]
         if base_row:
             row.append(relative_change(r.get("cost_mean"), base_row.get("cost_mean")))
         rows.append(row)
-    return [md_table(header, rows), ""]
+    lines = [md_table(header, rows), ""]
+    if len(shown) < len(extra):
+        names = [r.get("controller_set", "?") for r in table]
+        lines += ["<details><summary>all columns</summary>", "",
+                  md_table(["column"] + [str(n) for n in names],
+                           [[k] + [r.get(k) for r in table] for k in columns[1:] + extra]),
+                  "", "</details>", ""]
+    return lines
 
 
 def figure_lines(figures, name):

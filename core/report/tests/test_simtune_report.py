@@ -16,6 +16,8 @@ import sys
 import tempfile
 import unittest
 
+sys.dont_write_bytecode = True  # keep the source tree clean when the script is imported
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 SCRIPT = os.path.join(os.path.dirname(HERE), "simtune_report.py")
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
@@ -32,7 +34,7 @@ def second_order_step(zeta, omega, t):
     return 1 - math.exp(-zeta * omega * t) / root * math.sin(omega * root * t + math.acos(zeta))
 
 
-def write_trace(path, zeta, nlpid, duration=10.0, dt=1e-3):
+def write_trace(path, zeta, nlpid, duration=6.0, dt=1e-3):
     """A trace with steps of the three study joints; nlpid adds <ch>.kp / <ch>.kd telemetry."""
     header = ["time"]
     for ch in UR5_JOINTS:
@@ -275,6 +277,21 @@ class ReportOnIncompleteDirectories(unittest.TestCase):
             self.assertIn("no journal.sqlite", report)
             self.assertIn("no compare traces", report)
             self.assertEqual(os.listdir(os.path.join(tmp, "figures")), [])
+
+    def test_malformed_trace_is_skipped_with_its_line(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            make_run_dir(tmp, with_traces=True, with_journal=False)
+            with open(os.path.join(tmp, "traces", "compare_tuned.csv"), "a",
+                      encoding="utf-8") as f:
+                f.write("1,2,3\n")
+            result = run_report(tmp)
+            self.assertEqual(result.returncode, 0, result.stderr)
+            with open(os.path.join(tmp, "report.md"), encoding="utf-8") as f:
+                report = f.read()
+            self.assertIn("trace of 'tuned' skipped", report)
+            self.assertIn("compare_tuned.csv:6003: 3 values for", report)
+            png_size(os.path.join(tmp, "figures", "joint_angles.png"))  # baseline still drawn
+            self.assertFalse(os.path.exists(os.path.join(tmp, "figures", "nlpid_gains.png")))
 
     def test_missing_directory_is_exit_2(self):
         with tempfile.TemporaryDirectory() as tmp:
