@@ -8,7 +8,8 @@ if(SIMTUNE_BUILD_TESTS)
     # Generates run and bench directories in a temporary folder, runs the script on them and
     # checks the figures (PNG magic, SVG), report.md and the exit codes 2 and 3.
     add_test(NAME report.figures
-             COMMAND ${SIMTUNE_REPORT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_simtune_report.py)
+             COMMAND ${SIMTUNE_REPORT_PYTHON}
+                     ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_simtune_report.py)
     set_tests_properties(report.figures PROPERTIES LABELS integration TIMEOUT 300
                          ENVIRONMENT "MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
   else()
