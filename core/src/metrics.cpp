@@ -201,10 +201,10 @@ StepResponse analyse_step(const Trace& trace, const ReferenceStep& step,
   StepResponse r;
   r.step = step;
   const std::size_t end = std::min(step.end, trace.size());
-  if (step.start >= end) return r;
+  const double size = step.to - step.from;
+  if (step.start >= end || size == 0) return r;  // nothing to normalise by
   const auto& q = trace.q[step.channel];
   const auto& time = trace.time;
-  const double size = step.to - step.from;
   // Normalised response: 0 at the old level, 1 at the target, whatever the step's direction.
   auto y = [&](std::size_t k) { return (q[k] - step.from) / size; };
   const double t_start = time[step.start];
