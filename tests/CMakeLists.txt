@@ -1,1 +1,27 @@
+# Cross-cutting tests: registry and ABI, spec errors, the episode loop, studies, the CLI.
 include(GoogleTest)
+
+set(TEST_PLUGIN_ROOT ${PROJECT_BINARY_DIR}/tests/plugins)
+simtune_add_plugin(NAME test_plugins SOURCES plugins/test_plugins.cpp
+  OUTPUT_DIR ${TEST_PLUGIN_ROOT}/good NO_INSTALL)
+simtune_add_plugin(NAME wrong_abi SOURCES plugins/wrong_abi_plugin.cpp
+  OUTPUT_DIR ${TEST_PLUGIN_ROOT}/wrong_abi NO_INSTALL)
+simtune_add_plugin(NAME duplicate SOURCES plugins/duplicate_plugin.cpp
+  OUTPUT_DIR ${TEST_PLUGIN_ROOT}/duplicate NO_INSTALL)
+add_library(simtune_not_a_plugin MODULE plugins/no_manifest_library.cpp)
+set_target_properties(simtune_not_a_plugin PROPERTIES PREFIX "" OUTPUT_NAME simtune_not_a_plugin
+  LIBRARY_OUTPUT_DIRECTORY ${TEST_PLUGIN_ROOT}/no_manifest)
+target_link_libraries(simtune_not_a_plugin PRIVATE simtune::build_options)
+
+file(GLOB core_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+add_executable(core_tests ${core_test_sources})
+target_link_libraries(core_tests PRIVATE simtune::core simtune::build_options GTest::gtest_main
+  yaml-cpp SQLite::SQLite3)
+target_include_directories(core_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+target_compile_definitions(core_tests PRIVATE
+  TEST_PLUGIN_ROOT="${TEST_PLUGIN_ROOT}"
+  SIMTUNE_BINARY="$<TARGET_FILE:simtune>"
+  SIMTUNE_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
+add_dependencies(core_tests simtune simtune_plugin_test_plugins simtune_plugin_wrong_abi
+  simtune_plugin_duplicate simtune_not_a_plugin)
+gtest_discover_tests(core_tests PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)

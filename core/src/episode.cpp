@@ -8,7 +8,7 @@
 namespace simtune {
 
 void ControllerSet::add(std::string name,
-                        std::unique_ptr<Controller, void (*)(Controller*)> controller,
+                        Instance<Controller> controller,
                         std::vector<std::size_t> channels) {
   members_.push_back({std::move(name), std::move(controller), std::move(channels)});
 }

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "instance.hpp"
 #include "simtune/controller.hpp"
 #include "simtune/optimizer.hpp"
 #include "simtune/plant.hpp"
@@ -24,17 +25,16 @@ class SIMTUNE_API ControllerSet {
  public:
   struct Member {
     std::string name;  // plugin name, for messages
-    std::unique_ptr<Controller, void (*)(Controller*)> controller{nullptr, nullptr};
+    Instance<Controller> controller;
     std::vector<std::size_t> channels;
   };
 
-  void add(std::string name, std::unique_ptr<Controller, void (*)(Controller*)> controller,
+  void add(std::string name, Instance<Controller> controller,
            std::vector<std::size_t> channels);
   // Binds every member; checks that every channel has exactly one final owner. Throws
   // RuntimeFailure naming the unassigned channels.
   void bind(const PlantInfo& info);
   void reset();
-  // Returns the index of the member that threw or produced a non-finite effort, or -1.
   void update(const Observation& obs, std::span<double> effort);
   [[nodiscard]] const std::vector<std::string>& telemetry_names() const { return telemetry_names_; }
   void telemetry(std::span<double> out) const;

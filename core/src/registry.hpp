@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "simtune/parameters.hpp"
+#include "instance.hpp"
 #include "simtune/plugin.hpp"
 
 namespace boost::dll {
@@ -27,17 +28,7 @@ class SIMTUNE_API PluginLoadError : public std::runtime_error {
   std::string reason, requested, file, available;
 };
 
-// Deletes a plugin object inside the library that created it.
-struct PluginDeleter {
-  void (*destroy)(void*) = nullptr;
-  template <class T>
-  void operator()(T* p) const {
-    if (destroy) destroy(static_cast<void*>(p));
-    else delete p;
-  }
-};
-template <class T>
-using Instance = std::unique_ptr<T, PluginDeleter>;
+
 
 struct PluginRecord {
   std::uint32_t kind = 0;

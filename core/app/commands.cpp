@@ -1,0 +1,407 @@
+#include "commands.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <boost/dll/runtime_symbol_info.hpp>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "bench.hpp"
+#include "params_json.hpp"
+#include "spec.hpp"
+#include "study.hpp"
+#include "tables.hpp"
+
+namespace simtune::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void print_diagnostics(const InputError& e) {
+  for (const auto& d : e.diagnostics()) std::cerr << "error: " << d.str() << '\n';
+  std::cerr << e.diagnostics().size() << " error(s)\n";
+}
+
+std::unique_ptr<Registry> load_registry(const GlobalOptions& g) {
+  auto registry = std::make_unique<Registry>(g.registry);
+  registry->discover();
+  return registry;
+}
+
+std::string bounds_text(const ParamSpec& p) {
+  if (!p.allowed.empty()) {
+    std::string out;
+    for (const auto& a : p.allowed) out += (out.empty() ? "" : "|") + a;
+    return out;
+  }
+  if (!p.min && !p.max) return "";
+  return "[" + (p.min ? format_number(*p.min) : std::string("-inf")) + ", " +
+         (p.max ? format_number(*p.max) : std::string("inf")) + "]";
+}
+
+}  // namespace
+
+int cmd_plugins(const GlobalOptions& g) {
+  auto registry_ptr = load_registry(g);
+  Registry& registry = *registry_ptr;
+  if (g.json) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& r : registry.plugins())
+      out.push_back({{"name", r.name},
+                     {"kind", kind_name(r.kind)},
+                     {"version", r.version},
+                     {"summary", r.summary},
+                     {"library", r.library}});
+    std::cout << out.dump(2) << '\n';
+    return kExitOk;
+  }
+  if (g.verbose) {
+    std::cout << "Search path (in order):\n";
+    for (const auto& d : registry.search_dirs()) {
+      std::error_code ec;
+      std::cout << "  " << d.path.string() << "  (" << d.origin
+                << (fs::is_directory(d.path, ec) ? "" : ", missing") << ")\n";
+    }
+    std::cout << '\n';
+  }
+  Table t;
+  t.header = {"name", "kind", "version", "summary"};
+  if (g.verbose) t.header.push_back("library");
+  for (const auto& r : registry.plugins()) {
+    std::vector<std::string> row = {r.name, kind_name(r.kind), r.version, r.summary};
+    if (g.verbose) row.push_back(r.library);
+    t.rows.push_back(row);
+  }
+  std::cout << t.str();
+  if (!registry.problems().empty()) {
+    std::cout << '\n' << registry.problems().size() << " librar"
+              << (registry.problems().size() == 1 ? "y" : "ies") << " could not be loaded:\n";
+    for (const auto& p : registry.problems()) std::cout << "  " << p.file << ": " << p.reason << '\n';
+  }
+  return kExitOk;
+}
+
+int cmd_describe(const GlobalOptions& g, const std::string& name) {
+  auto registry_ptr = load_registry(g);
+  Registry& registry = *registry_ptr;
+  const PluginRecord* r = registry.find_any(name);
+  if (!r) {
+    std::string available;
+    for (const auto& p : registry.plugins()) available += (available.empty() ? "" : ", ") + p.name;
+    std::cerr << "error: no plugin named '" << name << "'; available: " << available << '\n';
+    return kExitBadInput;
+  }
+  if (g.json) {
+    nlohmann::json params = nlohmann::json::array();
+    for (const auto& p : r->schema.params()) {
+      nlohmann::json j = {{"name", p.name},         {"type", to_string(p.type)},
+                          {"default", to_json(p.default_value)},
+                          {"required", p.required()}, {"unit", p.unit},
+                          {"doc", p.doc},           {"tunable", p.tunable},
+                          {"scale", p.scale == Scale::kLog ? "log" : "linear"}};
+      if (p.min) j["min"] = *p.min;
+      if (p.max) j["max"] = *p.max;
+      if (!p.allowed.empty()) j["allowed"] = p.allowed;
+      if (!p.relative_to.empty()) j["relative_to"] = p.relative_to;
+      params.push_back(j);
+    }
+    std::cout << nlohmann::json({{"name", r->name},
+                                 {"kind", kind_name(r->kind)},
+                                 {"version", r->version},
+                                 {"summary", r->summary},
+                                 {"library", r->library},
+                                 {"parameters", params}})
+                     .dump(2)
+              << '\n';
+    return kExitOk;
+  }
+  std::cout << r->name << " (" << kind_name(r->kind) << ", version " << r->version << ")\n"
+            << "  " << r->summary << "\n  library: " << r->library << "\n\n";
+  Table t;
+  t.header = {"parameter", "type", "default", "unit", "allowed", "tunable", "description"};
+  for (const auto& p : r->schema.params()) {
+    std::string def = p.required() ? "(required)" : to_string(p.default_value);
+    t.rows.push_back({p.name, to_string(p.type), def, p.unit, bounds_text(p),
+                      p.tunable ? (p.scale == Scale::kLog ? "yes (log)" : "yes") : "", p.doc});
+  }
+  std::cout << t.str();
+  return kExitOk;
+}
+
+namespace {
+// Loads, validates and resolves a spec; prints every error and returns false on bad input.
+bool prepare(const GlobalOptions& g, const std::string& spec_file, Registry& registry, Spec& spec) {
+  try {
+    spec = load_spec(spec_file);
+  } catch (const InputError& e) {
+    print_diagnostics(e);
+    return false;
+  }
+  (void)g;
+  try {
+    validate_spec(spec, registry);
+  } catch (const InputError& e) {
+    print_diagnostics(e);
+    return false;
+  }
+  return true;
+}
+
+void print_compare_table(const nlohmann::json& compare) {
+  if (!compare.is_object() || compare.empty()) return;
+  std::vector<std::string> sets;
+  for (const auto& [name, _] : compare.items()) sets.push_back(name);
+  // Put "baseline" first if present, so the change column reads tuned vs baseline.
+  std::stable_partition(sets.begin(), sets.end(), [](const std::string& s) { return s == "baseline"; });
+  std::vector<std::string> rows;
+  for (const auto& s : sets)
+    if (compare[s].contains("metrics"))
+      for (const auto& [k, _] : compare[s]["metrics"].items())
+        if (k.rfind("cost.", 0) == 0 && std::find(rows.begin(), rows.end(), k) == rows.end())
+          rows.push_back(k);
+  Table t;
+  t.header = {"J"};
+  for (const auto& s : sets) t.header.push_back(s);
+  if (sets.size() >= 2) t.header.push_back("change");
+  t.right_align = std::vector<bool>(t.header.size(), true);
+  t.right_align[0] = false;
+  auto value = [&](const std::string& set, const std::string& row) {
+    const auto& e = compare[set];
+    if (row == "total") return e["cost"].is_number() ? e["cost"].get<double>() : std::nan("");
+    const auto& m = e["metrics"];
+    return m.contains(row) && m[row].is_number() ? m[row].get<double>() : std::nan("");
+  };
+  rows.push_back("total");
+  for (const auto& row : rows) {
+    std::vector<std::string> cells = {row == "total" ? "total" : row.substr(5)};
+    for (const auto& s : sets) cells.push_back(format_number(value(s, row)));
+    if (sets.size() >= 2) {
+      const double a = value(sets[0], row), b = value(sets[1], row);
+      cells.push_back(format_percent(a != 0 ? (b - a) / std::abs(a) : std::nan("")));
+    }
+    t.rows.push_back(cells);
+  }
+  std::cout << "\nCost J per joint (" << sets[0] << (sets.size() >= 2 ? " vs " + sets[1] : "")
+            << "):\n"
+            << t.str();
+}
+}  // namespace
+
+int cmd_check(const GlobalOptions& g, const std::string& spec_file) {
+  auto registry_ptr = load_registry(g);
+  Registry& registry = *registry_ptr;
+  Spec spec;
+  if (!prepare(g, spec_file, registry, spec)) return kExitBadInput;
+  try {
+    RunOptions options;
+    Study study(spec, registry, options);  // builds the plant and resolves joints
+  } catch (const InputError& e) {
+    print_diagnostics(e);
+    return kExitBadInput;
+  }
+  std::cout << spec_file << ": ok (" << spec.study.size() << " stages, "
+            << spec.controllers.size() << " controller sets)\n";
+  return kExitOk;
+}
+
+int cmd_run(const GlobalOptions& g, const std::string& spec_file, const std::string& out_dir,
+            bool resume, std::size_t jobs, bool traces) {
+  auto registry_ptr = load_registry(g);
+  Registry& registry = *registry_ptr;
+  Spec spec;
+  if (!prepare(g, spec_file, registry, spec)) return kExitBadInput;
+  RunOptions options;
+  options.out_dir = out_dir.empty() ? fs::path("out") / spec.name : fs::path(out_dir);
+  options.resume = resume;
+  options.jobs = jobs;
+  options.write_traces = traces;
+  nlohmann::json summary;
+  bool failed = false;
+  try {
+    Study study(spec, registry, options);
+    std::cerr << "simtune: running '" << spec.name << "' into " << options.out_dir.string()
+              << '\n';
+    summary = study.run();
+    failed = study.had_failures();
+  } catch (const InputError& e) {
+    print_diagnostics(e);
+    return kExitBadInput;
+  } catch (const RuntimeFailure& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return kExitFailed;
+  }
+  for (const auto& st : summary["stages"]) {
+    if (st["stage"] == "calibrate") {
+      for (const auto& [set, members] : st["results"].items())
+        for (const auto& m : members) {
+          const auto& rep = m["report"];
+          if (!rep.contains("joints")) continue;
+          Table t;
+          t.header = {"joint", "Ku", "Tu [s]", "kp", "ki", "kd"};
+          t.right_align = {false, true, true, true, true, true};
+          for (const auto& j : rep["joints"]) {
+            auto num = [&](const char* k) {
+              return j.contains(k) && j[k].is_number() ? format_number(j[k].get<double>())
+                                                       : std::string("-");
+            };
+            t.rows.push_back({j.value("joint", ""), num("ku"), num("tu"), num("kp"), num("ki"),
+                              num("kd")});
+          }
+          std::cout << "\nCalibration of " << set << " (" << m["plugin"].get<std::string>()
+                    << "):\n"
+                    << t.str();
+        }
+    }
+    if (st["stage"] == "tune" || st["stage"] == "tune_sequential") {
+      Table t;
+      t.header = {"joint", "best J", "trial", "failures", "best parameters"};
+      t.right_align = {false, true, true, true, false};
+      for (const auto& j : st["joints"]) {
+        std::string params;
+        if (j.contains("best_parameters"))
+          for (const auto& [k, v] : j["best_parameters"].items())
+            params += (params.empty() ? "" : ", ") + k + "=" + format_number(v.get<double>(), 4);
+        t.rows.push_back({j["joint"].get<std::string>(),
+                          j["best_cost"].is_number() ? format_number(j["best_cost"].get<double>())
+                                                     : "-",
+                          j.contains("best_trial") ? std::to_string(j["best_trial"].get<int>() + 1)
+                                                   : "-",
+                          std::to_string(j["failures"].get<int>()), params});
+      }
+      std::cout << "\nTuning (" << st["candidate"].get<std::string>() << " with "
+                << st["optimizer"].get<std::string>() << ", " << st["evaluations"].get<int>()
+                << " evaluations per joint):\n"
+                << t.str();
+    }
+  }
+  print_compare_table(summary["compare"]);
+  std::cout << "\n" << summary["trials"].get<std::int64_t>() << " trials in "
+            << format_number(summary["wall_seconds"].get<double>(), 4) << " s; results in "
+            << options.out_dir.string() << "\n";
+  return failed ? kExitFailed : kExitOk;
+}
+
+int cmd_report(const GlobalOptions& g, const std::string& dir) {
+  (void)g;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec) || !fs::exists(fs::path(dir) / "summary.json", ec)) {
+    std::cerr << "error: " << dir << " is not a run or bench directory (no summary.json)\n";
+    return kExitBadInput;
+  }
+  const fs::path exe = boost::dll::program_location().string();
+  std::vector<fs::path> candidates = {
+      exe.parent_path().parent_path() / SIMTUNE_REPORT_SCRIPT_INSTALL_SUBDIR,
+      SIMTUNE_REPORT_SCRIPT_BUILD};
+  fs::path script;
+  for (const auto& c : candidates)
+    if (fs::exists(c, ec)) {
+      script = c;
+      break;
+    }
+  if (script.empty()) {
+    std::cerr << "error: the report script is missing (looked in " << candidates[0].string()
+              << " and " << candidates[1].string() << ")\n";
+    return kExitFailed;
+  }
+  const char* env_python = std::getenv("SIMTUNE_PYTHON");
+  const std::string python = env_python && *env_python ? env_python : "/usr/bin/python3";
+  if (::access(python.c_str(), X_OK) != 0) {
+    std::cerr << "error: " << python
+              << " not found; install python3 and python3-matplotlib (scripts/setup.sh), or set "
+                 "SIMTUNE_PYTHON\n";
+    return kExitFailed;
+  }
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execl(python.c_str(), python.c_str(), script.c_str(), dir.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  if (!WIFEXITED(status)) return kExitFailed;
+  const int code = WEXITSTATUS(status);
+  return code == 0 ? kExitOk : (code == 2 ? kExitBadInput : kExitFailed);
+}
+
+}  // namespace simtune::cli
+
+namespace simtune::cli {
+
+int cmd_bench(const GlobalOptions& g, const std::string& suite_file,
+              const std::vector<std::string>& controllers, const std::string& baseline,
+              const std::string& out_dir, std::size_t jobs, bool resume) {
+  auto registry_ptr = load_registry(g);
+  Registry& registry = *registry_ptr;
+  Suite suite;
+  std::vector<BenchEntry> entries;
+  try {
+    suite = load_suite(suite_file, registry);
+    Spec probe;
+    probe.file = suite.file;
+    probe.dir = suite.dir;
+    probe.plant = suite.cases.front().plant;
+    probe.objective = suite.objective;
+    TrialFactory factory(probe, registry);
+    entries = load_bench_controllers(controllers, registry, factory.plant_info());
+  } catch (const InputError& e) {
+    print_diagnostics(e);
+    return kExitBadInput;
+  }
+  BenchOptions options;
+  options.out_dir = out_dir.empty() ? fs::path("out") / ("bench-" + suite.name) : fs::path(out_dir);
+  options.jobs = jobs;
+  options.resume = resume;
+  options.baseline = baseline;
+  std::cerr << "simtune: bench '" << suite.name << "': " << suite.cases.size() << " cases x "
+            << suite.seeds << " seeds x " << entries.size() << " controller sets into "
+            << options.out_dir.string() << '\n';
+  nlohmann::json summary;
+  try {
+    summary = run_bench(suite, entries, registry, options);
+  } catch (const InputError& e) {
+    print_diagnostics(e);
+    return kExitBadInput;
+  } catch (const RuntimeFailure& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return kExitFailed;
+  }
+  if (g.json) {
+    std::cout << summary["table"].dump(2) << '\n';
+    return kExitOk;
+  }
+  Table t;
+  t.header = {"controller set", "trials", "failures", "J mean", "J median", "J worst",
+              "vs " + summary["baseline"].get<std::string>(), "IAE", "overshoot", "settling [s]",
+              "peak err after events", "peak torque"};
+  t.right_align = std::vector<bool>(t.header.size(), true);
+  t.right_align[0] = false;
+  auto num = [](const nlohmann::json& row, const char* key) {
+    return row.contains(key) && row[key].is_number() ? format_number(row[key].get<double>(), 4)
+                                                     : std::string("-");
+  };
+  for (const auto& row : summary["table"]) {
+    t.rows.push_back({row["controller_set"].get<std::string>(),
+                      std::to_string(row["trials"].get<std::int64_t>()),
+                      std::to_string(row["failures"].get<std::int64_t>()), num(row, "cost_mean"),
+                      num(row, "cost_median"), num(row, "cost_worst"),
+                      row.contains("cost_change_vs_baseline")
+                          ? format_percent(row["cost_change_vs_baseline"].get<double>())
+                          : "-",
+                      num(row, "iae_mean"), num(row, "overshoot_mean"),
+                      num(row, "settling_time_mean"), num(row, "peak_error_after_events_mean"),
+                      num(row, "peak_effort_max")});
+  }
+  std::cout << t.str() << '\n'
+            << summary["trials"].get<std::int64_t>() << " trials in "
+            << format_number(summary["wall_seconds"].get<double>(), 4) << " s; results in "
+            << options.out_dir.string() << '\n';
+  bool any_failed = false;
+  for (const auto& row : summary["table"]) any_failed = any_failed || row["failures"].get<int>() > 0;
+  return any_failed ? kExitFailed : kExitOk;
+}
+
+}  // namespace simtune::cli

@@ -1,0 +1,32 @@
+#pragma once
+// The simtune subcommands. Each returns the process exit code: 0 success, 1 the work ran but
+// something failed, 2 bad input.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "registry.hpp"
+
+namespace simtune::cli {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailed = 1;
+inline constexpr int kExitBadInput = 2;
+
+struct GlobalOptions {
+  RegistryOptions registry;
+  bool json = false;
+  bool verbose = false;
+};
+
+int cmd_plugins(const GlobalOptions& g);
+int cmd_describe(const GlobalOptions& g, const std::string& name);
+int cmd_check(const GlobalOptions& g, const std::string& spec_file);
+int cmd_run(const GlobalOptions& g, const std::string& spec_file, const std::string& out_dir,
+            bool resume, std::size_t jobs, bool traces);
+int cmd_bench(const GlobalOptions& g, const std::string& suite_file,
+              const std::vector<std::string>& controllers, const std::string& baseline,
+              const std::string& out_dir, std::size_t jobs, bool resume);
+int cmd_report(const GlobalOptions& g, const std::string& dir);
+
+}  // namespace simtune::cli

@@ -1,0 +1,516 @@
+#include "bench.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "params_json.hpp"
+#include "parallel.hpp"
+#include "seeds.hpp"
+#include "simtune/version.hpp"
+
+namespace simtune {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string render(const YAML::Node& n) {
+  if (n.IsScalar()) return n.Scalar();
+  YAML::Emitter e;
+  e << YAML::Flow << n;
+  return e.c_str();
+}
+
+std::string short_value(const std::string& key, const YAML::Node& n) {
+  if (n.IsScalar()) {
+    const std::string s = n.Scalar();
+    if (s.find('/') != std::string::npos || (s.size() > 5 && s.substr(s.size() - 5) == ".yaml"))
+      return fs::path(s).stem().string();
+    return s;
+  }
+  (void)key;
+  return render(n);
+}
+
+void flatten(const YAML::Node& node, const std::string& prefix,
+             std::vector<std::pair<std::string, YAML::Node>>& out) {
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const std::string key = prefix + it->first.Scalar();
+    if (it->second.IsMap()) flatten(it->second, key + ".", out);
+    else out.emplace_back(key, it->second);
+  }
+}
+
+ComponentSpec component_of(const YAML::Node& node, const std::string& path,
+                           const std::string& file, std::vector<Diagnostic>& problems) {
+  ComponentSpec c;
+  c.key_path = path;
+  c.mark = mark_of(node, file);
+  if (!node.IsMap()) {
+    problems.push_back({c.mark, path, "expected a component with 'plugin:' and parameters"});
+    return c;
+  }
+  if (!node["plugin"].IsDefined() || !node["plugin"].IsScalar()) {
+    problems.push_back({c.mark, path + ".plugin", "required key 'plugin' is missing"});
+    return c;
+  }
+  c.plugin = node["plugin"].Scalar();
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    if (key == "plugin") continue;
+    if (it->second.IsMap()) flatten(it->second, key + ".", c.raw);
+    else c.raw.emplace_back(key, it->second);
+  }
+  return c;
+}
+
+}  // namespace
+
+Suite load_suite(const fs::path& file_in, const Registry& registry) {
+  Suite suite;
+  std::error_code ec;
+  const std::string file = file_in.string();
+  if (!fs::exists(file_in, ec)) throw InputError({{{file, 0, 0}, "", "suite file does not exist"}});
+  suite.file = fs::absolute(file_in).lexically_normal();
+  suite.dir = suite.file.parent_path();
+  std::ifstream in(suite.file, std::ios::binary);
+  std::stringstream buf;
+  buf << in.rdbuf();
+  suite.hash = fnv1a_hex(buf.str());
+  YAML::Node root;
+  try {
+    root = YAML::Load(buf.str());
+  } catch (const YAML::Exception& e) {
+    throw InputError({{{file, e.mark.line + 1, e.mark.column + 1}, "", "YAML syntax error: " + e.msg}});
+  }
+  std::vector<Diagnostic> problems;
+  if (!root.IsMap()) throw InputError({{{file, 1, 1}, "", "a suite is a YAML map"}});
+  const std::vector<std::string> allowed = {"suite_version", "name", "description", "seed",
+                                            "seeds", "plant", "objective", "episode", "grid",
+                                            "cases"};
+  for (auto it = root.begin(); it != root.end(); ++it) {
+    const std::string k = it->first.Scalar();
+    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      problems.push_back({mark_of(it->first, file), k, "unknown key '" + k + "'; allowed: " + list});
+    }
+  }
+  int version = 0;
+  if (!root["suite_version"].IsDefined() ||
+      !YAML::convert<int>::decode(root["suite_version"], version) || version != 1)
+    problems.push_back({mark_of(root["suite_version"].IsDefined() ? root["suite_version"] : root, file),
+                        "suite_version", "expected suite_version: 1"});
+  suite.name = root["name"].IsDefined() ? root["name"].Scalar() : suite.file.stem().string();
+  if (root["description"].IsDefined()) suite.description = root["description"].Scalar();
+  if (root["seed"].IsDefined() && !YAML::convert<std::uint64_t>::decode(root["seed"], suite.seed))
+    problems.push_back({mark_of(root["seed"], file), "seed",
+                        "expected a non-negative integer, found " + render(root["seed"])});
+  if (root["seeds"].IsDefined() &&
+      (!YAML::convert<std::int64_t>::decode(root["seeds"], suite.seeds) || suite.seeds < 1))
+    problems.push_back({mark_of(root["seeds"], file), "seeds",
+                        "expected a positive integer (episodes per case), found " +
+                            render(root["seeds"])});
+  if (root["plant"].IsDefined()) suite.plant = component_of(root["plant"], "plant", file, problems);
+  else problems.push_back({{file, 1, 1}, "plant", "required key 'plant' is missing"});
+  if (root["objective"].IsDefined())
+    suite.objective = component_of(root["objective"], "objective", file, problems);
+  else problems.push_back({{file, 1, 1}, "objective", "required key 'objective' is missing"});
+  if (const YAML::Node ep = root["episode"]; ep.IsDefined()) {
+    auto read = [&](const char* key, double& target) {
+      if (ep[key].IsDefined() && !YAML::convert<double>::decode(ep[key], target))
+        problems.push_back({mark_of(ep[key], file), std::string("episode.") + key, "expected a number"});
+    };
+    read("max_saturation_time", suite.episode.max_saturation_time);
+    read("divergence_margin", suite.episode.divergence_margin);
+    read("trial_timeout", suite.episode.trial_timeout);
+    if (ep["record_every"].IsDefined() &&
+        !YAML::convert<std::int64_t>::decode(ep["record_every"], suite.episode.record_every))
+      problems.push_back({mark_of(ep["record_every"], file), "episode.record_every", "expected an integer"});
+  }
+
+  // Cases: the grid's every combination, then the explicit list.
+  if (const YAML::Node grid = root["grid"]; grid.IsDefined()) {
+    if (!grid.IsMap()) {
+      problems.push_back({mark_of(grid, file), "grid", "expected a map of parameter: [values]"});
+    } else {
+      std::vector<std::pair<std::string, YAML::Node>> axes;
+      flatten(grid, "", axes);
+      std::vector<SuiteCase> combos(1);
+      for (const auto& [key, values] : axes) {
+        if (!values.IsSequence() || values.size() == 0) {
+          problems.push_back({mark_of(values, file), "grid." + key,
+                              "expected a non-empty list of values, found " + render(values)});
+          continue;
+        }
+        std::vector<SuiteCase> next;
+        for (const auto& c : combos)
+          for (std::size_t i = 0; i < values.size(); ++i) {
+            SuiteCase n = c;
+            n.name += (n.name.empty() ? "" : ",") + key + "=" + short_value(key, values[i]);
+            n.mark = mark_of(values[i], file);
+            n.overrides.emplace_back(key, values[i]);
+            next.push_back(std::move(n));
+          }
+        combos = std::move(next);
+      }
+      for (auto& c : combos)
+        if (!c.overrides.empty()) suite.cases.push_back(std::move(c));
+    }
+  }
+  if (const YAML::Node list = root["cases"]; list.IsDefined()) {
+    if (!list.IsSequence()) {
+      problems.push_back({mark_of(list, file), "cases", "expected a list of {name, plant: {...}}"});
+    } else {
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string path = "cases[" + std::to_string(i) + "]";
+        SuiteCase c;
+        c.mark = mark_of(list[i], file);
+        if (!list[i].IsMap() || !list[i]["name"].IsDefined()) {
+          problems.push_back({c.mark, path, "expected {name: ..., plant: {parameter: value}}"});
+          continue;
+        }
+        c.name = list[i]["name"].Scalar();
+        if (list[i]["plant"].IsDefined()) {
+          if (!list[i]["plant"].IsMap())
+            problems.push_back({mark_of(list[i]["plant"], file), path + ".plant", "expected a map"});
+          else
+            flatten(list[i]["plant"], "", c.overrides);
+        }
+        suite.cases.push_back(std::move(c));
+      }
+    }
+  }
+  if (suite.cases.empty() && problems.empty()) {
+    SuiteCase c;
+    c.name = "base";
+    suite.cases.push_back(c);
+  }
+  if (!problems.empty()) throw InputError(std::move(problems));
+
+  // Validate the plugins and every case's plant parameters.
+  try {
+    suite.plant.record = &registry.find(SIMTUNE_KIND_PLANT, suite.plant.plugin);
+  } catch (const PluginLoadError& e) {
+    throw InputError({{suite.plant.mark, "plant.plugin",
+                       "unknown plant plugin '" + suite.plant.plugin + "'; available: " + e.available}});
+  }
+  try {
+    suite.objective.record = &registry.find(SIMTUNE_KIND_OBJECTIVE, suite.objective.plugin);
+  } catch (const PluginLoadError& e) {
+    throw InputError({{suite.objective.mark, "objective.plugin",
+                       "unknown objective plugin '" + suite.objective.plugin + "'; available: " +
+                           e.available}});
+  }
+  suite.objective.params = read_parameters(suite.objective, suite.objective.record->schema,
+                                           suite.dir, problems);
+  for (std::size_t i = 0; i < suite.cases.size(); ++i) {
+    auto& c = suite.cases[i];
+    c.plant = suite.plant;
+    c.plant.key_path = "cases[" + c.name + "].plant";
+    for (const auto& [k, v] : c.overrides) {
+      bool replaced = false;
+      for (auto& [bk, bv] : c.plant.raw)
+        if (bk == k) {
+          bv = v;
+          replaced = true;
+        }
+      if (!replaced) c.plant.raw.emplace_back(k, v);
+    }
+    c.plant.params = read_parameters(c.plant, c.plant.record->schema, suite.dir, problems);
+  }
+  if (!problems.empty()) throw InputError(std::move(problems));
+  return suite;
+}
+
+std::vector<BenchEntry> load_bench_controllers(const std::vector<std::string>& args,
+                                               const Registry& registry, const PlantInfo& info) {
+  std::vector<BenchEntry> out;
+  std::vector<Diagnostic> problems;
+  for (const auto& arg : args) {
+    std::error_code ec;
+    const fs::path p(arg);
+    if (fs::is_directory(p, ec)) {
+      const fs::path summary_file = p / "summary.json";
+      if (!fs::exists(summary_file, ec)) {
+        problems.push_back({{arg, 0, 0}, "--controllers",
+                            "not a run directory (no summary.json); run a spec into it first"});
+        continue;
+      }
+      nlohmann::json summary;
+      try {
+        std::ifstream in(summary_file);
+        summary = nlohmann::json::parse(in);
+      } catch (const std::exception& e) {
+        problems.push_back({{summary_file.string(), 0, 0}, "", std::string("unreadable: ") + e.what()});
+        continue;
+      }
+      if (!summary.contains("sets") || !summary["sets"].is_object()) {
+        problems.push_back({{summary_file.string(), 0, 0}, "sets",
+                            "the run directory holds no controller sets (did the run finish a stage?)"});
+        continue;
+      }
+      for (const auto& [name, members] : summary["sets"].items()) {
+        try {
+          out.push_back({set_from_json(name, members, registry, info, summary_file.string()),
+                         p.filename().string()});
+        } catch (const InputError& e) {
+          for (const auto& d : e.diagnostics()) problems.push_back(d);
+        }
+      }
+    } else if (fs::is_regular_file(p, ec)) {
+      try {
+        Spec spec = load_spec(p);
+        validate_spec(spec, registry);
+        TrialFactory factory(spec, registry);
+        for (const auto& s : spec.controllers) {
+          ResolvedSet set = factory.resolve(s);
+          bool needs = false;
+          for (const auto& m : set.members) {
+            auto c = registry.create<Controller>(*m.record, m.params);
+            c->bind(info, m.channels);
+            needs = needs || c->needs_calibration();
+          }
+          if (needs) {
+            problems.push_back({s.mark, "controllers." + s.name,
+                                "set '" + s.name + "' needs calibration; run the spec first "
+                                "(simtune run) and pass its run directory"});
+            continue;
+          }
+          out.push_back({std::move(set), p.stem().string()});
+        }
+      } catch (const InputError& e) {
+        for (const auto& d : e.diagnostics()) problems.push_back(d);
+      }
+    } else {
+      problems.push_back({{arg, 0, 0}, "--controllers", "no such spec file or run directory"});
+    }
+  }
+  // Names must be unique: prefix with the origin where two sources give the same name.
+  std::map<std::string, int> count;
+  for (const auto& e : out) ++count[e.set.name];
+  for (auto& e : out)
+    if (count[e.set.name] > 1) e.set.name = e.origin + "/" + e.set.name;
+  if (!problems.empty()) throw InputError(std::move(problems));
+  if (out.empty())
+    throw InputError({{{"", 0, 0}, "--controllers", "no controller sets to benchmark"}});
+  return out;
+}
+
+namespace {
+double family_value(const nlohmann::json& metrics, const std::string& family, bool use_max) {
+  if (metrics.contains(family) && metrics[family].is_number()) return metrics[family].get<double>();
+  double acc = use_max ? -std::numeric_limits<double>::infinity() : 0.0;
+  bool any = false;
+  for (const auto& [k, v] : metrics.items())
+    if (k.rfind(family + ".", 0) == 0 && v.is_number()) {
+      acc = use_max ? std::max(acc, v.get<double>()) : acc + v.get<double>();
+      any = true;
+    }
+  return any ? acc : std::nan("");
+}
+}  // namespace
+
+nlohmann::json run_bench(const Suite& suite, const std::vector<BenchEntry>& entries,
+                         const Registry& registry, const BenchOptions& options_in) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  BenchOptions options = options_in;
+  if (options.jobs == 0) options.jobs = default_jobs();
+  std::error_code ec;
+  fs::create_directories(options.out_dir, ec);
+  if (ec) throw RuntimeFailure("cannot create " + options.out_dir.string() + ": " + ec.message());
+  // The journal is keyed to the suite and to the controller sets compared.
+  nlohmann::json sets_json = nlohmann::json::object();
+  std::string names;
+  for (const auto& e : entries) names += e.set.name + ";";
+  const std::string key = fnv1a_hex(suite.hash + names);
+  const fs::path journal_file = options.out_dir / "journal.sqlite";
+  Journal journal = options.resume ? Journal::resume(journal_file, key, suite.seed, "bench")
+                                   : Journal::create(journal_file, key, suite.seed, "bench");
+
+  // One spec per case so the trial factory can build that case's plant.
+  std::vector<Spec> specs(suite.cases.size());
+  std::vector<std::unique_ptr<TrialFactory>> factories;
+  for (std::size_t i = 0; i < suite.cases.size(); ++i) {
+    Spec& s = specs[i];
+    s.file = suite.file;
+    s.dir = suite.dir;
+    s.name = suite.name;
+    s.seed = suite.seed;
+    s.plant = suite.cases[i].plant;
+    s.objective = suite.objective;
+    s.episode = suite.episode;
+    factories.push_back(std::make_unique<TrialFactory>(s, registry));
+  }
+  const PlantInfo& info = factories.front()->plant_info();
+  for (const auto& e : entries) sets_json[e.set.name] = describe_set(e.set, info);
+
+  struct Job {
+    std::size_t c, s, k;  // case, set, seed index
+  };
+  std::vector<Job> jobs;
+  for (std::size_t c = 0; c < suite.cases.size(); ++c)
+    for (std::int64_t k = 0; k < suite.seeds; ++k)
+      for (std::size_t s = 0; s < entries.size(); ++s)
+        jobs.push_back({c, s, static_cast<std::size_t>(k)});
+  std::vector<TrialRecord> records(jobs.size());
+  const std::size_t chunk = std::max<std::size_t>(1, options.jobs * 2);
+  for (std::size_t begin = 0; begin < jobs.size(); begin += chunk) {
+    const std::size_t end = std::min(jobs.size(), begin + chunk);
+    parallel_for(end - begin, options.jobs, [&](std::size_t off) {
+      const Job& j = jobs[begin + off];
+      const auto& sc = suite.cases[j.c];
+      const auto& set = entries[j.s].set;
+      if (auto saved = journal.find(0, "", static_cast<std::int64_t>(j.k), sc.name, set.name)) {
+        records[begin + off] = *saved;
+        return;
+      }
+      // The same episode seed for every set on a case: equal terms.
+      const std::uint64_t seed = derive_seed(suite.seed, {hash_name(sc.name), j.k});
+      TrialResult res = factories[j.c]->evaluate(set, seed, nullptr);
+      TrialRecord& r = records[begin + off];
+      r.stage_index = 0;
+      r.stage = "bench";
+      r.trial = static_cast<std::int64_t>(j.k);
+      r.case_name = sc.name;
+      r.controller_set = set.name;
+      nlohmann::json overrides = nlohmann::json::object();
+      for (const auto& [k, v] : sc.overrides) overrides[k] = render(v);
+      r.parameters = overrides;
+      r.ok = res.outcome.ok;
+      r.cost = res.outcome.ok ? res.outcome.cost : std::nan("");
+      r.reason = to_string(res.outcome.reason);
+      r.message = res.outcome.message;
+      r.metrics = nlohmann::json(res.metrics);
+      r.wall_seconds = res.episode.wall_seconds;
+    });
+    for (std::size_t i = begin; i < end; ++i) journal.record(records[i]);
+    if (options.progress) {
+      const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+      std::cerr << "[bench " << suite.name << "] " << end << "/" << jobs.size() << " trials, ETA "
+                << static_cast<long>(elapsed / static_cast<double>(end) *
+                                     static_cast<double>(jobs.size() - end))
+                << " s\n";
+    }
+  }
+
+  // Aggregate per set.
+  std::string baseline = options.baseline.empty() ? entries.front().set.name : options.baseline;
+  bool baseline_found = false;
+  for (const auto& e : entries) baseline_found = baseline_found || e.set.name == baseline;
+  if (!baseline_found) {
+    std::string list;
+    for (const auto& e : entries) list += (list.empty() ? "" : ", ") + e.set.name;
+    throw InputError({{{"", 0, 0}, "--baseline",
+                       "no controller set named '" + baseline + "'; sets: " + list}});
+  }
+  const std::vector<std::pair<std::string, bool>> families = {
+      {"iae", false}, {"overshoot", true}, {"settling_time", true},
+      {"peak_error_after_events", true}, {"peak_effort", true}};
+  nlohmann::json table = nlohmann::json::array();
+  std::map<std::string, double> mean_cost;
+  for (const auto& e : entries) {
+    std::vector<double> costs;
+    std::int64_t failures = 0;
+    std::map<std::string, std::vector<double>> fam;
+    for (const auto& r : records) {
+      if (r.controller_set != e.set.name) continue;
+      if (!r.ok) {
+        ++failures;
+        continue;
+      }
+      costs.push_back(r.cost);
+      for (const auto& [f, use_max] : families) {
+        const double v = family_value(r.metrics, f, use_max);
+        if (std::isfinite(v)) fam[f].push_back(v);
+      }
+    }
+    nlohmann::json row = {{"controller_set", e.set.name},
+                          {"origin", e.origin},
+                          {"trials", static_cast<std::int64_t>(costs.size()) + failures},
+                          {"failures", failures}};
+    if (!costs.empty()) {
+      std::vector<double> sorted = costs;
+      std::sort(sorted.begin(), sorted.end());
+      double sum = 0;
+      for (double v : costs) sum += v;
+      const std::size_t n = sorted.size();
+      row["cost_mean"] = sum / static_cast<double>(n);
+      row["cost_median"] =
+          n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+      row["cost_worst"] = sorted.back();
+      mean_cost[e.set.name] = sum / static_cast<double>(n);
+    } else {
+      row["cost_mean"] = row["cost_median"] = row["cost_worst"] = nullptr;
+    }
+    for (const auto& [f, use_max] : families) {
+      const auto& v = fam[f];
+      if (v.empty()) continue;
+      if (f == "peak_effort") row[f + "_max"] = *std::max_element(v.begin(), v.end());
+      else {
+        double s = 0;
+        for (double x : v) s += x;
+        row[f + "_mean"] = s / static_cast<double>(v.size());
+      }
+    }
+    table.push_back(std::move(row));
+  }
+  for (auto& row : table) {
+    const std::string n = row["controller_set"];
+    if (mean_cost.count(n) && mean_cost.count(baseline) && mean_cost[baseline] != 0)
+      row["cost_change_vs_baseline"] = (mean_cost[n] - mean_cost[baseline]) / std::abs(mean_cost[baseline]);
+  }
+  nlohmann::json results = nlohmann::json::array();
+  for (const auto& r : records)
+    results.push_back({{"case", r.case_name},
+                       {"controller_set", r.controller_set},
+                       {"seed_index", r.trial},
+                       {"ok", r.ok},
+                       {"cost", r.ok ? nlohmann::json(r.cost) : nlohmann::json(nullptr)},
+                       {"reason", r.reason},
+                       {"message", r.message}});
+  nlohmann::json cases = nlohmann::json::array();
+  for (const auto& c : suite.cases) {
+    nlohmann::json o = nlohmann::json::object();
+    for (const auto& [k, v] : c.overrides) o[k] = render(v);
+    cases.push_back({{"name", c.name}, {"overrides", o}});
+  }
+  nlohmann::json channels = nlohmann::json::array();
+  for (const auto& c : info.channels)
+    channels.push_back({{"name", c.name}, {"effort_limit", c.effort_limit}});
+  nlohmann::json summary = {
+      {"kind", "bench"},
+      {"name", suite.name},
+      {"description", suite.description},
+      {"suite_file", suite.file.string()},
+      {"spec_hash", key},
+      {"seed", suite.seed},
+      {"seeds", suite.seeds},
+      {"simtune_version", kVersion},
+      {"plant", {{"plugin", suite.plant.plugin}, {"channels", channels}}},
+      {"objective", {{"plugin", suite.objective.plugin}, {"parameters", to_json(suite.objective.params)}}},
+      {"baseline", baseline},
+      {"cases", cases},
+      {"table", table},
+      {"results", results},
+      {"sets", sets_json},
+      {"trials", journal.count()},
+      {"jobs", options.jobs},
+      {"wall_seconds", std::chrono::duration<double>(Clock::now() - t0).count()}};
+  const fs::path tmp = options.out_dir / "summary.json.tmp";
+  {
+    std::ofstream out(tmp);
+    out << summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
+  }
+  fs::rename(tmp, options.out_dir / "summary.json");
+  return summary;
+}
+
+}  // namespace simtune

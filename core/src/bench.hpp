@@ -1,0 +1,64 @@
+#pragma once
+// Benchmark suites: controller sets evaluated on every case of a suite (scenarios, payloads,
+// noise levels, model mismatch), on equal terms (same cases, same seeds), in parallel.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "spec.hpp"
+#include "study.hpp"
+
+namespace simtune {
+
+struct SuiteCase {
+  std::string name;
+  SourceMark mark;
+  std::vector<std::pair<std::string, YAML::Node>> overrides;  // plant parameters
+  ComponentSpec plant;  // base plant with the overrides applied, validated
+};
+
+struct Suite {
+  std::filesystem::path file;
+  std::filesystem::path dir;
+  std::string hash;
+  std::string name;
+  std::string description;
+  std::uint64_t seed = 0;
+  std::int64_t seeds = 1;  // episodes per case (different noise realisations)
+  ComponentSpec plant;
+  ComponentSpec objective;
+  EpisodeSettings episode;
+  std::vector<SuiteCase> cases;
+};
+
+// Parses a suite and validates every case's plant parameters; throws InputError.
+SIMTUNE_API Suite load_suite(const std::filesystem::path& file, const Registry& registry);
+
+struct BenchOptions {
+  std::filesystem::path out_dir;
+  std::size_t jobs = 0;
+  bool resume = false;
+  bool progress = true;
+  std::string baseline;  // set name; empty = first
+};
+
+// A controller set to benchmark and where it came from (a run directory or a spec).
+struct BenchEntry {
+  ResolvedSet set;
+  std::string origin;
+};
+
+// Loads controller sets from run directories (summary.json "sets") or from specs (sets that need
+// no calibration). Throws InputError naming the argument.
+SIMTUNE_API std::vector<BenchEntry> load_bench_controllers(const std::vector<std::string>& args,
+                                                           const Registry& registry,
+                                                           const PlantInfo& info);
+
+// Runs the benchmark and returns the summary (also DIR/summary.json, DIR/journal.sqlite).
+SIMTUNE_API nlohmann::json run_bench(const Suite& suite, const std::vector<BenchEntry>& entries,
+                                     const Registry& registry, const BenchOptions& options);
+
+}  // namespace simtune

@@ -1,0 +1,74 @@
+#pragma once
+// The trial journal: every trial of a run in DIR/journal.sqlite, one transaction per trial, so a
+// killed run loses at most the trial in flight and `--resume` continues where it stopped.
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "simtune/export.hpp"
+
+struct sqlite3;
+
+namespace simtune {
+
+struct TrialRecord {
+  std::int64_t stage_index = 0;
+  std::string stage;           // calibrate, tune, tune_sequential, compare, bench
+  std::int64_t trial = 0;      // index within (stage, joint)
+  std::string joint;           // tuned joint, or "" for whole-set trials
+  std::string controller_set;
+  std::string case_name;       // bench case, or ""
+  nlohmann::json parameters = nlohmann::json::object();
+  bool ok = false;
+  double cost = 0;
+  std::string reason;          // FailureReason name, "none" when ok
+  std::string message;
+  nlohmann::json metrics = nlohmann::json::object();
+  double wall_seconds = 0;
+};
+
+class SIMTUNE_API Journal {
+ public:
+  // Creates a new journal; refuses to touch an existing file.
+  static Journal create(const std::filesystem::path& file, const std::string& spec_hash,
+                        std::uint64_t seed, const std::string& kind);
+  // Opens an existing journal to continue a run; checks that it is a simtune journal of the same
+  // spec and seed. A corrupted or foreign file is refused with a clear message, never modified.
+  static Journal resume(const std::filesystem::path& file, const std::string& spec_hash,
+                        std::uint64_t seed, const std::string& kind);
+  Journal(Journal&& other) noexcept;
+  Journal& operator=(Journal&&) = delete;
+  Journal(const Journal&) = delete;
+  ~Journal();
+
+  // Records one trial in its own transaction. A trial already present (same stage, joint, trial,
+  // case and set) is kept as it was: nothing recorded is ever overwritten.
+  void record(const TrialRecord& r);
+  [[nodiscard]] std::optional<TrialRecord> find(std::int64_t stage_index, const std::string& joint,
+                                                std::int64_t trial, const std::string& case_name,
+                                                const std::string& controller_set) const;
+  [[nodiscard]] std::vector<TrialRecord> trials() const;
+  [[nodiscard]] std::int64_t count() const;
+
+  void record_calibration(std::int64_t stage_index, const std::string& controller_set,
+                          std::int64_t entry, const nlohmann::json& result);
+  [[nodiscard]] std::optional<nlohmann::json> find_calibration(std::int64_t stage_index,
+                                                               const std::string& controller_set,
+                                                               std::int64_t entry) const;
+  [[nodiscard]] const std::filesystem::path& file() const { return file_; }
+
+ private:
+  Journal(std::filesystem::path file, sqlite3* db);
+  void exec(const std::string& sql) const;
+  std::filesystem::path file_;
+  sqlite3* db_ = nullptr;
+  mutable std::mutex mutex_;
+};
+
+}  // namespace simtune

@@ -1,0 +1,793 @@
+#include "study.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <sstream>
+
+#include "params_json.hpp"
+#include "parallel.hpp"
+#include "seeds.hpp"
+#include "simtune/version.hpp"
+
+namespace simtune {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// A Plant that owns a plugin instance: lets a calibrating plugin own plants created by another
+// library while deletion still runs in the library that created them.
+class OwnedPlant final : public Plant {
+ public:
+  explicit OwnedPlant(Instance<Plant> inner) : inner_(std::move(inner)) {}
+  const PlantInfo& info() const override { return inner_->info(); }
+  void reset(std::uint64_t seed) override { inner_->reset(seed); }
+  void observe(Observation& out) const override { inner_->observe(out); }
+  StepStatus step(std::span<const double> effort) override { return inner_->step(effort); }
+  nlohmann::json episode_stats() const override { return inner_->episode_stats(); }
+
+ private:
+  Instance<Plant> inner_;
+};
+
+class StudyExperiment final : public Experiment {
+ public:
+  StudyExperiment(const TrialFactory& factory, std::uint64_t seed)
+      : factory_(factory), seed_(seed) {}
+  std::unique_ptr<Plant> make_plant() override {
+    return std::make_unique<OwnedPlant>(factory_.make_plant());
+  }
+  std::uint64_t seed() const override { return seed_; }
+
+ private:
+  const TrialFactory& factory_;
+  std::uint64_t seed_;
+};
+
+std::string fmt_cost(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+// A tuned value as the parameter's declared type (a real list holds one broadcast value).
+Value tuned_value(const ParamSpec& spec, double v) {
+  if (spec.type == ParamType::kRealList) return std::vector<double>{v};
+  if (spec.type == ParamType::kInteger) return static_cast<std::int64_t>(std::llround(v));
+  return v;
+}
+
+// A parameter's value as one number, if it has one.
+std::optional<double> scalar_of(const Parameters& p, const std::string& name) {
+  if (!p.has(name)) return std::nullopt;
+  const Value& v = p.entry(name).value;
+  if (const auto* d = std::get_if<double>(&v)) return *d;
+  if (const auto* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
+  if (const auto* l = std::get_if<std::vector<double>>(&v); l && l->size() == 1) return (*l)[0];
+  return std::nullopt;
+}
+
+std::uint64_t episode_seed(const Spec& spec) {
+  // Every evaluation episode of a run uses the same seed: the objective is then a deterministic
+  // function of the controller parameters, and tuned and baseline sets meet the same noise.
+  return derive_seed(spec.seed, {hash_name("episode")});
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+TrialFactory::TrialFactory(const Spec& spec, const Registry& registry)
+    : spec_(spec), registry_(registry) {
+  try {
+    info_ = make_plant()->info();
+  } catch (const ParameterError& e) {
+    SourceMark mark = spec.plant.mark;
+    if (spec.plant.params.has(e.key()) && spec.plant.params.entry(e.key()).mark.line > 0)
+      mark = spec.plant.params.entry(e.key()).mark;
+    throw InputError({{mark, spec.plant.key_path + "." + e.key(), e.what()}});
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError({{spec.plant.mark, spec.plant.key_path,
+                       "plant '" + spec.plant.plugin + "' could not be built: " + e.what()}});
+  }
+}
+
+Instance<Plant> TrialFactory::make_plant() const {
+  return registry_.create<Plant>(*spec_.plant.record, spec_.plant.params);
+}
+
+std::size_t TrialFactory::channel_index(const std::string& joint) const {
+  for (std::size_t i = 0; i < info_.channels.size(); ++i)
+    if (info_.channels[i].name == joint) return i;
+  return info_.channels.size();
+}
+
+EpisodeOptions TrialFactory::episode_options() const {
+  EpisodeOptions o;
+  o.record_every = spec_.episode.record_every;
+  o.max_saturation_time = spec_.episode.max_saturation_time;
+  o.divergence_margin = spec_.episode.divergence_margin;
+  o.trial_timeout = spec_.episode.trial_timeout;
+  return o;
+}
+
+ResolvedSet TrialFactory::resolve(const ControllerSetSpec& set) const {
+  std::vector<Diagnostic> problems;
+  ResolvedSet out;
+  out.name = set.name;
+  std::vector<int> owner(info_.channels.size(), -1);
+  std::string known;
+  for (const auto& c : info_.channels) known += (known.empty() ? "" : ", ") + c.name;
+  for (std::size_t i = 0; i < set.entries.size(); ++i) {
+    const auto& e = set.entries[i];
+    ResolvedController rc;
+    rc.record = e.component.record;
+    rc.params = e.component.params;
+    if (e.all_joints) {
+      for (std::size_t c = 0; c < info_.channels.size(); ++c) rc.channels.push_back(c);
+    } else {
+      for (const auto& j : e.joints) {
+        const std::size_t c = channel_index(j);
+        if (c == info_.channels.size()) {
+          problems.push_back({e.joints_mark, e.component.key_path + ".joints",
+                              "unknown joint '" + j + "'; the plant's joints are: " + known});
+          continue;
+        }
+        rc.channels.push_back(c);
+      }
+    }
+    for (std::size_t c : rc.channels) {
+      if (owner[c] >= 0)
+        problems.push_back({e.joints_mark, e.component.key_path + ".joints",
+                            "joint '" + info_.channels[c].name + "' is already driven by " +
+                                set.name + "[" + std::to_string(owner[c]) +
+                                "]; each joint has one controller"});
+      owner[c] = static_cast<int>(i);
+    }
+    // Build it once so that parameter combinations the plugin rejects are reported here, with
+    // the line of the offending key, rather than as failed trials later.
+    if (rc.record) {
+      try {
+        auto probe = registry_.create<Controller>(*rc.record, rc.params);
+        probe->bind(info_, rc.channels);
+      } catch (const ParameterError& ex) {
+        SourceMark mark = e.component.mark;
+        if (rc.params.has(ex.key()) && rc.params.entry(ex.key()).mark.line > 0)
+          mark = rc.params.entry(ex.key()).mark;
+        problems.push_back({mark, e.component.key_path + "." + ex.key(), ex.what()});
+      } catch (const std::exception& ex) {
+        problems.push_back({e.component.mark, e.component.key_path,
+                            "controller '" + e.component.plugin + "' could not be built: " +
+                                ex.what()});
+      }
+    }
+    out.members.push_back(std::move(rc));
+  }
+  std::string missing;
+  for (std::size_t c = 0; c < owner.size(); ++c)
+    if (owner[c] < 0) missing += (missing.empty() ? "" : ", ") + info_.channels[c].name;
+  if (!missing.empty())
+    problems.push_back({set.mark, "controllers." + set.name,
+                        "no controller drives joint(s) " + missing + " (use joints: all)"});
+  if (!problems.empty()) throw InputError(std::move(problems));
+  return out;
+}
+
+ControllerSet TrialFactory::make_controllers(const ResolvedSet& set) const {
+  ControllerSet cs;
+  for (const auto& m : set.members)
+    cs.add(m.record->name, registry_.create<Controller>(*m.record, m.params), m.channels);
+  return cs;
+}
+
+TrialResult TrialFactory::evaluate(const ResolvedSet& set, std::uint64_t seed,
+                                   Trace* keep_trace) const {
+  TrialResult r;
+  auto failed = [&](FailureReason why, std::string msg) {
+    r.outcome = Outcome::failure(why, std::move(msg));
+    return r;
+  };
+  Instance<Plant> plant;
+  try {
+    plant = make_plant();
+  } catch (const std::exception& e) {
+    return failed(FailureReason::kPlantError, std::string("plant could not be built: ") + e.what());
+  }
+  ControllerSet cs;
+  try {
+    cs = make_controllers(set);
+  } catch (const ParameterError& e) {
+    return failed(FailureReason::kInvalidParameters,
+                  std::string("parameter '") + e.key() + "': " + e.what());
+  } catch (const std::exception& e) {
+    return failed(FailureReason::kControllerError,
+                  std::string("controller could not be built: ") + e.what());
+  }
+  try {
+    cs.bind(plant->info());
+  } catch (const std::exception& e) {
+    return failed(FailureReason::kControllerError, std::string("bind failed: ") + e.what());
+  }
+  const EpisodeOptions opts = episode_options();
+  Trace trace;
+  prepare_trace(trace, plant->info(), cs, opts);
+  r.episode = run_episode(*plant, cs, opts, seed, &trace);
+  r.metrics["episode.wall_seconds"] = r.episode.wall_seconds;
+  r.metrics["episode.end_time"] = r.episode.end_time;
+  for (const auto& [k, v] : r.episode.plant_stats.items())
+    if (v.is_number()) r.metrics["plant." + k] = v.get<double>();
+  if (!r.episode.ok) {
+    r.outcome = Outcome::failure(r.episode.reason, r.episode.message + " (at t = " +
+                                                       fmt_cost(r.episode.end_time) + " s)");
+  } else {
+    try {
+      auto objective = registry_.create<Objective>(*spec_.objective.record, spec_.objective.params);
+      Score score = objective->evaluate(trace);
+      if (!std::isfinite(score.cost)) {
+        r.outcome = Outcome::failure(FailureReason::kObjectiveError,
+                                     "objective '" + spec_.objective.plugin +
+                                         "' returned a non-finite cost");
+      } else {
+        r.outcome = Outcome::success(score.cost);
+      }
+      for (const auto& [k, v] : score.metrics) r.metrics[k] = v;
+    } catch (const std::exception& e) {
+      r.outcome = Outcome::failure(FailureReason::kObjectiveError,
+                                   "objective '" + spec_.objective.plugin + "' threw: " + e.what());
+    }
+  }
+  if (keep_trace) *keep_trace = std::move(trace);
+  return r;
+}
+
+nlohmann::json describe_set(const ResolvedSet& set, const PlantInfo& info) {
+  nlohmann::json members = nlohmann::json::array();
+  for (const auto& m : set.members) {
+    nlohmann::json joints = nlohmann::json::array();
+    for (std::size_t c : m.channels) joints.push_back(info.channels[c].name);
+    nlohmann::json entry = {{"plugin", m.record->name},
+                            {"joints", joints},
+                            {"parameters", to_json(m.params)}};
+    if (!m.calibration.is_null()) entry["calibration"] = m.calibration;
+    members.push_back(std::move(entry));
+  }
+  return members;
+}
+
+ResolvedSet set_from_json(const std::string& name, const nlohmann::json& members,
+                          const Registry& registry, const PlantInfo& info,
+                          const std::string& origin) {
+  ResolvedSet set;
+  set.name = name;
+  if (!members.is_array())
+    throw InputError({{{origin, 0, 0}, "sets." + name, "expected a list of controllers"}});
+  for (std::size_t i = 0; i < members.size(); ++i) {
+    const auto& m = members[i];
+    const std::string path = "sets." + name + "[" + std::to_string(i) + "]";
+    ResolvedController rc;
+    try {
+      rc.record = &registry.find(SIMTUNE_KIND_CONTROLLER, m.at("plugin").get<std::string>());
+      rc.params = parameters_from_json(m.at("parameters"), rc.record->schema, origin);
+      for (const auto& j : m.at("joints")) {
+        const auto jn = j.get<std::string>();
+        std::size_t c = 0;
+        while (c < info.channels.size() && info.channels[c].name != jn) ++c;
+        if (c == info.channels.size())
+          throw InputError({{{origin, 0, 0}, path + ".joints",
+                             "joint '" + jn + "' does not exist in this plant"}});
+        rc.channels.push_back(c);
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError({{{origin, 0, 0}, path, std::string("malformed controller: ") + e.what()}});
+    } catch (const PluginLoadError& e) {
+      throw InputError({{{origin, 0, 0}, path + ".plugin", e.what()}});
+    }
+    set.members.push_back(std::move(rc));
+  }
+  return set;
+}
+
+void write_trace_csv(const Trace& trace, const fs::path& file) {
+  std::ofstream out(file);
+  if (!out) throw RuntimeFailure("cannot write " + file.string());
+  out << "time";
+  for (const auto& c : trace.channels) out << ',' << c << ".q," << c << ".q_ref," << c << ".qd,"
+                                           << c << ".effort";
+  for (const auto& t : trace.telemetry_names) out << ',' << t;
+  for (const auto& x : trace.extra_names) out << ',' << x;
+  out << '\n';
+  char buf[32];
+  auto put = [&](double v) {
+    std::snprintf(buf, sizeof buf, ",%.10g", v);
+    out << buf;
+  };
+  for (std::size_t k = 0; k < trace.size(); ++k) {
+    std::snprintf(buf, sizeof buf, "%.10g", trace.time[k]);
+    out << buf;
+    for (std::size_t c = 0; c < trace.channels.size(); ++c) {
+      put(trace.q[c][k]);
+      put(trace.q_ref[c][k]);
+      put(trace.qd[c][k]);
+      put(trace.effort[c][k]);
+    }
+    for (const auto& s : trace.telemetry) put(s[k]);
+    for (const auto& s : trace.extras) put(s[k]);
+    out << '\n';
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+Study::Study(const Spec& spec, const Registry& registry, RunOptions options)
+    : spec_(spec), registry_(registry), options_(std::move(options)), factory_(spec, registry) {
+  if (options_.jobs == 0) options_.jobs = default_jobs();
+  std::vector<Diagnostic> problems;
+  for (const auto& s : spec_.controllers) {
+    try {
+      sets_[s.name] = factory_.resolve(s);
+      set_order_.push_back(s.name);
+    } catch (const InputError& e) {
+      for (const auto& d : e.diagnostics()) problems.push_back(d);
+    }
+  }
+  for (const auto& st : spec_.study)
+    for (const auto& j : st.joints)
+      if (factory_.channel_index(j) == factory_.plant_info().channels.size()) {
+        std::string known;
+        for (const auto& c : factory_.plant_info().channels)
+          known += (known.empty() ? "" : ", ") + c.name;
+        problems.push_back({st.mark, st.key_path + ".joints",
+                            "unknown joint '" + j + "'; the plant's joints are: " + known});
+      }
+  if (!problems.empty()) throw InputError(std::move(problems));
+}
+
+Study::~Study() = default;
+
+void Study::progress(const std::string& line, bool final_line) const {
+  if (!options_.progress) return;
+  static const bool tty = ::isatty(STDERR_FILENO) != 0;
+  if (tty) {
+    std::cerr << '\r' << line << "\x1b[K";
+    if (final_line) std::cerr << '\n';
+  } else {
+    std::cerr << line << '\n';
+  }
+  std::cerr.flush();
+}
+
+void Study::write_summary(const nlohmann::json& summary) const {
+  const fs::path tmp = options_.out_dir / "summary.json.tmp";
+  {
+    std::ofstream out(tmp);
+    out << summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
+    if (!out) throw RuntimeFailure("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, options_.out_dir / "summary.json");
+}
+
+nlohmann::json Study::run() {
+  const auto t0 = Clock::now();
+  std::error_code ec;
+  fs::create_directories(options_.out_dir, ec);
+  if (ec) throw RuntimeFailure("cannot create " + options_.out_dir.string() + ": " + ec.message());
+  const fs::path journal_file = options_.out_dir / "journal.sqlite";
+  journal_ = std::make_unique<Journal>(
+      options_.resume ? Journal::resume(journal_file, spec_.hash, spec_.seed, "run")
+                      : Journal::create(journal_file, spec_.hash, spec_.seed, "run"));
+  if (options_.write_traces) fs::create_directories(options_.out_dir / "traces", ec);
+
+  const PlantInfo& info = factory_.plant_info();
+  nlohmann::json summary;
+  summary["kind"] = "run";
+  summary["name"] = spec_.name;
+  summary["description"] = spec_.description;
+  summary["spec_file"] = spec_.file.string();
+  summary["spec_hash"] = spec_.hash;
+  summary["seed"] = spec_.seed;
+  summary["simtune_version"] = kVersion;
+  summary["abi_version"] = kAbiVersion;
+  nlohmann::json channels = nlohmann::json::array();
+  for (const auto& c : info.channels)
+    channels.push_back({{"name", c.name},
+                        {"effort_limit", c.effort_limit},
+                        {"position_min", c.position_min},
+                        {"position_max", c.position_max}});
+  nlohmann::json events = nlohmann::json::array();
+  for (const auto& e : info.events) events.push_back({{"time", e.time}, {"label", e.label}});
+  summary["plant"] = {{"plugin", spec_.plant.plugin},
+                      {"parameters", to_json(spec_.plant.params)},
+                      {"channels", channels},
+                      {"control_period", info.control_period},
+                      {"duration", info.duration},
+                      {"events", events}};
+  summary["objective"] = {{"plugin", spec_.objective.plugin},
+                          {"parameters", to_json(spec_.objective.params)}};
+  summary["stages"] = nlohmann::json::array();
+
+  for (std::size_t i = 0; i < spec_.study.size(); ++i) {
+    const auto& st = spec_.study[i];
+    nlohmann::json result;
+    switch (st.kind) {
+      case StageKind::kCalibrate: result = run_calibrate(i, st); break;
+      case StageKind::kTune:
+      case StageKind::kTuneSequential: result = run_tune(i, st); break;
+      case StageKind::kCompare: result = run_compare(i, st); break;
+    }
+    result["index"] = i;
+    result["stage"] = to_string(st.kind);
+    summary["stages"].push_back(std::move(result));
+    summary["compare"] = compare_;
+    summary["trials"] = journal_->count();
+    summary["wall_seconds"] = seconds_since(t0);
+    nlohmann::json sets = nlohmann::json::object();
+    for (const auto& name : set_order_) sets[name] = describe_set(sets_.at(name), info);
+    summary["sets"] = sets;
+    write_summary(summary);  // after every stage, so a killed run keeps what it finished
+  }
+  summary["failed"] = had_failures_;
+  summary["wall_seconds"] = seconds_since(t0);
+  summary["trials"] = journal_->count();
+  write_summary(summary);
+  return summary;
+}
+
+nlohmann::json Study::run_calibrate(std::size_t index, const StageSpec& stage) {
+  nlohmann::json out;
+  out["controllers"] = stage.sets;
+  nlohmann::json reports = nlohmann::json::object();
+  const PlantInfo& info = factory_.plant_info();
+  for (const auto& name : stage.sets) {
+    ResolvedSet& set = sets_.at(name);
+    nlohmann::json set_reports = nlohmann::json::array();
+    for (std::size_t m = 0; m < set.members.size(); ++m) {
+      auto& member = set.members[m];
+      auto controller = registry_.create<Controller>(*member.record, member.params);
+      controller->bind(info, member.channels);
+      if (!controller->needs_calibration()) continue;
+      const auto t0 = Clock::now();
+      nlohmann::json result;
+      if (auto saved = journal_->find_calibration(static_cast<std::int64_t>(index), name,
+                                                  static_cast<std::int64_t>(m))) {
+        result = *saved;
+        progress("[" + std::to_string(index + 1) + "/" + std::to_string(spec_.study.size()) +
+                     " calibrate] " + name + "[" + std::to_string(m) + "] " +
+                     member.record->name + ": from the journal",
+                 true);
+      } else {
+        progress("[" + std::to_string(index + 1) + "/" + std::to_string(spec_.study.size()) +
+                     " calibrate] " + name + "[" + std::to_string(m) + "] " +
+                     member.record->name + " ...",
+                 true);
+        StudyExperiment experiment(factory_,
+                                   derive_seed(spec_.seed, {index, hash_name(name), m}));
+        Calibration cal;
+        try {
+          cal = controller->calibrate(experiment);
+        } catch (const std::exception& e) {
+          throw RuntimeFailure("calibration of " + name + "[" + std::to_string(m) + "] (" +
+                               member.record->name + ") failed: " + e.what());
+        }
+        result = {{"parameters", to_json(cal.parameters)},
+                  {"report", cal.report},
+                  {"wall_seconds", seconds_since(t0)}};
+        journal_->record_calibration(static_cast<std::int64_t>(index), name,
+                                     static_cast<std::int64_t>(m), result);
+      }
+      member.params = parameters_from_json(result.at("parameters"), member.record->schema,
+                                           "calibration of " + name);
+      member.calibration = result.at("report");
+      if (result.at("report").is_object() && result.at("report").contains("summary"))
+        progress("  " + result.at("report").at("summary").dump(), true);
+      set_reports.push_back({{"member", m},
+                             {"plugin", member.record->name},
+                             {"report", result.at("report")},
+                             {"parameters", result.at("parameters")},
+                             {"wall_seconds", result.value("wall_seconds", 0.0)}});
+    }
+    reports[name] = set_reports;
+  }
+  out["results"] = reports;
+  return out;
+}
+
+nlohmann::json Study::run_tune(std::size_t index, const StageSpec& stage) {
+  const PlantInfo& info = factory_.plant_info();
+  nlohmann::json out;
+  out["from"] = stage.from;
+  out["as"] = stage.output;
+  out["candidate"] = stage.candidate.plugin;
+  out["optimizer"] = stage.optimizer.plugin;
+  out["evaluations"] = stage.evaluations;
+  nlohmann::json joint_results = nlohmann::json::array();
+
+  ResolvedSet current = sets_.at(stage.from);
+  current.name = stage.output;
+  // A tune stage tunes one candidate on all listed joints together; tune_sequential one joint
+  // at a time, each starting from the previous best.
+  std::vector<std::vector<std::string>> groups;
+  if (stage.kind == StageKind::kTune) groups.push_back(stage.joints);
+  else
+    for (const auto& j : stage.joints) groups.push_back({j});
+
+  const std::size_t total_trials = groups.size() * static_cast<std::size_t>(stage.evaluations);
+  std::size_t done_trials = 0;
+  const auto stage_t0 = Clock::now();
+  for (const auto& group : groups) {
+    std::string label;
+    std::vector<std::size_t> channels;
+    for (const auto& j : group) {
+      label += (label.empty() ? "" : "+") + j;
+      channels.push_back(factory_.channel_index(j));
+    }
+    // Seed the candidate from the linear gains of the controller it replaces (ZN gains).
+    Parameters base_params = stage.candidate.params;
+    nlohmann::json seeded = nlohmann::json::object();
+    const Schema& schema = stage.candidate.record->schema;
+    if (stage.seed_from_baseline && channels.size() == 1 && schema.find("init.kp")) {
+      const std::size_t c = channels[0];
+      std::size_t owner = current.members.size();
+      for (std::size_t m = 0; m < current.members.size(); ++m)
+        for (std::size_t ch : current.members[m].channels)
+          if (ch == c) owner = m;
+      if (owner < current.members.size()) {
+        auto ctrl = registry_.create<Controller>(*current.members[owner].record,
+                                                 current.members[owner].params);
+        ctrl->bind(info, current.members[owner].channels);
+        if (auto g = ctrl->linear_gains(info.channels[c].name)) {
+          base_params.set("init.kp", g->kp);
+          if (schema.find("init.ki")) base_params.set("init.ki", g->ki);
+          if (schema.find("init.kd")) base_params.set("init.kd", g->kd);
+          seeded = {{"kp", g->kp}, {"ki", g->ki}, {"kd", g->kd},
+                    {"from", current.members[owner].record->name}};
+        }
+      }
+    }
+    std::vector<Dimension> dims;
+    for (const auto& p : stage.search) dims.push_back({p.name, p.lower, p.upper, p.log});
+    SearchSpace space(dims);
+    {
+      // First point: the candidate's own values (e.g. the ZN-equivalent point), clamped into the
+      // box.
+      std::vector<double> guess;
+      for (const auto& d : dims) {
+        const double v = scalar_of(base_params, d.name).value_or(0.5 * (d.lower + d.upper));
+        guess.push_back(std::clamp(v, d.lower, d.upper));
+      }
+      space.initial_guesses.push_back(space.to_unit(guess));
+    }
+    auto optimizer = registry_.create<Optimizer>(*stage.optimizer.record, stage.optimizer.params);
+    try {
+      optimizer->begin(space, static_cast<std::size_t>(stage.evaluations),
+                       derive_seed(spec_.seed, {index, hash_name(label), 7}));
+    } catch (const ParameterError& e) {
+      throw InputError({{stage.optimizer.mark, stage.optimizer.key_path + "." + e.key(), e.what()}});
+    } catch (const InputError& e) {
+      std::vector<Diagnostic> ds;
+      for (auto d : e.diagnostics()) {
+        if (d.mark.line == 0) d.mark = stage.optimizer.mark;
+        d.key_path = stage.key_path + "." + d.key_path;
+        ds.push_back(d);
+      }
+      throw InputError(ds);
+    }
+
+    struct Evaluated {
+      std::vector<double> unit;
+      std::vector<double> physical;
+      TrialRecord record;
+    };
+    std::vector<double> history;
+    double best = std::numeric_limits<double>::infinity();
+    std::int64_t best_trial = -1;
+    std::vector<double> best_x;
+    std::int64_t failures = 0;
+    std::int64_t t = 0;
+    while (t < stage.evaluations) {
+      const auto q = static_cast<std::size_t>(
+          std::min<std::int64_t>(stage.batch, stage.evaluations - t));
+      std::vector<std::vector<double>> asks =
+          q == 1 ? std::vector<std::vector<double>>{optimizer->ask()} : optimizer->ask_batch(q);
+      std::vector<Evaluated> batch(asks.size());
+      for (std::size_t b = 0; b < asks.size(); ++b) {
+        batch[b].unit = asks[b];
+        batch[b].physical = space.to_physical(asks[b]);
+      }
+      parallel_for(batch.size(), options_.jobs, [&](std::size_t b) {
+        Evaluated& ev = batch[b];
+        const std::int64_t trial = t + static_cast<std::int64_t>(b);
+        nlohmann::json params = nlohmann::json::object();
+        for (std::size_t d = 0; d < dims.size(); ++d) params[dims[d].name] = ev.physical[d];
+        if (auto saved = journal_->find(static_cast<std::int64_t>(index), label, trial, "",
+                                        stage.output)) {
+          for (std::size_t d = 0; d < dims.size(); ++d) {
+            const double was = saved->parameters.value(dims[d].name, std::nan(""));
+            if (!(std::abs(was - ev.physical[d]) <= 1e-12 * std::max(1.0, std::abs(was))))
+              throw RuntimeFailure(
+                  "cannot resume: trial " + std::to_string(trial) + " of " + label +
+                  " in the journal has " + dims[d].name + " = " + fmt_cost(was) +
+                  " but the optimiser now proposes " + fmt_cost(ev.physical[d]) +
+                  " (was the journal written by another version?)");
+          }
+          ev.record = *saved;
+          return;
+        }
+        ResolvedSet candidate = current;
+        ResolvedController rc;
+        rc.record = stage.candidate.record;
+        rc.params = base_params;
+        rc.channels = channels;
+        std::string invalid;
+        for (std::size_t d = 0; d < dims.size(); ++d) {
+          const ParamSpec* ps = schema.find(dims[d].name);
+          Value v = tuned_value(*ps, ev.physical[d]);
+          const std::string why = check_value(*ps, v);
+          if (!why.empty()) invalid += dims[d].name + ": " + why + "; ";
+          rc.params.set(dims[d].name, v);
+        }
+        TrialResult res;
+        if (!invalid.empty()) {
+          res.outcome = Outcome::failure(FailureReason::kInvalidParameters, invalid);
+        } else {
+          candidate.members.push_back(std::move(rc));
+          res = factory_.evaluate(candidate, episode_seed(spec_), nullptr);
+        }
+        TrialRecord& r = ev.record;
+        r.stage_index = static_cast<std::int64_t>(index);
+        r.stage = to_string(stage.kind);
+        r.trial = trial;
+        r.joint = label;
+        r.controller_set = stage.output;
+        r.parameters = params;
+        r.ok = res.outcome.ok;
+        r.cost = res.outcome.ok ? res.outcome.cost : std::nan("");
+        r.reason = to_string(res.outcome.reason);
+        r.message = res.outcome.message;
+        r.metrics = nlohmann::json(res.metrics);
+        r.wall_seconds = res.episode.wall_seconds;
+      });
+      for (std::size_t b = 0; b < batch.size(); ++b) {
+        const TrialRecord& r = batch[b].record;
+        journal_->record(r);
+        Outcome o = r.ok ? Outcome::success(r.cost)
+                         : Outcome::failure(
+                               failure_reason_from_string(r.reason).value_or(
+                                   FailureReason::kPlantError),
+                               r.message);
+        optimizer->tell(batch[b].unit, o);
+        history.push_back(r.ok ? r.cost : std::nan(""));
+        if (r.ok && r.cost < best) {
+          best = r.cost;
+          best_trial = r.trial;
+          best_x = batch[b].physical;
+        }
+        if (!r.ok) ++failures;
+        ++done_trials;
+        const double elapsed = seconds_since(stage_t0);
+        const double eta = elapsed / static_cast<double>(done_trials) *
+                           static_cast<double>(total_trials - done_trials);
+        std::ostringstream line;
+        line << '[' << index + 1 << '/' << spec_.study.size() << ' ' << to_string(stage.kind)
+             << ' ' << label << "] trial " << r.trial + 1 << '/' << stage.evaluations;
+        if (r.ok) line << " J=" << fmt_cost(r.cost);
+        else line << " failed (" << r.reason << ')';
+        line << "  best " << (best_trial >= 0 ? fmt_cost(best) : std::string("-")) << "  ETA "
+             << static_cast<long>(eta) << " s";
+        progress(line.str(), r.trial + 1 == stage.evaluations);
+      }
+      t += static_cast<std::int64_t>(batch.size());
+      trial_count_ += static_cast<std::int64_t>(batch.size());
+    }
+
+    nlohmann::json jr = {{"joint", label},
+                         {"trials", stage.evaluations},
+                         {"failures", failures},
+                         {"seeded_from", seeded}};
+    nlohmann::json hist = nlohmann::json::array();
+    for (double h : history) hist.push_back(std::isfinite(h) ? nlohmann::json(h) : nullptr);
+    jr["history"] = hist;
+    if (best_trial < 0) {
+      had_failures_ = true;
+      jr["best_cost"] = nullptr;
+      jr["note"] = "no feasible candidate; the joint keeps its previous controller";
+    } else {
+      ResolvedController rc;
+      rc.record = stage.candidate.record;
+      rc.params = base_params;
+      rc.channels = channels;
+      nlohmann::json best_params = nlohmann::json::object();
+      for (std::size_t d = 0; d < dims.size(); ++d) {
+        rc.params.set(dims[d].name, tuned_value(*schema.find(dims[d].name), best_x[d]));
+        best_params[dims[d].name] = best_x[d];
+      }
+      jr["best_cost"] = best;
+      jr["best_trial"] = best_trial;
+      jr["best_parameters"] = best_params;
+      jr["parameters"] = to_json(rc.params);
+      current.members.push_back(std::move(rc));
+    }
+    joint_results.push_back(std::move(jr));
+  }
+  // Drop members that no longer drive any channel (fully taken over by candidates).
+  {
+    std::vector<std::size_t> owner(info.channels.size(), 0);
+    for (std::size_t m = 0; m < current.members.size(); ++m)
+      for (std::size_t c : current.members[m].channels) owner[c] = m;
+    std::vector<ResolvedController> kept;
+    for (std::size_t m = 0; m < current.members.size(); ++m) {
+      bool drives = false;
+      for (std::size_t c : current.members[m].channels) drives = drives || owner[c] == m;
+      if (drives) kept.push_back(current.members[m]);
+    }
+    current.members = std::move(kept);
+  }
+  if (!sets_.count(stage.output)) set_order_.push_back(stage.output);
+  sets_[stage.output] = current;
+  out["joints"] = joint_results;
+  out["wall_seconds"] = seconds_since(stage_t0);
+  return out;
+}
+
+nlohmann::json Study::run_compare(std::size_t index, const StageSpec& stage) {
+  const auto t0 = Clock::now();
+  std::vector<TrialRecord> records(stage.sets.size());
+  std::vector<Trace> traces(stage.sets.size());
+  std::vector<bool> from_journal(stage.sets.size(), false);
+  parallel_for(stage.sets.size(), options_.jobs, [&](std::size_t i) {
+    const auto& name = stage.sets[i];
+    // Always re-run: the trace files come from the episode itself. A journaled result of an
+    // earlier, killed attempt is kept (the episode is deterministic, so they agree).
+    TrialResult res = factory_.evaluate(sets_.at(name), episode_seed(spec_), &traces[i]);
+    TrialRecord& r = records[i];
+    r.stage_index = static_cast<std::int64_t>(index);
+    r.stage = "compare";
+    r.trial = 0;
+    r.controller_set = name;
+    r.parameters = describe_set(sets_.at(name), factory_.plant_info());
+    r.ok = res.outcome.ok;
+    r.cost = res.outcome.ok ? res.outcome.cost : std::nan("");
+    r.reason = to_string(res.outcome.reason);
+    r.message = res.outcome.message;
+    r.metrics = nlohmann::json(res.metrics);
+    r.wall_seconds = res.episode.wall_seconds;
+  });
+  nlohmann::json out;
+  out["controllers"] = stage.sets;
+  nlohmann::json results = nlohmann::json::object();
+  for (std::size_t i = 0; i < stage.sets.size(); ++i) {
+    const auto& r = records[i];
+    journal_->record(r);
+    ++trial_count_;
+    if (options_.write_traces)
+      write_trace_csv(traces[i], options_.out_dir / "traces" / ("compare_" + r.controller_set + ".csv"));
+    nlohmann::json entry = {{"ok", r.ok},
+                            {"cost", r.ok ? nlohmann::json(r.cost) : nlohmann::json(nullptr)},
+                            {"reason", r.reason},
+                            {"message", r.message},
+                            {"metrics", r.metrics}};
+    if (!r.ok) had_failures_ = true;
+    results[r.controller_set] = entry;
+    compare_[r.controller_set] = entry;
+    progress("[" + std::to_string(index + 1) + "/" + std::to_string(spec_.study.size()) +
+                 " compare] " + r.controller_set + ": " +
+                 (r.ok ? "J = " + fmt_cost(r.cost) : "failed (" + r.reason + "): " + r.message),
+             true);
+  }
+  out["results"] = results;
+  out["wall_seconds"] = seconds_since(t0);
+  return out;
+}
+
+}  // namespace simtune

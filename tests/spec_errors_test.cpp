@@ -1,0 +1,175 @@
+// A table of bad specs: each must be rejected with the exact key path and line in the message.
+#include <gtest/gtest.h>
+
+#include "spec.hpp"
+#include "study.hpp"
+#include "test_support.hpp"
+
+namespace simtune {
+namespace {
+
+const char* kGoodSpec = R"(spec_version: 1
+name: good
+seed: 3
+plant:
+  plugin: test.oscillator
+  stiffness: 4.0
+  duration: 2.0
+controllers:
+  baseline:
+    - {plugin: test.pd, joints: all, kp: 5.0, kd: 1.0}
+objective: {plugin: test.iae}
+study:
+  - stage: tune
+    from: baseline
+    joints: [x]
+    candidate:
+      plugin: test.pd
+      search: {kp: [1.0, 20.0], kd: [0.1, 5.0, log]}
+    optimizer: {plugin: test.random, evaluations: 3}
+  - {stage: compare, controllers: [baseline, tuned]}
+)";
+
+struct BadSpec {
+  const char* name;
+  std::string text;
+  int line;               // expected line of the first diagnostic
+  std::string key_path;   // expected key path
+  std::string message;    // a fragment of the message
+};
+
+std::string replace(std::string text, const std::string& from, const std::string& to) {
+  const auto pos = text.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  return text.replace(pos, from.size(), to);
+}
+
+class SpecErrors : public ::testing::TestWithParam<BadSpec> {};
+
+TEST_P(SpecErrors, NamesLineKeyAndProblem) {
+  const BadSpec& bad = GetParam();
+  testing::TempDir tmp;
+  const auto file = tmp.write("spec.yaml", bad.text);
+  auto registry = testing::test_registry();
+  try {
+    Spec spec = load_spec(file);
+    validate_spec(spec, *registry);
+    Study study(spec, *registry, RunOptions{});
+    FAIL() << "spec was accepted: " << bad.name;
+  } catch (const InputError& e) {
+    ASSERT_FALSE(e.diagnostics().empty());
+    bool matched = false;
+    std::string all;
+    for (const auto& d : e.diagnostics()) {
+      all += d.str() + "\n";
+      if (d.key_path == bad.key_path && d.mark.line == bad.line &&
+          d.message.find(bad.message) != std::string::npos) {
+        matched = true;
+        EXPECT_EQ(d.mark.file, file.string());
+        // The rendered message carries file:line:column and the key path.
+        EXPECT_NE(d.str().find(file.string() + ":" + std::to_string(bad.line) + ":"),
+                  std::string::npos);
+        EXPECT_NE(d.str().find(bad.key_path), std::string::npos);
+      }
+    }
+    EXPECT_TRUE(matched) << bad.name << ": expected line " << bad.line << ", key '"
+                         << bad.key_path << "', message with '" << bad.message << "'; got:\n"
+                         << all;
+  }
+}
+
+const std::string g = kGoodSpec;
+INSTANTIATE_TEST_SUITE_P(
+    Table, SpecErrors,
+    ::testing::Values(
+        BadSpec{"yaml_syntax", replace(g, "seed: 3", "seed: [3"), 4, "", "YAML syntax error"},
+        BadSpec{"unknown_top_key", replace(g, "seed: 3", "seed: 3\nsed: 4"), 4, "sed",
+                "unknown key 'sed'"},
+        BadSpec{"wrong_spec_version", replace(g, "spec_version: 1", "spec_version: 2"), 1,
+                "spec_version", "unsupported spec_version 2"},
+        BadSpec{"seed_not_integer", replace(g, "seed: 3", "seed: three"), 3, "seed",
+                "expected a non-negative integer"},
+        BadSpec{"unknown_plant_plugin", replace(g, "plugin: test.oscillator", "plugin: nope"),
+                5, "plant.plugin", "unknown plant plugin 'nope'"},
+        BadSpec{"unknown_plant_parameter", replace(g, "  stiffness: 4.0", "  stifness: 4.0"), 6,
+                "plant.stifness", "unknown parameter"},
+        BadSpec{"wrong_type", replace(g, "stiffness: 4.0", "stiffness: soft"), 6,
+                "plant.stiffness", "expected real, found 'soft'"},
+        BadSpec{"out_of_range", replace(g, "duration: 2.0", "duration: -1"), 7,
+                "plant.duration", "out of range"},
+        BadSpec{"missing_joints", replace(g, "joints: all, ", ""), 10,
+                "controllers.baseline[0].joints", "required key 'joints' is missing"},
+        BadSpec{"unknown_joint", replace(g, "joints: all", "joints: [y]"), 10,
+                "controllers.baseline[0].joints", "unknown joint 'y'"},
+        BadSpec{"unknown_controller", replace(g, "{plugin: test.pd, joints", "{plugin: pdx, joints"),
+                10, "controllers.baseline[0].plugin", "unknown controller plugin 'pdx'"},
+        BadSpec{"controller_list_bad", replace(g, "    - {plugin: test.pd, joints: all, kp: 5.0, kd: 1.0}", "    - [1, 2]"),
+                10, "controllers.baseline[0]", "expected a component"},
+        BadSpec{"unknown_stage", replace(g, "stage: compare", "stage: comparee"), 20,
+                "study[1].stage", "unknown stage 'comparee'"},
+        BadSpec{"unknown_set_in_compare", replace(g, "[baseline, tuned]", "[baseline, tunde]"),
+                20, "study[1].controllers", "unknown controller set 'tunde'"},
+        BadSpec{"empty_search_range", replace(g, "kp: [1.0, 20.0]", "kp: [5.0, 5.0]"), 18,
+                "study[0].candidate.search.kp", "empty range"},
+        BadSpec{"log_range_nonpositive", replace(g, "kd: [0.1, 5.0, log]", "kd: [0.0, 5.0, log]"),
+                18, "study[0].candidate.search.kd", "positive lower bound"},
+        BadSpec{"search_unknown_parameter", replace(g, "kp: [1.0, 20.0]", "kq: [1.0, 20.0]"), 18,
+                "study[0].candidate.search.kq", "has no parameter 'kq'"},
+        BadSpec{"search_not_tunable", replace(g, "kp: [1.0, 20.0]", "bias: [1.0, 20.0]"), 18,
+                "study[0].candidate.search.bias", "is not tunable"},
+        BadSpec{"evaluations_zero", replace(g, "evaluations: 3", "evaluations: 0"), 19,
+                "study[0].optimizer.evaluations", "out of range"},
+        BadSpec{"unknown_optimizer", replace(g, "plugin: test.random", "plugin: gp_eii"), 19,
+                "study[0].optimizer.plugin", "unknown optimizer plugin 'gp_eii'"},
+        BadSpec{"unknown_stage_key", replace(g, "    from: baseline", "    from: baseline\n    form: x"),
+                15, "study[0].form", "unknown key 'form'"},
+        BadSpec{"missing_plant", replace(g, "plant:\n  plugin: test.oscillator\n  stiffness: 4.0\n  duration: 2.0\n", ""),
+                1, "plant", "required key 'plant' is missing"},
+        BadSpec{"controller_parameter_combo", replace(g, "kp: 5.0, kd: 1.0", "kp: [5.0, 1.0], kd: 1.0"),
+                10, "controllers.baseline[0].kd", "kd must have as many values as kp"}),
+    [](const ::testing::TestParamInfo<BadSpec>& info) { return info.param.name; });
+
+TEST(Spec, GoodSpecValidatesAndResolvesPathsRelativeToTheSpec) {
+  testing::TempDir tmp;
+  const auto file = tmp.write("spec.yaml", kGoodSpec);
+  auto registry = testing::test_registry();
+  Spec spec = load_spec(file);
+  validate_spec(spec, *registry);
+  EXPECT_EQ(spec.name, "good");
+  EXPECT_EQ(spec.seed, 3u);
+  EXPECT_DOUBLE_EQ(spec.plant.params.real("stiffness"), 4.0);
+  EXPECT_DOUBLE_EQ(spec.plant.params.real("mass"), 1.0);  // default filled
+  EXPECT_TRUE(spec.plant.params.entry("mass").defaulted);
+  ASSERT_EQ(spec.study.size(), 2u);
+  EXPECT_EQ(spec.study[0].search[1].log, true);
+  EXPECT_EQ(spec.study[0].output, "tuned");
+}
+
+TEST(Spec, ReportsAllErrorsAtOnce) {
+  testing::TempDir tmp;
+  std::string text = replace(kGoodSpec, "stiffness: 4.0", "stiffness: soft");
+  text = replace(text, "duration: 2.0", "duration: -1");
+  text = replace(text, "stage: compare", "stage: comparee");
+  const auto file = tmp.write("spec.yaml", text);
+  auto registry = testing::test_registry();
+  try {
+    Spec spec = load_spec(file);
+    validate_spec(spec, *registry);
+    FAIL();
+  } catch (const InputError& e) {
+    // load_spec reports the structural error; fix it and the two parameter errors come together.
+    EXPECT_EQ(e.diagnostics().size(), 1u);
+  }
+  text = replace(text, "stage: comparee", "stage: compare");
+  tmp.write("spec.yaml", text);
+  try {
+    Spec spec = load_spec(file);
+    validate_spec(spec, *registry);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.diagnostics().size(), 2u) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace simtune

@@ -1,0 +1,186 @@
+// Studies end to end on the test oscillator: summary contents, journal, determinism whatever the
+// thread count or batch size, and resume after a lost tail of the journal.
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <fstream>
+
+#include "journal.hpp"
+#include "spec.hpp"
+#include "study.hpp"
+#include "test_support.hpp"
+
+namespace simtune {
+namespace {
+
+std::string study_spec(int evaluations, int batch) {
+  return R"(spec_version: 1
+name: oscillator-study
+seed: 11
+plant: {plugin: test.oscillator, duration: 3.0, x0: 1.0}
+controllers:
+  baseline:
+    - {plugin: test.pd, joints: all, kp: 2.0, kd: 0.5}
+objective: {plugin: test.iae, effort_weight: 0.01}
+study:
+  - stage: tune_sequential
+    from: baseline
+    joints: [x]
+    candidate:
+      plugin: test.pd
+      kp: 2.0
+      kd: 0.5
+      search: {kp: [0.5, 40.0, log], kd: [0.05, 10.0, log]}
+    optimizer: {plugin: test.random, evaluations: )" +
+         std::to_string(evaluations) + ", batch: " + std::to_string(batch) + R"(}
+  - {stage: compare, controllers: [baseline, tuned]}
+)";
+}
+
+// The summary without wall times (which differ between runs).
+nlohmann::json comparable(nlohmann::json s) {
+  s.erase("wall_seconds");
+  s.erase("spec_file");
+  for (auto& st : s["stages"]) {
+    st.erase("wall_seconds");
+  }
+  std::function<void(nlohmann::json&)> strip = [&](nlohmann::json& j) {
+    if (j.is_object()) {
+      for (auto it = j.begin(); it != j.end();) {
+        if (it.key() == "episode.wall_seconds" || it.key() == "plant.wall_seconds") {
+          it = j.erase(it);
+        } else {
+          strip(it.value());
+          ++it;
+        }
+      }
+    } else if (j.is_array()) {
+      for (auto& e : j) strip(e);
+    }
+  };
+  strip(s);
+  return s;
+}
+
+nlohmann::json run_study(const std::string& text, const std::filesystem::path& dir,
+                         std::size_t jobs, bool resume = false) {
+  testing::TempDir spec_dir;
+  // The spec hash is of the file's bytes, so the same text gives the same hash wherever it is.
+  const auto file = spec_dir.write("study.yaml", text);
+  auto registry = testing::test_registry();
+  Spec spec = load_spec(file);
+  validate_spec(spec, *registry);
+  RunOptions o;
+  o.out_dir = dir;
+  o.jobs = jobs;
+  o.resume = resume;
+  o.progress = false;
+  Study study(spec, *registry, o);
+  return study.run();
+}
+
+TEST(Study, TuneAndCompareWritesSummaryJournalAndTraces) {
+  testing::TempDir out;
+  const auto s = run_study(study_spec(8, 1), out.path() / "run", 1);
+  EXPECT_EQ(s["kind"], "run");
+  EXPECT_EQ(s["trials"], 8 + 2);
+  ASSERT_TRUE(s["compare"].contains("baseline"));
+  ASSERT_TRUE(s["compare"].contains("tuned"));
+  const double base = s["compare"]["baseline"]["cost"];
+  const double tuned = s["compare"]["tuned"]["cost"];
+  // The first candidate is the baseline's own gains (kp 2, kd 0.5), so the best can only be
+  // better or equal; the compare stage re-measures it on the same episode seed.
+  const double best = s["stages"][0]["joints"][0]["best_cost"];
+  EXPECT_LE(tuned, base + 1e-12);
+  EXPECT_DOUBLE_EQ(tuned, best);
+  EXPECT_DOUBLE_EQ(s["stages"][0]["joints"][0]["history"][0].get<double>(), base);
+  EXPECT_TRUE(std::filesystem::exists(out.path() / "run" / "traces" / "compare_tuned.csv"));
+  Journal j = Journal::resume(out.path() / "run" / "journal.sqlite", s["spec_hash"], 11, "run");
+  EXPECT_EQ(j.count(), 10);
+  // The tuned set records the candidate's winning parameters.
+  const auto& members = s["sets"]["tuned"];
+  ASSERT_EQ(members.size(), 1u);
+  EXPECT_EQ(members[0]["plugin"], "test.pd");
+}
+
+TEST(Study, SameResultsWhateverTheThreadCountOrBatchSize) {
+  testing::TempDir out;
+  const auto a = run_study(study_spec(8, 1), out.path() / "a", 1);
+  const auto b = run_study(study_spec(8, 4), out.path() / "b", 2);
+  auto ca = comparable(a), cb = comparable(b);
+  ca.erase("spec_hash");
+  cb.erase("spec_hash");
+  EXPECT_EQ(ca["compare"], cb["compare"]);
+  EXPECT_EQ(ca["stages"][0]["joints"], cb["stages"][0]["joints"]);
+}
+
+TEST(Study, ResumeAfterLosingTheJournalTailGivesTheSameSummary) {
+  testing::TempDir out;
+  const auto full = run_study(study_spec(10, 1), out.path() / "full", 1);
+  const auto dir = out.path() / "cut";
+  (void)run_study(study_spec(10, 1), dir, 1);
+  // Simulate a kill after trial 4: drop later trials and the summary.
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((dir / "journal.sqlite").c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "DELETE FROM trials WHERE trial >= 4 OR stage = 'compare'", nullptr,
+                         nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
+  std::filesystem::remove(dir / "summary.json");
+  const auto resumed = run_study(study_spec(10, 1), dir, 1, /*resume=*/true);
+  EXPECT_EQ(comparable(full), comparable(resumed));
+  EXPECT_EQ(resumed["trials"], 12);
+}
+
+TEST(Study, ExistingRunDirectoryIsNeverOverwritten) {
+  testing::TempDir out;
+  (void)run_study(study_spec(3, 1), out.path() / "run", 1);
+  EXPECT_THROW((void)run_study(study_spec(3, 1), out.path() / "run", 1), RuntimeFailure);
+}
+
+TEST(Study, ResumeWithAnotherSpecIsRefused) {
+  testing::TempDir out;
+  (void)run_study(study_spec(3, 1), out.path() / "run", 1);
+  try {
+    (void)run_study(study_spec(4, 1), out.path() / "run", 1, true);
+    FAIL();
+  } catch (const RuntimeFailure& e) {
+    EXPECT_NE(std::string(e.what()).find("another spec"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Journal, ForeignFileIsRefusedAndLeftUntouched) {
+  testing::TempDir out;
+  const auto file = out.write("journal.sqlite", "this is not a database, it is a text file\n");
+  const auto before = std::filesystem::file_size(file);
+  try {
+    (void)Journal::resume(file, "x", 1, "run");
+    FAIL();
+  } catch (const RuntimeFailure& e) {
+    EXPECT_NE(std::string(e.what()).find("not a simtune journal"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(std::filesystem::file_size(file), before);
+  std::ifstream in(file);
+  std::string first;
+  std::getline(in, first);
+  EXPECT_EQ(first, "this is not a database, it is a text file");
+}
+
+TEST(Journal, RecordsOnceAndNeverOverwrites) {
+  testing::TempDir out;
+  Journal j = Journal::create(out.path() / "j.sqlite", "h", 1, "run");
+  TrialRecord r;
+  r.stage = "tune";
+  r.trial = 0;
+  r.ok = true;
+  r.cost = 1.5;
+  r.reason = "none";
+  j.record(r);
+  r.cost = 99;
+  j.record(r);  // same key: ignored
+  EXPECT_EQ(j.count(), 1);
+  EXPECT_DOUBLE_EQ(j.find(0, "", 0, "", "")->cost, 1.5);
+}
+
+}  // namespace
+}  // namespace simtune
