@@ -1,0 +1,113 @@
+#include "oscillation_analysis.hpp"
+
+#include <cmath>
+
+namespace simtune::pid {
+
+ExtremumDetector::ExtremumDetector(double band, std::size_t capacity) : band_(band) {
+  extrema_.reserve(capacity);
+}
+
+void ExtremumDetector::reset() {
+  extrema_.clear();
+  started_ = false;
+  direction_ = 0;
+}
+
+void ExtremumDetector::confirm() {
+  Extremum e;
+  e.maximum = direction_ > 0;
+  e.time = cand_time_;
+  e.value = cand_value_;
+  if (cand_has_next_ && dt_ > 0) {
+    // Vertex of the parabola through (-dt, prev), (0, cand), (dt, next).
+    const double curvature = cand_prev_ - 2 * cand_value_ + cand_next_;
+    if (curvature != 0) {
+      const double offset = 0.5 * (cand_prev_ - cand_next_) / curvature;
+      if (std::abs(offset) <= 1.0) {
+        e.time = cand_time_ + offset * dt_;
+        e.value = cand_value_ - 0.25 * (cand_prev_ - cand_next_) * offset;
+      }
+    }
+  }
+  if (extrema_.size() < extrema_.capacity()) extrema_.push_back(e);
+}
+
+void ExtremumDetector::add(double time, double value) {
+  if (!started_) {
+    started_ = true;
+    start_value_ = value;
+    last_time_ = time;
+    last_value_ = value;
+    return;
+  }
+  dt_ = time - last_time_;
+  if (direction_ == 0) {
+    // The first clear movement away from the start decides what to look for.
+    if (std::abs(value - start_value_) > band_ && value != start_value_) {
+      direction_ = value > start_value_ ? 1 : -1;
+      cand_time_ = time;
+      cand_value_ = value;
+      cand_prev_ = last_value_;
+      cand_has_next_ = false;
+    }
+  } else {
+    const bool further = direction_ > 0 ? value > cand_value_ : value < cand_value_;
+    if (further) {
+      cand_prev_ = last_value_;
+      cand_time_ = time;
+      cand_value_ = value;
+      cand_has_next_ = false;
+    } else {
+      if (!cand_has_next_ && last_time_ == cand_time_) {
+        cand_next_ = value;
+        cand_has_next_ = true;
+      }
+      const double back = direction_ > 0 ? cand_value_ - value : value - cand_value_;
+      if (back > band_ && (band_ > 0 || back > 0)) {
+        confirm();
+        direction_ = -direction_;
+        cand_prev_ = last_value_;
+        cand_time_ = time;
+        cand_value_ = value;
+        cand_has_next_ = false;
+      }
+    }
+  }
+  last_time_ = time;
+  last_value_ = value;
+}
+
+OscillationEstimate analyse_extrema(const std::vector<Extremum>& extrema, std::size_t skip) {
+  OscillationEstimate out;
+  if (extrema.size() < skip + 4) return out;
+  // Half-swing k spans extrema k-1 and k (k > skip).
+  double sk = 0, sa = 0, skk = 0, ska = 0, st = 0, skt = 0;
+  std::size_t n = 0;
+  for (std::size_t k = skip + 1; k < extrema.size(); ++k) {
+    const double swing = std::abs(extrema[k].value - extrema[k - 1].value);
+    if (!(swing > 0)) return out;
+    const double x = static_cast<double>(k);
+    const double la = std::log(swing);
+    sk += x;
+    sa += la;
+    skk += x * x;
+    ska += x * la;
+    st += extrema[k].time;
+    skt += x * extrema[k].time;
+    ++n;
+  }
+  const double nn = static_cast<double>(n);
+  const double denominator = nn * skk - sk * sk;
+  if (denominator <= 0) return out;
+  const double growth_per_half = (nn * ska - sk * sa) / denominator;
+  const double half_period = (nn * skt - sk * st) / denominator;
+  out.oscillating = half_period > 0;
+  out.growth_per_period = 2 * growth_per_half;
+  out.period = 2 * half_period;
+  out.amplitude = 0.5 * std::abs(extrema.back().value - extrema[extrema.size() - 2].value);
+  out.used = n;
+  return out;
+}
+
+}  // namespace simtune::pid

@@ -1,0 +1,51 @@
+#pragma once
+// Finds the extrema of a sampled oscillation and measures its growth and period.
+#include <cstddef>
+#include <vector>
+
+namespace simtune::pid {
+
+struct Extremum {
+  double time = 0;  // [s], refined by a parabola through the three samples around it
+  double value = 0;
+  bool maximum = false;
+};
+
+// Online detector with a hysteresis band: an extremum is confirmed once the signal has moved back
+// by more than `band` (0 = any reversal). Allocation-free after construction (reserve()).
+class ExtremumDetector {
+ public:
+  explicit ExtremumDetector(double band = 0, std::size_t capacity = 256);
+  void reset();
+  void add(double time, double value);
+  [[nodiscard]] const std::vector<Extremum>& extrema() const { return extrema_; }
+
+ private:
+  void confirm();
+  double band_;
+  std::vector<Extremum> extrema_;
+  bool started_ = false;
+  int direction_ = 0;  // +1 seeking a maximum, -1 seeking a minimum, 0 not yet known
+  double start_value_ = 0;
+  double last_time_ = 0, last_value_ = 0;
+  double dt_ = 0;
+  // The candidate extremum and its neighbours.
+  double cand_time_ = 0, cand_value_ = 0, cand_prev_ = 0, cand_next_ = 0;
+  bool cand_has_next_ = false;
+};
+
+struct OscillationEstimate {
+  bool oscillating = false;      // enough extrema to measure
+  double growth_per_period = 0;  // ln(amplitude ratio over one period); 0 = sustained
+  double period = 0;             // [s]
+  double amplitude = 0;          // half peak-to-peak of the last swing
+  std::size_t used = 0;          // number of half-swings in the fit
+};
+
+// Least-squares fit over the extrema after the first `skip`: ln|v_k - v_{k-1}| against k gives
+// the growth per half period, the extremum times against k give half the period. For x(t) =
+// c + a e^{s t} sin(w t + p) both fits are exact: extrema are pi/w apart and the half-swings grow
+// by e^{s pi / w}.
+OscillationEstimate analyse_extrema(const std::vector<Extremum>& extrema, std::size_t skip);
+
+}  // namespace simtune::pid

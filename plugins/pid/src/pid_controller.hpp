@@ -1,0 +1,42 @@
+#pragma once
+// `pid`: one PID per owned joint, u = kp e + ki int e + kd de/dt (law: ../law/pid_law.hpp), with
+// optional Ziegler-Nichols tuning (tuning.method: ziegler_nichols) run by calibrate().
+#include <string>
+#include <vector>
+
+#include "pid_law.hpp"
+#include "simtune/controller.hpp"
+#include "simtune/parameters.hpp"
+
+namespace simtune::pid {
+
+class PidController final : public Controller {
+ public:
+  static Schema schema();
+  explicit PidController(const Parameters& params);
+
+  void bind(const PlantInfo& info, std::span<const std::size_t> channels) override;
+  void reset() override;
+  void update(const Observation& obs, std::span<double> effort) override;
+
+  [[nodiscard]] std::vector<std::string> telemetry_names() const override;
+  void telemetry(std::span<double> out) const override;
+
+  [[nodiscard]] bool needs_calibration() const override;
+  Calibration calibrate(Experiment& experiment) override;
+
+  [[nodiscard]] std::optional<LinearGains> linear_gains(const std::string& channel) const override;
+  [[nodiscard]] const Parameters& parameters() const { return params_; }
+
+ private:
+  Parameters params_;
+  PlantInfo info_;
+  std::vector<std::size_t> channels_;
+  std::vector<std::string> names_;
+  std::vector<LinearGains> gains_;
+  std::vector<PidLaw> laws_;
+  std::vector<LawTerms> terms_;
+  bool bound_ = false;
+};
+
+}  // namespace simtune::pid

@@ -1,0 +1,341 @@
+#include "zn_experiment.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include "oscillation_analysis.hpp"
+#include "simtune/error.hpp"
+
+namespace simtune::pid {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// An oscillation faster than this many control periods comes from the sample-and-hold itself.
+constexpr double kMinSamplesPerPeriod = 8;
+
+std::string number(double v) {
+  std::ostringstream out;
+  out.precision(6);
+  out << v;
+  return out.str();
+}
+
+const char* const kWhatToEnable =
+    "A delay-free rigid joint or a first- or second-order lag has no finite ultimate gain: "
+    "model what makes the real loop oscillate (on simbody.mobile_manipulator: "
+    "sensor.delay_ticks, actuator.lag; on lti.process: dead_time, sensor.delay_ticks, "
+    "actuator.lag), or widen tuning.gain_max";
+
+}  // namespace
+
+nlohmann::json Trace::decimated(std::size_t points) const {
+  nlohmann::json out{{"t", nlohmann::json::array()},
+                     {"q", nlohmann::json::array()},
+                     {"u", nlohmann::json::array()}};
+  if (t.empty() || points == 0) return out;
+  const std::size_t stride = std::max<std::size_t>(1, (t.size() + points - 1) / points);
+  for (std::size_t i = 0; i < t.size(); i += stride) {
+    out["t"].push_back(t[i]);
+    out["q"].push_back(q[i]);
+    out["u"].push_back(u[i]);
+  }
+  return out;
+}
+
+JointExperiment::JointExperiment(Plant& plant, std::uint64_t seed, ExperimentConfig config)
+    : plant_(plant), seed_(seed), config_(std::move(config)) {
+  const auto& info = plant_.info();
+  joint_ = info.channels.at(config_.channel).name;
+  period_ = info.control_period;
+  limit_ = info.channels[config_.channel].effort_limit;
+  plant_.reset(seed_);
+  plant_.observe(obs_);
+  operating_point_ = obs_.q_ref;  // the plant's initial reference
+  effort_.assign(info.channels.size(), 0.0);
+}
+
+void JointExperiment::fail(const std::string& why) const {
+  throw RuntimeFailure("Ziegler-Nichols on joint '" + joint_ + "': " + why);
+}
+
+void JointExperiment::hold_others(const Observation& obs, std::vector<double>& effort,
+                                  bool include_test) const {
+  const auto& channels = plant_.info().channels;
+  for (std::size_t c = 0; c < channels.size(); ++c) {
+    if (c == config_.channel && !include_test) continue;
+    const double u =
+        config_.hold_kp[c] * (operating_point_[c] - obs.q[c]) - config_.hold_kd[c] * obs.qd[c];
+    effort[c] = std::clamp(u, -channels[c].effort_limit, channels[c].effort_limit);
+  }
+}
+
+double JointExperiment::measure_bias(double settle_time) {
+  plant_.reset(seed_);
+  const auto ticks = static_cast<std::int64_t>(std::llround(settle_time / period_));
+  double sum = 0;
+  std::int64_t counted = 0;
+  for (std::int64_t k = 0; k < ticks; ++k) {
+    plant_.observe(obs_);
+    hold_others(obs_, effort_, true);
+    if (k >= ticks / 2) {
+      sum += effort_[config_.channel];
+      ++counted;
+    }
+    const auto status = plant_.step(effort_);
+    if (!status.ok())
+      fail(std::string("the hold PD did not hold the joint during the settle phase (") +
+           status.detail +
+           "); lower tuning.hold.kp / tuning.hold.kd, or set "
+           "tuning.settle_time: 0 and give tuning.bias");
+  }
+  plant_.observe(obs_);
+  const double drift = std::abs(obs_.q[config_.channel] - operating_point_[config_.channel]);
+  if (!std::isfinite(drift)) fail("the settle phase ended with a non-finite position");
+  return counted ? sum / static_cast<double>(counted) : 0.0;
+}
+
+TrialRecord JointExperiment::p_only_trial(double kp, Trace* trace) {
+  TrialRecord record;
+  record.kp = kp;
+  plant_.reset(seed_);
+  ExtremumDetector detector(config_.noise_band, config_.skip_extrema + config_.fit_extrema + 4);
+  const auto ticks = static_cast<std::int64_t>(std::llround(config_.max_duration / period_));
+  const std::size_t c = config_.channel;
+  if (trace) {
+    trace->t.clear();
+    trace->q.clear();
+    trace->u.clear();
+  }
+  for (std::int64_t k = 0; k < ticks; ++k) {
+    plant_.observe(obs_);
+    hold_others(obs_, effort_, false);
+    const double u = config_.bias + config_.excitation + kp * (operating_point_[c] - obs_.q[c]);
+    if (std::abs(u) > limit_) {
+      record.growth_per_period = kInf;
+      record.outcome = "saturated at t = " + number(obs_.time) + " s";
+      return record;
+    }
+    effort_[c] = u;
+    detector.add(obs_.time, obs_.q[c]);
+    if (trace) {
+      trace->t.push_back(obs_.time);
+      trace->q.push_back(obs_.q[c]);
+      trace->u.push_back(u);
+    }
+    const auto status = plant_.step(effort_);
+    if (!status.ok()) {
+      record.growth_per_period = kInf;
+      record.outcome = std::string("plant stopped: ") + status.detail;
+      return record;
+    }
+    if (detector.extrema().size() >= config_.skip_extrema + config_.fit_extrema + 1) break;
+  }
+  const auto estimate = analyse_extrema(detector.extrema(), config_.skip_extrema);
+  if (!estimate.oscillating) {
+    record.growth_per_period = -kInf;
+    record.outcome = "no oscillation (" + std::to_string(detector.extrema().size()) + " extrema)";
+    return record;
+  }
+  record.growth_per_period = estimate.growth_per_period;
+  record.period = estimate.period;
+  record.outcome = "oscillating";
+  return record;
+}
+
+UltimateGainResult JointExperiment::ultimate_gain() {
+  UltimateGainResult result;
+  Trace trace, best_trace;
+  double best_growth = kInf;
+  auto run = [&](double kp) {
+    auto record = p_only_trial(kp, &trace);
+    result.trials.push_back(record);
+    if (std::isfinite(record.growth_per_period) &&
+        std::abs(record.growth_per_period) < best_growth) {
+      best_growth = std::abs(record.growth_per_period);
+      std::swap(best_trace, trace);
+    }
+    return record;
+  };
+  auto too_many = [&] { return static_cast<int>(result.trials.size()) >= config_.max_trials; };
+
+  // Bracket: lo decays, hi grows (or saturates).
+  constexpr double kFactor = 2.0;
+  TrialRecord lo, hi;
+  TrialRecord first = run(config_.gain_start);
+  if (first.growth_per_period < 0) {
+    lo = first;
+    for (;;) {
+      const double kp = lo.kp * kFactor;
+      if (kp > config_.gain_max || too_many())
+        fail("no sustained oscillation for Kp up to tuning.gain_max = " + number(config_.gain_max) +
+             " (at Kp = " + number(lo.kp) + ": " + lo.outcome + "). " + kWhatToEnable);
+      TrialRecord r = run(kp);
+      if (r.growth_per_period < 0)
+        lo = r;
+      else {
+        hi = r;
+        break;
+      }
+    }
+  } else {
+    hi = first;
+    for (;;) {
+      const double kp = hi.kp / kFactor;
+      if (kp < config_.gain_min || too_many())
+        fail("the loop is unstable (or saturates) for every Kp down to tuning.gain_min = " +
+             number(config_.gain_min) + " (at Kp = " + number(hi.kp) + ": " + hi.outcome +
+             "); lower tuning.gain_min or tuning.excitation, or give tuning.bias for a static "
+             "load");
+      TrialRecord r = run(kp);
+      if (r.growth_per_period >= 0)
+        hi = r;
+      else {
+        lo = r;
+        break;
+      }
+    }
+  }
+
+  // Refine on x = ln Kp: Illinois regula falsi while both ends have finite growth, else bisection.
+  int retained = 0;  // +1: lo kept twice in a row, -1: hi kept twice
+  double g_lo = lo.growth_per_period, g_hi = hi.growth_per_period;
+  while (hi.kp / lo.kp - 1.0 > config_.tolerance && !too_many()) {
+    const double x_lo = std::log(lo.kp), x_hi = std::log(hi.kp);
+    double x = 0.5 * (x_lo + x_hi);
+    if (std::isfinite(g_lo) && std::isfinite(g_hi)) {
+      x = x_lo - g_lo * (x_hi - x_lo) / (g_hi - g_lo);
+      const double margin = 0.01 * (x_hi - x_lo);
+      x = std::clamp(x, x_lo + margin, x_hi - margin);
+    }
+    TrialRecord r = run(std::exp(x));
+    if (std::abs(r.growth_per_period) < 1e-7) {
+      lo = hi = r;
+      g_lo = g_hi = r.growth_per_period;
+      break;
+    }
+    if (r.growth_per_period < 0) {
+      lo = r;
+      g_lo = r.growth_per_period;
+      if (retained == -1) g_hi *= 0.5;
+      retained = -1;
+    } else {
+      hi = r;
+      g_hi = r.growth_per_period;
+      if (retained == 1) g_lo *= 0.5;
+      retained = 1;
+    }
+  }
+
+  // Interpolate the zero-growth point between the final bracket ends.
+  const bool both = std::isfinite(lo.growth_per_period) && std::isfinite(hi.growth_per_period) &&
+                    hi.growth_per_period != lo.growth_per_period;
+  double weight = 0.5;  // share of hi
+  if (both) weight = -lo.growth_per_period / (hi.growth_per_period - lo.growth_per_period);
+  weight = std::clamp(weight, 0.0, 1.0);
+  result.ku = std::exp((1 - weight) * std::log(lo.kp) + weight * std::log(hi.kp));
+  if (lo.period > 0 && hi.period > 0)
+    result.tu = (1 - weight) * lo.period + weight * hi.period;
+  else
+    result.tu = std::max(lo.period, hi.period);
+  if (!(result.tu > 0))
+    fail("the Kp bracket [" + number(lo.kp) + ", " + number(hi.kp) +
+         "] closed without a measurable oscillation period (" + hi.outcome + "). " + kWhatToEnable);
+  if (result.tu < kMinSamplesPerPeriod * period_)
+    fail("the oscillation at Kp = " + number(result.ku) + " has a period of " + number(result.tu) +
+         " s, only " + number(result.tu / period_) +
+         " control periods: it comes from the sample-and-hold, not from the plant. " +
+         kWhatToEnable);
+  result.trace = std::move(best_trace);
+  return result;
+}
+
+RelayResult JointExperiment::relay() {
+  RelayResult result;
+  plant_.reset(seed_);
+  const std::size_t c = config_.channel;
+  const auto ticks = static_cast<std::int64_t>(std::llround(config_.max_duration / period_));
+  double bias = config_.bias;
+  const double eps = config_.relay_hysteresis;
+  int state = +1;
+  double last_up = -1, sum_u = 0, q_max = -kInf, q_min = kInf;
+  std::int64_t samples = 0;
+  std::vector<double> periods, amplitudes;
+  double d_applied = 0;
+  Trace& trace = result.trace;
+  constexpr std::size_t kWarmupPeriods = 2, kCompare = 3;
+  for (std::int64_t k = 0; k < ticks; ++k) {
+    plant_.observe(obs_);
+    hold_others(obs_, effort_, false);
+    const double e = operating_point_[c] - obs_.q[c];
+    if (state > 0 && e < -eps) state = -1;
+    if (state < 0 && e > eps) {
+      state = +1;
+      // An upward switch closes a period.
+      if (last_up >= 0) {
+        periods.push_back(obs_.time - last_up);
+        amplitudes.push_back(0.5 * (q_max - q_min));
+        if (config_.relay_adapt_bias && samples > 0) bias = sum_u / static_cast<double>(samples);
+      }
+      last_up = obs_.time;
+      sum_u = 0;
+      samples = 0;
+      q_max = -kInf;
+      q_min = kInf;
+      const std::size_t n = periods.size();
+      if (n >= kWarmupPeriods + kCompare) {
+        bool converged = true;
+        for (std::size_t i = n - kCompare; i + 1 < n; ++i) {
+          converged = converged && std::abs(periods[i] - periods[n - 1]) <= 0.01 * periods[n - 1] &&
+                      std::abs(amplitudes[i] - amplitudes[n - 1]) <= 0.01 * amplitudes[n - 1];
+        }
+        if (converged) break;
+      }
+    }
+    const double d = std::min(config_.relay_amplitude, limit_ - std::abs(bias));
+    if (!(d > 0))
+      fail("the relay has no room: bias " + number(bias) + " leaves nothing of the effort limit " +
+           number(limit_) + " for tuning.relay.amplitude");
+    d_applied = d;
+    const double u = bias + state * d;
+    effort_[c] = u;
+    if (last_up >= 0) {
+      sum_u += u;
+      ++samples;
+      q_max = std::max(q_max, obs_.q[c]);
+      q_min = std::min(q_min, obs_.q[c]);
+    }
+    trace.t.push_back(obs_.time);
+    trace.q.push_back(obs_.q[c]);
+    trace.u.push_back(u);
+    const auto status = plant_.step(effort_);
+    if (!status.ok())
+      fail(std::string("the plant stopped during the relay experiment: ") + status.detail);
+  }
+  const std::size_t n = periods.size();
+  if (n < kWarmupPeriods + kCompare)
+    fail("the relay produced no sustained oscillation within tuning.max_duration = " +
+         number(config_.max_duration) + " s (" + std::to_string(n) + " periods). " + kWhatToEnable);
+  double period = 0, amplitude = 0;
+  for (std::size_t i = n - kCompare; i < n; ++i) {
+    period += periods[i] / kCompare;
+    amplitude += amplitudes[i] / kCompare;
+  }
+  if (period < kMinSamplesPerPeriod * period_)
+    fail("the relay limit cycle has a period of " + number(period) + " s, only " +
+         number(period / period_) +
+         " control periods: it comes from the sample-and-hold, not from the plant. " +
+         kWhatToEnable);
+  if (!(amplitude > 0)) fail("the relay limit cycle has zero amplitude");
+  result.amplitude = amplitude;
+  result.relay_amplitude = d_applied;
+  result.bias = bias;
+  result.periods = static_cast<int>(n);
+  result.tu = period;
+  result.ku = 4 * d_applied / (std::numbers::pi * amplitude);
+  return result;
+}
+
+}  // namespace simtune::pid

@@ -1,0 +1,33 @@
+#pragma once
+// Ziegler-Nichols tuning of the `pid` controller: the tuning.* parameters, and the tuner that runs
+// one experiment per owned joint on fresh plants and turns Ku, Tu into gains.
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "simtune/controller.hpp"
+#include "simtune/parameters.hpp"
+#include "simtune/plant.hpp"
+#include "zn_experiment.hpp"
+
+namespace simtune::pid {
+
+void add_tuning_parameters(Schema& schema);
+
+class ZieglerNicholsTuner {
+ public:
+  ZieglerNicholsTuner(const Parameters& params, const PlantInfo& info,
+                      std::span<const std::size_t> channels);
+  // Returns the parameters with kp, ki, kd filled and tuning.method = none, and the report.
+  Calibration run(Experiment& experiment);
+
+  // The experiment settings of owned joint j on a plant with `info` (exposed for tests).
+  [[nodiscard]] ExperimentConfig config_for(std::size_t j, const PlantInfo& info) const;
+
+ private:
+  const Parameters& params_;
+  PlantInfo info_;
+  std::vector<std::size_t> channels_;
+};
+
+}  // namespace simtune::pid
