@@ -1,0 +1,205 @@
+// The simtune binary: exit codes, JSON listings, located errors, and a study killed with SIGKILL
+// at several points and resumed each time, ending with the same summary as an uninterrupted run.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fcntl.h>
+
+#include <chrono>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "test_support.hpp"
+
+namespace simtune {
+namespace {
+
+std::string simtune_cmd() {
+  return std::string(SIMTUNE_BINARY) + " --plugin-path " + testing::plugin_dir("good").string();
+}
+
+TEST(Cli, PluginsJsonListsTheTestPlugins) {
+  std::string out;
+  ASSERT_EQ(testing::run_command(simtune_cmd() + " plugins --json 2>/dev/null", &out), 0) << out;
+  const auto list = nlohmann::json::parse(out.substr(out.find('[')));
+  bool found = false;
+  for (const auto& p : list) {
+    for (const char* key : {"name", "kind", "version", "summary", "library"})
+      EXPECT_TRUE(p.contains(key)) << key;
+    if (p["name"] == "test.oscillator") {
+      found = true;
+      EXPECT_EQ(p["kind"], "plant");
+    }
+  }
+  EXPECT_TRUE(found);
+}
+
+TEST(Cli, CheckBadSpecExitsTwoNamingLineAndKey) {
+  testing::TempDir tmp;
+  const auto spec = tmp.write("bad.yaml", R"(spec_version: 1
+plant: {plugin: test.oscillator, stiffness: soft}
+controllers:
+  c: [{plugin: test.pd, joints: all}]
+study:
+  - {stage: compare, controllers: [c]}
+objective: {plugin: test.iae}
+)");
+  std::string out;
+  EXPECT_EQ(testing::run_command(simtune_cmd() + " check " + spec.string(), &out), 2);
+  EXPECT_NE(out.find(spec.string() + ":2:"), std::string::npos) << out;
+  EXPECT_NE(out.find("plant.stiffness"), std::string::npos) << out;
+  EXPECT_NE(out.find("'soft'"), std::string::npos) << out;
+}
+
+TEST(Cli, DescribeShowsUnitsAndBounds) {
+  std::string out;
+  ASSERT_EQ(testing::run_command(simtune_cmd() + " describe test.oscillator --json", &out), 0);
+  const auto j = nlohmann::json::parse(out.substr(out.find('{')));
+  bool found = false;
+  for (const auto& p : j["parameters"])
+    if (p["name"] == "stiffness") {
+      found = true;
+      EXPECT_EQ(p["unit"], "N/m");
+      EXPECT_EQ(p["min"], 0.0);
+    }
+  EXPECT_TRUE(found);
+  EXPECT_EQ(testing::run_command(simtune_cmd() + " describe no.such.plugin", &out), 2);
+}
+
+TEST(Cli, HelpOnEveryCommand) {
+  for (const char* cmd : {"plugins", "describe", "check", "run", "bench", "report"}) {
+    std::string out;
+    EXPECT_EQ(testing::run_command(std::string(SIMTUNE_BINARY) + " " + cmd + " --help", &out), 0)
+        << cmd;
+    EXPECT_NE(out.find("Usage"), std::string::npos) << cmd << ": " << out;
+  }
+}
+
+// A study slow enough to be killed mid-way: each trial integrates a stiff-ish oscillator finely.
+const char* kSlowStudy = R"(spec_version: 1
+name: kill-and-resume
+seed: 5
+plant: {plugin: test.oscillator, duration: 2.0, substeps: 4000}
+controllers:
+  baseline: [{plugin: test.pd, joints: all, kp: 2.0, kd: 0.5}]
+objective: {plugin: test.iae}
+study:
+  - stage: tune
+    from: baseline
+    joints: [x]
+    candidate:
+      plugin: test.pd
+      search: {kp: [0.5, 40.0, log], kd: [0.05, 10.0, log]}
+    optimizer: {plugin: test.random, evaluations: 30}
+  - {stage: compare, controllers: [baseline, tuned]}
+)";
+
+std::int64_t journal_trials(const std::filesystem::path& file) {
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(file.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+    sqlite3_close(db);
+    return -1;
+  }
+  sqlite3_busy_timeout(db, 1000);
+  sqlite3_stmt* s = nullptr;
+  std::int64_t n = -1;
+  if (sqlite3_prepare_v2(db, "SELECT COUNT(*) FROM trials", -1, &s, nullptr) == SQLITE_OK &&
+      sqlite3_step(s) == SQLITE_ROW)
+    n = sqlite3_column_int64(s, 0);
+  sqlite3_finalize(s);
+  sqlite3_close(db);
+  return n;
+}
+
+pid_t spawn(const std::vector<std::string>& args) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    ::dup2(devnull, 1);
+    ::dup2(devnull, 2);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+nlohmann::json comparable_summary(const std::filesystem::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  auto s = nlohmann::json::parse(in);
+  nlohmann::json out;
+  out["compare_cost"] = {s["compare"]["baseline"]["cost"], s["compare"]["tuned"]["cost"]};
+  for (const auto& st : s["stages"])
+    if (st.contains("joints"))
+      for (const auto& j : st["joints"])
+        out["tuned"].push_back({j["best_cost"], j["best_parameters"], j["history"]});
+  out["sets"] = s["sets"];
+  out["trials"] = s["trials"];
+  return out;
+}
+
+TEST(Cli, KilledStudyResumesToTheUninterruptedResult) {
+  testing::TempDir tmp;
+  const auto spec = tmp.write("study.yaml", kSlowStudy);
+  std::string out;
+  ASSERT_EQ(testing::run_command(simtune_cmd() + " run " + spec.string() + " --jobs 1 --out " +
+                                     (tmp.path() / "ref").string(),
+                                 &out),
+            0)
+      << out;
+  const auto reference = comparable_summary(tmp.path() / "ref");
+
+  const auto dir = tmp.path() / "killed";
+  const auto journal = dir / "journal.sqlite";
+  const std::vector<std::string> base = {SIMTUNE_BINARY, "--plugin-path",
+                                         testing::plugin_dir("good").string(), "run",
+                                         spec.string(), "--jobs", "1", "--out", dir.string()};
+  int kills = 0;
+  bool finished = false;
+  for (int attempt = 0; attempt < 12 && !finished; ++attempt) {
+    auto args = base;
+    if (attempt > 0) args.push_back("--resume");
+    const std::int64_t before = std::max<std::int64_t>(0, journal_trials(journal));
+    const pid_t pid = spawn(args);
+    // Kill once a few more trials have landed (a different point each time).
+    const std::int64_t target = before + 1 + attempt % 3;
+    int status = 0;
+    bool exited = false;
+    for (int i = 0; i < 4000; ++i) {
+      if (::waitpid(pid, &status, WNOHANG) == pid) {
+        exited = true;
+        break;
+      }
+      if (journal_trials(journal) >= target) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    if (!exited) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      ++kills;
+      continue;
+    }
+    ASSERT_TRUE(WIFEXITED(status));
+    ASSERT_EQ(WEXITSTATUS(status), 0);
+    finished = true;
+  }
+  if (!finished) {
+    ASSERT_EQ(testing::run_command(simtune_cmd() + " run " + spec.string() +
+                                       " --jobs 1 --resume --out " + dir.string(),
+                                   &out),
+              0)
+        << out;
+  }
+  EXPECT_GE(kills, 3);
+  EXPECT_EQ(comparable_summary(dir), reference);
+  EXPECT_EQ(journal_trials(journal), 32);  // every trial exactly once
+}
+
+}  // namespace
+}  // namespace simtune
