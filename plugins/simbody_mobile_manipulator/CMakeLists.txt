@@ -1,0 +1,47 @@
+# simbody_mobile_manipulator: the study's plant (UR5 + MiR100 + BH282 + drill) on Debian's Simbody,
+# urdfdom, FCL and yaml-cpp. The implementation is a static library shared by the plugin module,
+# the physics tests and bench/plant.
+find_package(Simbody REQUIRED CONFIG)
+find_package(urdfdom REQUIRED CONFIG)
+find_package(fcl REQUIRED CONFIG)
+
+add_library(simtune_mobile_manipulator_impl STATIC
+  src/actuator_model.cpp
+  src/base_trajectory.cpp
+  src/collision_monitor.cpp
+  src/integrator_choice.cpp
+  src/joint_reference.cpp
+  src/mobile_manipulator_plant.cpp
+  src/multibody_model.cpp
+  src/robot_description.cpp
+  src/scenario.cpp
+  src/sensor_model.cpp
+  src/simbody_simulation.cpp)
+add_library(simtune::mobile_manipulator_impl ALIAS simtune_mobile_manipulator_impl)
+set_target_properties(simtune_mobile_manipulator_impl PROPERTIES
+  POSITION_INDEPENDENT_CODE ON
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON)
+target_include_directories(simtune_mobile_manipulator_impl PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(simtune_mobile_manipulator_impl SYSTEM PUBLIC
+  ${Simbody_INCLUDE_DIR} ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(simtune_mobile_manipulator_impl
+  PUBLIC simtune::core simtune::build_options ${Simbody_LIBRARIES} Eigen3::Eigen
+  PRIVATE ${urdfdom_LIBRARIES} fcl yaml-cpp)
+# Debian's libsimbody is built with asserts on: its users must not define NDEBUG (DESIGN.md 9).
+simtune_no_ndebug(simtune_mobile_manipulator_impl)
+# Simbody 3.7's headers are not valid C++20 (ambiguous reversed operator== on its index types):
+# the three translation units that include them are C++17; the rest of the plugin is C++20 and
+# sees Simbody only through simbody_simulation.hpp.
+set_source_files_properties(src/multibody_model.cpp src/integrator_choice.cpp
+  src/simbody_simulation.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
+
+simtune_add_plugin(NAME simbody_mobile_manipulator
+  SOURCES src/plugin.cpp
+  LIBRARIES simtune_mobile_manipulator_impl
+  USES_SIMBODY)
+
+if(SIMTUNE_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,82 @@
+#pragma once
+// simbody.mobile_manipulator: a robot arm (URDF) on a kinematically prescribed mobile base, with a
+// scenario (base motion, joint references, events, payload), realistic drives and sensors, a
+// choice of Simbody integrators and an FCL clearance monitor. See docs/plant.md.
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "actuator_model.hpp"
+#include "collision_monitor.hpp"
+#include "robot_description.hpp"
+#include "scenario.hpp"
+#include "sensor_model.hpp"
+#include "simbody_simulation.hpp"
+#include "simtune/parameters.hpp"
+#include "simtune/plant.hpp"
+
+namespace simtune::mobile_manipulator {
+
+enum class ReferenceMode { kScenario, kHold };
+
+class MobileManipulatorPlant final : public Plant {
+ public:
+  static Schema schema();
+  explicit MobileManipulatorPlant(const Parameters& params);
+  ~MobileManipulatorPlant() override;
+  MobileManipulatorPlant(const MobileManipulatorPlant&) = delete;
+  MobileManipulatorPlant& operator=(const MobileManipulatorPlant&) = delete;
+
+  [[nodiscard]] const PlantInfo& info() const override { return info_; }
+  void reset(std::uint64_t seed) override;
+  void observe(Observation& out) const override;
+  StepStatus step(std::span<const double> effort) override;
+  [[nodiscard]] nlohmann::json episode_stats() const override;
+
+  // For tests and benchmarks: the model behind the plant.
+  [[nodiscard]] const RobotDescription& robot() const { return robot_; }
+  [[nodiscard]] const Scenario& scenario() const { return scenario_; }
+  [[nodiscard]] const SimbodySimulation& simulation() const { return *simulation_; }
+  [[nodiscard]] double time() const { return simulation_->time(); }
+  [[nodiscard]] double total_energy() const { return simulation_->total_energy(); }
+  [[nodiscard]] const std::vector<double>& true_positions() const { return q_true_; }
+  [[nodiscard]] const std::vector<double>& true_velocities() const { return qd_true_; }
+  [[nodiscard]] double payload_mass() const { return payload_mass_; }
+
+ private:
+  StepStatus fail(StepCode code, const char* detail);
+  void check_collisions();
+
+  RobotDescription robot_;
+  Scenario scenario_;
+  PlantInfo info_;
+  ReferenceMode reference_mode_ = ReferenceMode::kScenario;
+  double payload_mass_ = 0;
+  double joint_margin_ = 0.5;
+  std::string integrator_method_;
+  double accuracy_ = 1e-6;
+  double fixed_step_ = 0;
+
+  ActuatorModel actuators_;
+  SensorModel sensor_;
+  std::unique_ptr<SimbodySimulation> simulation_;
+  std::unique_ptr<CollisionMonitor> collisions_;
+  std::size_t collision_every_ = 0;  // ticks between checks; 0 = off
+  bool stop_on_contact_ = false;
+
+  // Episode state.
+  std::uint64_t tick_ = 0;
+  double period_ = 1e-3;
+  std::vector<double> q_true_, qd_true_;
+  std::vector<Eigen::Isometry3d> link_poses_;
+  double clearance_ = 1e300;
+  StepStatus failure_{};
+  char detail_[160] = {};
+  std::chrono::steady_clock::duration wall_{};
+  std::size_t extra_base_ = 0, extra_payload_ = 0, extra_clearance_ = 0, extra_torque_ = 0,
+              extra_true_q_ = 0;
+};
+
+}  // namespace simtune::mobile_manipulator
