@@ -1,7 +1,7 @@
 # `simtune report DIR` runs simtune_report.py with Debian's interpreter, which has
 # python3-matplotlib (a pyenv `python3` earlier on PATH may not).
 set(SIMTUNE_REPORT_PYTHON /usr/bin/python3)
-install(PROGRAMS simtune_report.py DESTINATION ${CMAKE_INSTALL_DATADIR}/simtune/report)
+install(PROGRAMS simtune_report.py DESTINATION ${CMAKE_INSTALL_DATADIR}/simtune)
 
 if(SIMTUNE_BUILD_TESTS)
   if(EXISTS ${SIMTUNE_REPORT_PYTHON})
