@@ -9,6 +9,7 @@
 #include <map>
 #include <sstream>
 
+#include "executor.hpp"
 #include "params_json.hpp"
 #include "parallel.hpp"
 #include "seeds.hpp"
@@ -361,26 +362,42 @@ nlohmann::json run_bench(const Suite& suite, const std::vector<BenchEntry>& entr
       for (std::size_t s = 0; s < entries.size(); ++s)
         jobs.push_back({c, s, static_cast<std::size_t>(k)});
   std::vector<TrialRecord> records(jobs.size());
-  const std::size_t chunk = std::max<std::size_t>(1, options.jobs * 2);
+  std::vector<const TrialFactory*> factory_ptrs;
+  for (const auto& f : factories) factory_ptrs.push_back(f.get());
+  auto executor = options.make_executor ? options.make_executor(factory_ptrs, options.jobs)
+                                        : make_local_executor(factory_ptrs, options.jobs);
+  const std::size_t chunk = std::max<std::size_t>(1, executor->width() * 2);
   for (std::size_t begin = 0; begin < jobs.size(); begin += chunk) {
     const std::size_t end = std::min(jobs.size(), begin + chunk);
-    parallel_for(end - begin, options.jobs, [&](std::size_t off) {
-      const Job& j = jobs[begin + off];
+    std::vector<TrialTask> tasks;
+    std::vector<std::size_t> index_of;
+    for (std::size_t i = begin; i < end; ++i) {
+      const Job& j = jobs[i];
       const auto& sc = suite.cases[j.c];
       const auto& set = entries[j.s].set;
       if (auto saved = journal.find(0, "", static_cast<std::int64_t>(j.k), sc.name, set.name)) {
-        records[begin + off] = *saved;
-        return;
+        records[i] = *saved;
+        continue;
       }
       // The same episode seed for every set on a case: equal terms.
-      const std::uint64_t seed = derive_seed(suite.seed, {hash_name(sc.name), j.k});
-      TrialResult res = factories[j.c]->evaluate(set, seed, nullptr);
-      TrialRecord& r = records[begin + off];
+      TrialTask& task = tasks.emplace_back();
+      task.factory = j.c;
+      task.set = set;
+      task.seed = derive_seed(suite.seed, {hash_name(sc.name), j.k});
+      index_of.push_back(i);
+    }
+    executor->evaluate(tasks);
+    for (std::size_t n = 0; n < tasks.size(); ++n) {
+      const std::size_t i = index_of[n];
+      const Job& j = jobs[i];
+      const auto& sc = suite.cases[j.c];
+      const TrialResult& res = tasks[n].result;
+      TrialRecord& r = records[i];
       r.stage_index = 0;
       r.stage = "bench";
       r.trial = static_cast<std::int64_t>(j.k);
       r.case_name = sc.name;
-      r.controller_set = set.name;
+      r.controller_set = entries[j.s].set.name;
       nlohmann::json overrides = nlohmann::json::object();
       for (const auto& [k, v] : sc.overrides) overrides[k] = render(v);
       r.parameters = overrides;
@@ -390,7 +407,7 @@ nlohmann::json run_bench(const Suite& suite, const std::vector<BenchEntry>& entr
       r.message = res.outcome.message;
       r.metrics = nlohmann::json(res.metrics);
       r.wall_seconds = res.episode.wall_seconds;
-    });
+    }
     for (std::size_t i = begin; i < end; ++i) journal.record(records[i]);
     if (options.progress) {
       const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();

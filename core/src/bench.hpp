@@ -43,6 +43,7 @@ struct BenchOptions {
   bool resume = false;
   bool progress = true;
   std::string baseline;  // set name; empty = first
+  ExecutorFactory make_executor;  // empty: local threads
 };
 
 // A controller set to benchmark and where it came from (a run directory or a spec).

@@ -10,6 +10,7 @@
 #include <limits>
 #include <sstream>
 
+#include "executor.hpp"
 #include "params_json.hpp"
 #include "parallel.hpp"
 #include "seeds.hpp"
@@ -388,6 +389,8 @@ nlohmann::json Study::run() {
       options_.resume ? Journal::resume(journal_file, spec_.hash, spec_.seed, "run")
                       : Journal::create(journal_file, spec_.hash, spec_.seed, "run"));
   if (options_.write_traces) fs::create_directories(options_.out_dir / "traces", ec);
+  executor_ = options_.make_executor ? options_.make_executor({&factory_}, options_.jobs)
+                                     : make_local_executor({&factory_}, options_.jobs);
 
   const PlantInfo& info = factory_.plant_info();
   nlohmann::json summary;
@@ -605,10 +608,31 @@ nlohmann::json Study::run_tune(std::size_t index, const StageSpec& stage) {
         batch[b].unit = asks[b];
         batch[b].physical = space.to_physical(asks[b]);
       }
-      parallel_for(batch.size(), options_.jobs, [&](std::size_t b) {
+      // Trials already in the journal are taken from it (after checking that the optimiser
+      // proposes the same point again); the rest go to the executor together.
+      std::vector<TrialTask> tasks;
+      std::vector<std::size_t> task_of(batch.size(), batch.size());
+      auto fill = [&](TrialRecord& r, std::int64_t trial, const nlohmann::json& params,
+                      const TrialResult& res) {
+        r.stage_index = static_cast<std::int64_t>(index);
+        r.stage = to_string(stage.kind);
+        r.trial = trial;
+        r.joint = label;
+        r.controller_set = stage.output;
+        r.parameters = params;
+        r.ok = res.outcome.ok;
+        r.cost = res.outcome.ok ? res.outcome.cost : std::nan("");
+        r.reason = to_string(res.outcome.reason);
+        r.message = res.outcome.message;
+        r.metrics = nlohmann::json(res.metrics);
+        r.wall_seconds = res.episode.wall_seconds;
+      };
+      std::vector<nlohmann::json> batch_params(batch.size());
+      for (std::size_t b = 0; b < batch.size(); ++b) {
         Evaluated& ev = batch[b];
         const std::int64_t trial = t + static_cast<std::int64_t>(b);
-        nlohmann::json params = nlohmann::json::object();
+        nlohmann::json& params = batch_params[b];
+        params = nlohmann::json::object();
         for (std::size_t d = 0; d < dims.size(); ++d) params[dims[d].name] = ev.physical[d];
         if (auto saved = journal_->find(static_cast<std::int64_t>(index), label, trial, "",
                                         stage.output)) {
@@ -622,7 +646,7 @@ nlohmann::json Study::run_tune(std::size_t index, const StageSpec& stage) {
                   " (was the journal written by another version?)");
           }
           ev.record = *saved;
-          return;
+          continue;
         }
         ResolvedSet candidate = current;
         ResolvedController rc;
@@ -637,27 +661,23 @@ nlohmann::json Study::run_tune(std::size_t index, const StageSpec& stage) {
           if (!why.empty()) invalid += dims[d].name + ": " + why + "; ";
           rc.params.set(dims[d].name, v);
         }
-        TrialResult res;
         if (!invalid.empty()) {
+          TrialResult res;
           res.outcome = Outcome::failure(FailureReason::kInvalidParameters, invalid);
-        } else {
-          candidate.members.push_back(std::move(rc));
-          res = factory_.evaluate(candidate, episode_seed(spec_), nullptr);
+          fill(ev.record, trial, params, res);
+          continue;
         }
-        TrialRecord& r = ev.record;
-        r.stage_index = static_cast<std::int64_t>(index);
-        r.stage = to_string(stage.kind);
-        r.trial = trial;
-        r.joint = label;
-        r.controller_set = stage.output;
-        r.parameters = params;
-        r.ok = res.outcome.ok;
-        r.cost = res.outcome.ok ? res.outcome.cost : std::nan("");
-        r.reason = to_string(res.outcome.reason);
-        r.message = res.outcome.message;
-        r.metrics = nlohmann::json(res.metrics);
-        r.wall_seconds = res.episode.wall_seconds;
-      });
+        candidate.members.push_back(std::move(rc));
+        task_of[b] = tasks.size();
+        TrialTask& task = tasks.emplace_back();
+        task.set = std::move(candidate);
+        task.seed = episode_seed(spec_);
+      }
+      executor_->evaluate(tasks);
+      for (std::size_t b = 0; b < batch.size(); ++b)
+        if (task_of[b] < batch.size())
+          fill(batch[b].record, t + static_cast<std::int64_t>(b), batch_params[b],
+               tasks[task_of[b]].result);
       for (std::size_t b = 0; b < batch.size(); ++b) {
         const TrialRecord& r = batch[b].record;
         journal_->record(r);

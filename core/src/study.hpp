@@ -38,12 +38,19 @@ struct TrialResult {
   EpisodeResult episode;
 };
 
+class TrialExecutor;
+class TrialFactory;
+// Makes the executor for a run from its trial factories and the --jobs value (default: threads).
+using ExecutorFactory = std::function<std::unique_ptr<TrialExecutor>(
+    std::vector<const TrialFactory*> factories, std::size_t jobs)>;
+
 struct RunOptions {
   std::filesystem::path out_dir;
   bool resume = false;
   std::size_t jobs = 0;       // 0: all cores
   bool progress = true;       // progress line on stderr
   bool write_traces = true;
+  ExecutorFactory make_executor;  // empty: local threads
 };
 
 // Builds plants, controller sets and objectives from a validated spec, and evaluates trials.
@@ -99,6 +106,7 @@ class SIMTUNE_API Study {
   RunOptions options_;
   TrialFactory factory_;
   std::unique_ptr<Journal> journal_;
+  std::unique_ptr<TrialExecutor> executor_;
   std::map<std::string, ResolvedSet> sets_;
   std::vector<std::string> set_order_;
   bool had_failures_ = false;
