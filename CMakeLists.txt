@@ -5,6 +5,8 @@ project(simtune VERSION 0.1.0 DESCRIPTION "Design, tune and benchmark robot cont
 option(SIMTUNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SIMTUNE_BUILD_TESTS "Build the test suite" ON)
 option(SIMTUNE_BUILD_BENCH "Build the benchmark programs" ON)
+option(SIMTUNE_FUZZ "Build the libFuzzer targets (clang; tests/fuzz)" OFF)
+option(SIMTUNE_MPI "Build the MPI trial executor when Boost.MPI is found" ON)
 
 # Where everything lands in the build tree: binaries in bin/, first-party plugins in one folder
 # that the simtune binary finds without flags (lib/simtune/plugins, mirroring the install layout).
@@ -31,3 +33,6 @@ endif()
 if(SIMTUNE_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# Install rules and the CMake package for plugin authors (find_package(simtune)).
+include(SimtuneInstall OPTIONAL)

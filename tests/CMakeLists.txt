@@ -25,3 +25,13 @@ target_compile_definitions(core_tests PRIVATE
 add_dependencies(core_tests simtune simtune_plugin_test_plugins simtune_plugin_wrong_abi
   simtune_plugin_duplicate simtune_not_a_plugin)
 gtest_discover_tests(core_tests PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)
+
+# Further test areas, each in its own folder (fuzz, hostile trials, faulty plugins, the
+# out-of-tree plugin, MPI).
+file(GLOB test_areas LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+list(SORT test_areas)
+foreach(dir ${test_areas})
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
