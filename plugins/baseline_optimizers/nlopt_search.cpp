@@ -13,7 +13,8 @@ Schema NloptSearch::schema() {
   Schema s;
   s.choice("method", "bobyqa", {"bobyqa", "neldermead", "cobyla", "sbplx"},
            "NLopt derivative-free local method (LN_BOBYQA, LN_NELDERMEAD, LN_COBYLA, LN_SBPLX)");
-  s.real("initial_step", 0.2, "initial step (trust-region radius or simplex size), unit coordinates")
+  s.real("initial_step", 0.2,
+         "initial step (trust-region radius or simplex size), unit coordinates")
       .with_bounds(1e-4, 0.5);
   s.real("xtol", 1e-4, "relative step tolerance at which one local run stops and a restart begins")
       .with_bounds(1e-12, 0.1);
@@ -23,11 +24,16 @@ Schema NloptSearch::schema() {
 NloptSearch::NloptSearch(const Parameters& params)
     : initial_step_(params.real("initial_step")), xtol_(params.real("xtol")) {
   const std::string& method = params.string("method");
-  if (method == "bobyqa") algorithm_ = nlopt::LN_BOBYQA;
-  else if (method == "neldermead") algorithm_ = nlopt::LN_NELDERMEAD;
-  else if (method == "cobyla") algorithm_ = nlopt::LN_COBYLA;
-  else if (method == "sbplx") algorithm_ = nlopt::LN_SBPLX;
-  else throw ParameterError("method", "unknown NLopt method '" + method + "'");
+  if (method == "bobyqa")
+    algorithm_ = nlopt::LN_BOBYQA;
+  else if (method == "neldermead")
+    algorithm_ = nlopt::LN_NELDERMEAD;
+  else if (method == "cobyla")
+    algorithm_ = nlopt::LN_COBYLA;
+  else if (method == "sbplx")
+    algorithm_ = nlopt::LN_SBPLX;
+  else
+    throw ParameterError("method", "unknown NLopt method '" + method + "'");
 }
 
 NloptSearch::~NloptSearch() { stop_worker(); }

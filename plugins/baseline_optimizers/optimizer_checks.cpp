@@ -18,14 +18,16 @@ void check_begin(const char* who, const SearchSpace& space, std::size_t budget) 
     const auto& guess = space.initial_guesses[g];
     const std::string gkey = key + ".initial_guesses[" + std::to_string(g) + "]";
     if (guess.size() != space.size()) {
-      problems.push_back({{}, gkey,
+      problems.push_back({{},
+                          gkey,
                           "has " + std::to_string(guess.size()) + " coordinates; the space has " +
                               std::to_string(space.size())});
       continue;
     }
     for (std::size_t i = 0; i < guess.size(); ++i)
       if (!std::isfinite(guess[i]) || guess[i] < 0.0 || guess[i] > 1.0)
-        problems.push_back({{}, gkey + "[" + std::to_string(i) + "]",
+        problems.push_back({{},
+                            gkey + "[" + std::to_string(i) + "]",
                             "unit coordinate " + std::to_string(guess[i]) +
                                 " is outside [0, 1] (initial guesses are in unit coordinates)"});
   }
@@ -35,7 +37,8 @@ void check_begin(const char* who, const SearchSpace& space, std::size_t budget) 
 void check_told_point(const char* who, const SearchSpace& space, std::span<const double> unit_x) {
   const std::string key = std::string("optimizer(") + who + ").tell";
   if (unit_x.size() != space.size())
-    throw InputError({{{}, key,
+    throw InputError({{{},
+                       key,
                        "told a point with " + std::to_string(unit_x.size()) +
                            " coordinates; the space has " + std::to_string(space.size())}});
   for (double v : unit_x)

@@ -1,7 +1,8 @@
 // Plugin entry point for the comparator optimisers.
+#include "simtune/plugin.hpp"
+
 #include "nlopt_search.hpp"
 #include "random_search.hpp"
-#include "simtune/plugin.hpp"
 #include "sobol_search.hpp"
 
 SIMTUNE_REGISTER_OPTIMIZER(simtune::optim::RandomSearch, "random_search", "1.0.0",

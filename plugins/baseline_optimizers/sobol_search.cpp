@@ -18,7 +18,8 @@ SobolSearch::SobolSearch(const Parameters& params) : scramble_(params.boolean("s
 void SobolSearch::begin(const SearchSpace& space, std::size_t budget, std::uint64_t seed) {
   check_begin("sobol", space, budget);
   if (space.size() > SobolSequence::kMaxDimensions)
-    throw InputError({{{}, "optimizer(sobol)",
+    throw InputError({{{},
+                       "optimizer(sobol)",
                        "the space has " + std::to_string(space.size()) +
                            " dimensions; the Sobol' generator supports up to " +
                            std::to_string(SobolSequence::kMaxDimensions)}});

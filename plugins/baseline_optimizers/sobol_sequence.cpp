@@ -89,7 +89,8 @@ void SobolSequence::next(double* out) {
     for (std::size_t j = 0; j < dims_; ++j) state_[j] ^= directions_[j][bit];
   }
   constexpr double kScale = 1.0 / 4294967296.0;  // 2^-32
-  for (std::size_t j = 0; j < dims_; ++j) out[j] = static_cast<double>(state_[j] ^ shift_[j]) * kScale;
+  for (std::size_t j = 0; j < dims_; ++j)
+    out[j] = static_cast<double>(state_[j] ^ shift_[j]) * kScale;
   ++index_;
 }
 

@@ -1,5 +1,6 @@
 // Plugin entry point for the synthetic benchmark problems.
 #include "simtune/plugin.hpp"
+
 #include "synthetic_problem.hpp"
 
 SIMTUNE_REGISTER_PROBLEM(simtune::synthetic::SyntheticProblem, "synthetic", "1.0.0",

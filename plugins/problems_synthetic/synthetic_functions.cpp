@@ -13,8 +13,8 @@ constexpr double kPi = std::numbers::pi;
 // Hartmann family: f(x) = -sum_i alpha_i exp(-sum_j A_ij (x_j - P_ij)^2), constants from
 // Surjanovic & Bingham (hart3.m, hart6.m).
 constexpr std::array<double, 4> kHartmannAlpha{1.0, 1.2, 3.0, 3.2};
-constexpr std::array<std::array<double, 3>, 4> kHartmann3A{{
-    {3.0, 10.0, 30.0}, {0.1, 10.0, 35.0}, {3.0, 10.0, 30.0}, {0.1, 10.0, 35.0}}};
+constexpr std::array<std::array<double, 3>, 4> kHartmann3A{
+    {{3.0, 10.0, 30.0}, {0.1, 10.0, 35.0}, {3.0, 10.0, 30.0}, {0.1, 10.0, 35.0}}};
 constexpr std::array<std::array<double, 3>, 4> kHartmann3P{{{0.3689, 0.1170, 0.2673},
                                                             {0.4699, 0.4387, 0.7470},
                                                             {0.1091, 0.8732, 0.5547},
@@ -69,8 +69,7 @@ std::vector<FunctionInfo> make_functions() {
   // centre bias.
   list.push_back(
       {Function::kRosenbrock5, "rosenbrock5", cube("x", 5, -5.0, 10.0), 0.0, {{1, 1, 1, 1, 1}}});
-  list.push_back(
-      {Function::kAckley5, "ackley5", cube("x", 5, -3.0, 7.0), 0.0, {{0, 0, 0, 0, 0}}});
+  list.push_back({Function::kAckley5, "ackley5", cube("x", 5, -3.0, 7.0), 0.0, {{0, 0, 0, 0, 0}}});
   return list;
 }
 
@@ -139,11 +138,16 @@ double ackley(std::span<const double> x) {
 
 double evaluate(Function function, std::span<const double> x) {
   switch (function) {
-    case Function::kBranin: return branin(x);
-    case Function::kHartmann3: return hartmann3(x);
-    case Function::kHartmann6: return hartmann6(x);
-    case Function::kRosenbrock5: return rosenbrock(x);
-    case Function::kAckley5: return ackley(x);
+    case Function::kBranin:
+      return branin(x);
+    case Function::kHartmann3:
+      return hartmann3(x);
+    case Function::kHartmann6:
+      return hartmann6(x);
+    case Function::kRosenbrock5:
+      return rosenbrock(x);
+    case Function::kAckley5:
+      return ackley(x);
   }
   throw std::logic_error("unhandled synthetic function");
 }

@@ -19,10 +19,10 @@ enum class Function { kBranin, kHartmann3, kHartmann6, kRosenbrock5, kAckley5 };
 // Everything a benchmark needs to know about one function.
 struct FunctionInfo {
   Function function;
-  std::string name;                              // "branin", "hartmann3", ...
-  std::vector<Dimension> box;                    // physical search box
-  double minimum;                                // known global minimum value
-  std::vector<std::vector<double>> minimisers;   // known global minimisers (physical)
+  std::string name;                             // "branin", "hartmann3", ...
+  std::vector<Dimension> box;                   // physical search box
+  double minimum;                               // known global minimum value
+  std::vector<std::vector<double>> minimisers;  // known global minimisers (physical)
 };
 
 // All functions, in a fixed order (the order of `function_names()`).

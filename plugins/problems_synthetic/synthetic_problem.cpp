@@ -32,7 +32,8 @@ Outcome SyntheticProblem::evaluate(std::span<const double> physical_x) {
                                 std::to_string(physical_x.size()));
   const double value = synthetic::evaluate(info_->function, physical_x);
   if (!std::isfinite(value))
-    return Outcome::failure(FailureReason::kNonFinite, info_->name + " returned a non-finite value");
+    return Outcome::failure(FailureReason::kNonFinite,
+                            info_->name + " returned a non-finite value");
   return Outcome::success(value);
 }
 

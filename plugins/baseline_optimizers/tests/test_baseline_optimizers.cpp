@@ -117,8 +117,10 @@ TEST(NloptSearch, FailuresArePenalisedAndBatchesAreFilled) {
     EXPECT_NE(batch[0], batch[1]);
     for (const auto& x : batch) {
       // The half u0 > 0.7 "diverges".
-      if (x[0] > 0.7) opt->tell(x, Outcome::failure(FailureReason::kDiverged, "test"));
-      else opt->tell(x, Outcome::success(quadratic(x)));
+      if (x[0] > 0.7)
+        opt->tell(x, Outcome::failure(FailureReason::kDiverged, "test"));
+      else
+        opt->tell(x, Outcome::success(quadratic(x)));
     }
   }
 }

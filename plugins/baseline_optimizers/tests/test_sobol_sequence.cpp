@@ -14,7 +14,7 @@ namespace {
 TEST(SobolSequence, FirstPointsOfTheTwoDimensionalSequence) {
   // Unscrambled Sobol' points 0..7 in two dimensions (Bratley & Fox 1988; the same as SciPy's
   // scipy.stats.qmc.Sobol(d=2, scramble=False)).
-  const double expected[8][2] = {{0, 0},         {0.5, 0.5},     {0.75, 0.25},  {0.25, 0.75},
+  const double expected[8][2] = {{0, 0},         {0.5, 0.5},     {0.75, 0.25},   {0.25, 0.75},
                                  {0.375, 0.375}, {0.875, 0.875}, {0.625, 0.125}, {0.125, 0.625}};
   SobolSequence sobol(2);
   for (const auto& e : expected) {
@@ -59,8 +59,8 @@ TEST(SobolSequence, FirstTwoDimensionsFormAZeroMTwoNet) {
         const double nx = std::ldexp(1.0, a), ny = std::ldexp(1.0, m - a);
         std::set<std::pair<long, long>> boxes;
         for (const auto& p : points)
-          boxes.insert({static_cast<long>(std::floor(p[0] * nx)),
-                        static_cast<long>(std::floor(p[1] * ny))});
+          boxes.insert(
+              {static_cast<long>(std::floor(p[0] * nx)), static_cast<long>(std::floor(p[1] * ny))});
         EXPECT_EQ(boxes.size(), n) << "m=" << m << " a=" << a << " seed=" << seed;
       }
     }

@@ -1,0 +1,247 @@
+// bench_optimizers: runs every optimizer on every synthetic problem for S seeds x N evaluations
+// and reports the simple regret (best value found minus the known minimum) at 10, 20 and 30
+// evaluations (median and quartiles over seeds) and the median optimiser overhead per iteration
+// (the time spent in ask + tell, excluding the evaluation itself).
+//
+//   bench_optimizers [--json] [--seeds S] [--evaluations N] [--first-seed K]
+//                    [--optimizers gp_ei,random_search,...] [--problems branin,hartmann6,...]
+//                    [--gp KEY=VALUE ...]   (override gp_ei parameters, e.g. --gp kernel=se_ard)
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "gp_ei_optimizer.hpp"
+#include "nlopt_search.hpp"
+#include "random_search.hpp"
+#include "simtune/error.hpp"
+#include "sobol_search.hpp"
+#include "synthetic_problem.hpp"
+
+namespace {
+
+using simtune::Optimizer;
+using simtune::Parameters;
+using simtune::Schema;
+
+struct OptimizerConfig {
+  std::string name;
+  std::function<std::unique_ptr<Optimizer>()> make;
+};
+
+template <class T>
+std::unique_ptr<Optimizer> build(const std::map<std::string, simtune::Value>& values) {
+  Parameters given;
+  for (const auto& [k, v] : values) given.set(k, v);
+  return std::make_unique<T>(simtune::complete(T::schema(), given));
+}
+
+// Parses "key=value" against the gp_ei schema's declared type.
+std::pair<std::string, simtune::Value> parse_gp_override(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos) throw std::invalid_argument("--gp expects KEY=VALUE, got " + text);
+  const std::string key = text.substr(0, eq), value = text.substr(eq + 1);
+  const Schema schema = simtune::gp::GpEiOptimizer::schema();
+  const auto* spec = schema.find(key);
+  if (!spec) throw std::invalid_argument("gp_ei has no parameter '" + key + "'");
+  switch (spec->type) {
+    case simtune::ParamType::kReal:
+      return {key, std::stod(value)};
+    case simtune::ParamType::kInteger:
+      return {key, static_cast<std::int64_t>(std::stoll(value))};
+    case simtune::ParamType::kBool:
+      return {key, value == "true"};
+    default:
+      return {key, value};
+  }
+}
+
+std::vector<OptimizerConfig> all_optimizers(const std::map<std::string, simtune::Value>& gp) {
+  using simtune::gp::GpEiOptimizer;
+  using simtune::optim::NloptSearch;
+  using simtune::optim::RandomSearch;
+  using simtune::optim::SobolSearch;
+  std::vector<OptimizerConfig> list;
+  list.push_back({"gp_ei", [gp] { return build<GpEiOptimizer>(gp); }});
+  list.push_back({"random_search", [] { return build<RandomSearch>({}); }});
+  list.push_back({"sobol", [] { return build<SobolSearch>({}); }});
+  for (const char* method : {"bobyqa", "neldermead", "cobyla"}) {
+    const std::string m = method;
+    list.push_back({"nlopt_" + m, [m] { return build<NloptSearch>({{"method", m}}); }});
+  }
+  return list;
+}
+
+std::vector<std::string> split(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+double quantile(std::vector<double> values, double q) {  // linear interpolation (type 7)
+  std::sort(values.begin(), values.end());
+  const double pos = q * static_cast<double>(values.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, values.size() - 1);
+  return values[lo] + (pos - static_cast<double>(lo)) * (values[hi] - values[lo]);
+}
+
+struct CaseResult {
+  std::string optimizer, problem;
+  std::vector<std::size_t> checkpoints;
+  std::vector<std::vector<double>> regret;  // [checkpoint][seed]
+  std::vector<double> overhead_ms;          // every iteration of every seed
+};
+
+CaseResult run_case(const OptimizerConfig& config, const std::string& function, std::size_t seeds,
+                    std::uint64_t first_seed, std::size_t evaluations,
+                    const std::vector<std::size_t>& checkpoints) {
+  Parameters given;
+  given.set("function", function);
+  simtune::synthetic::SyntheticProblem problem(
+      simtune::complete(simtune::synthetic::SyntheticProblem::schema(), given));
+  const double minimum = *problem.known_minimum();
+  CaseResult result{
+      config.name, function, checkpoints, std::vector<std::vector<double>>(checkpoints.size()), {}};
+  using Clock = std::chrono::steady_clock;
+  for (std::size_t s = 0; s < seeds; ++s) {
+    auto optimizer = config.make();
+    optimizer->begin(problem.space(), evaluations, first_seed + s);
+    double best = INFINITY;
+    for (std::size_t k = 1; k <= evaluations; ++k) {
+      const auto t0 = Clock::now();
+      const auto u = optimizer->ask();
+      const auto t1 = Clock::now();
+      const auto outcome = problem.evaluate(problem.space().to_physical(u));
+      const auto t2 = Clock::now();
+      optimizer->tell(u, outcome);
+      const auto t3 = Clock::now();
+      result.overhead_ms.push_back(
+          std::chrono::duration<double, std::milli>((t1 - t0) + (t3 - t2)).count());
+      if (outcome.ok) best = std::min(best, outcome.cost);
+      for (std::size_t c = 0; c < checkpoints.size(); ++c)
+        if (checkpoints[c] == k) result.regret[c].push_back(best - minimum);
+    }
+  }
+  return result;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool json = false;
+  std::size_t seeds = 20, evaluations = 30;
+  std::uint64_t first_seed = 1;
+  std::vector<std::string> optimizer_names, problem_names;
+  std::map<std::string, simtune::Value> gp_overrides;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string arg = argv[i];
+      auto value = [&]() -> std::string {
+        if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
+        return argv[++i];
+      };
+      if (arg == "--json")
+        json = true;
+      else if (arg == "--seeds")
+        seeds = std::stoul(value());
+      else if (arg == "--first-seed")
+        first_seed = std::stoull(value());
+      else if (arg == "--evaluations")
+        evaluations = std::stoul(value());
+      else if (arg == "--optimizers")
+        optimizer_names = split(value());
+      else if (arg == "--problems")
+        problem_names = split(value());
+      else if (arg == "--gp")
+        gp_overrides.insert(parse_gp_override(value()));
+      else if (arg == "--help" || arg == "-h") {
+        std::cout << "usage: bench_optimizers [--json] [--seeds S] [--first-seed K] "
+                     "[--evaluations N] [--optimizers a,b] [--problems a,b] [--gp KEY=VALUE]\n";
+        return 0;
+      } else {
+        throw std::invalid_argument("unknown option " + arg);
+      }
+    }
+    if (seeds == 0 || evaluations == 0) throw std::invalid_argument("seeds and evaluations >= 1");
+  } catch (const std::exception& e) {
+    std::cerr << "bench_optimizers: " << e.what() << "\n";
+    return 2;
+  }
+
+  const auto optimizers = all_optimizers(gp_overrides);
+  std::vector<const OptimizerConfig*> chosen;
+  for (const auto& o : optimizers)
+    if (optimizer_names.empty() ||
+        std::find(optimizer_names.begin(), optimizer_names.end(), o.name) != optimizer_names.end())
+      chosen.push_back(&o);
+  const auto& names = simtune::synthetic::function_names();
+  for (const auto& p : problem_names)
+    if (std::find(names.begin(), names.end(), p) == names.end()) {
+      std::cerr << "bench_optimizers: unknown problem '" << p << "'\n";
+      return 2;
+    }
+  for (const auto& o : optimizer_names)
+    if (std::none_of(optimizers.begin(), optimizers.end(),
+                     [&](const auto& c) { return c.name == o; })) {
+      std::cerr << "bench_optimizers: unknown optimizer '" << o << "'\n";
+      return 2;
+    }
+  if (problem_names.empty()) problem_names = names;
+
+  std::vector<std::size_t> checkpoints;
+  for (std::size_t c : {10, 20, 30})
+    if (c <= evaluations) checkpoints.push_back(c);
+  if (checkpoints.empty() || checkpoints.back() != evaluations) checkpoints.push_back(evaluations);
+
+  nlohmann::json out = nlohmann::json::array();
+  if (!json) {
+    std::printf("%zu seeds x %zu evaluations; simple regret median [q25, q75]\n\n", seeds,
+                evaluations);
+    std::printf("| %-17s | %-11s |", "optimizer", "problem");
+    for (auto c : checkpoints) std::printf(" regret@%-19zu |", c);
+    std::printf(" overhead ms/iter |\n|---|---|");
+    for (std::size_t c = 0; c < checkpoints.size(); ++c) std::printf("---|");
+    std::printf("---|\n");
+  }
+  for (const auto& problem : problem_names) {
+    for (const auto* config : chosen) {
+      const CaseResult r = run_case(*config, problem, seeds, first_seed, evaluations, checkpoints);
+      const double overhead = quantile(r.overhead_ms, 0.5);
+      if (json) {
+        nlohmann::json row{{"optimizer", r.optimizer},
+                           {"problem", r.problem},
+                           {"seeds", seeds},
+                           {"evaluations", evaluations},
+                           {"overhead_ms", overhead}};
+        for (std::size_t c = 0; c < checkpoints.size(); ++c) {
+          const std::string k = std::to_string(checkpoints[c]);
+          row["regret_median_" + k] = quantile(r.regret[c], 0.5);
+          row["regret_q25_" + k] = quantile(r.regret[c], 0.25);
+          row["regret_q75_" + k] = quantile(r.regret[c], 0.75);
+        }
+        out.push_back(row);
+      } else {
+        std::printf("| %-17s | %-11s |", r.optimizer.c_str(), r.problem.c_str());
+        for (std::size_t c = 0; c < checkpoints.size(); ++c)
+          std::printf(" %8.3g [%7.3g, %7.3g] |", quantile(r.regret[c], 0.5),
+                      quantile(r.regret[c], 0.25), quantile(r.regret[c], 0.75));
+        std::printf(" %16.3f |\n", overhead);
+        std::fflush(stdout);
+      }
+    }
+  }
+  if (json) std::cout << out.dump(2) << "\n";
+  return 0;
+}

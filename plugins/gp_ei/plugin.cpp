@@ -1,0 +1,8 @@
+// Plugin entry point for the GP-EI Bayesian optimiser.
+#include "simtune/plugin.hpp"
+
+#include "gp_ei_optimizer.hpp"
+
+SIMTUNE_REGISTER_OPTIMIZER(simtune::gp::GpEiOptimizer, "gp_ei", "1.0.0",
+                           "Gaussian-process Bayesian optimisation with log expected improvement");
+SIMTUNE_PLUGIN_LIBRARY("gp_ei")
