@@ -12,13 +12,30 @@ LocalExecutor::LocalExecutor(std::vector<const TrialFactory*> factories, std::si
 void LocalExecutor::evaluate(std::span<TrialTask> tasks) {
   parallel_for(tasks.size(), jobs_, [&](std::size_t i) {
     TrialTask& t = tasks[i];
-    t.result = factories_.at(t.factory)->evaluate(t.set, t.seed, nullptr);
+    t.result = factories_.at(t.factory)->evaluate(t.set, t.seed, nullptr, t.objective_joints);
   });
 }
 
 std::unique_ptr<TrialExecutor> make_local_executor(std::vector<const TrialFactory*> factories,
                                                    std::size_t jobs) {
   return std::make_unique<LocalExecutor>(std::move(factories), jobs);
+}
+
+nlohmann::json task_to_json(const TrialTask& task, const PlantInfo& info) {
+  return {{"factory", task.factory},
+          {"set_name", task.set.name},
+          {"set", describe_set(task.set, info)},
+          {"seed", task.seed},
+          {"objective_joints", task.objective_joints}};
+}
+
+TrialTask task_from_json(const nlohmann::json& j, const Registry& registry, const PlantInfo& info) {
+  TrialTask t;
+  t.factory = j.at("factory").get<std::size_t>();
+  t.set = set_from_json(j.at("set_name").get<std::string>(), j.at("set"), registry, info, "task");
+  t.seed = j.at("seed").get<std::uint64_t>();
+  t.objective_joints = j.at("objective_joints").get<std::vector<std::string>>();
+  return t;
 }
 
 nlohmann::json result_to_json(const TrialResult& r) {

@@ -19,6 +19,9 @@ struct TrialTask {
   std::size_t factory = 0;  // index into the executor's factories (a bench case; 0 in studies)
   ResolvedSet set;
   std::uint64_t seed = 0;
+  // When not empty, the objective scores only these joints (a tune stage's tuned joints);
+  // applies to objectives whose schema has a `joints` parameter.
+  std::vector<std::string> objective_joints;
   TrialResult result;       // filled by the executor
 };
 
@@ -44,7 +47,11 @@ class SIMTUNE_API LocalExecutor final : public TrialExecutor {
 SIMTUNE_API std::unique_ptr<TrialExecutor> make_local_executor(
     std::vector<const TrialFactory*> factories, std::size_t jobs);
 
-// Wire format of a trial's result (for executors that cross process boundaries).
+// Wire format of a task (factory index, set, seed, objective joints) and of a trial's result, for
+// executors that cross process boundaries. task_from_json rebuilds the set against the registry.
+SIMTUNE_API nlohmann::json task_to_json(const TrialTask& task, const PlantInfo& info);
+SIMTUNE_API TrialTask task_from_json(const nlohmann::json& j, const Registry& registry,
+                                     const PlantInfo& info);
 SIMTUNE_API nlohmann::json result_to_json(const TrialResult& r);
 SIMTUNE_API TrialResult result_from_json(const nlohmann::json& j);
 

@@ -330,7 +330,14 @@ Spec load_spec(const fs::path& file_in) {
         }
       } else if (*kind == "tune" || *kind == "tune_sequential") {
         st.kind = *kind == "tune" ? StageKind::kTune : StageKind::kTuneSequential;
-        r.check_keys(s, path, {"stage", "from", "as", "joints", "candidate", "optimizer"});
+        r.check_keys(s, path, {"stage", "from", "as", "joints", "candidate", "optimizer", "cost_on"});
+        if (auto c = r.scalar(s, "cost_on", path, false)) {
+          if (*c == "tuned_joints") st.objective_on_tuned_joints = true;
+          else if (*c == "all_joints") st.objective_on_tuned_joints = false;
+          else
+            r.error(s["cost_on"], path + ".cost_on",
+                    "unknown value '" + *c + "'; allowed: tuned_joints, all_joints");
+        }
         if (auto f = r.scalar(s, "from", path, true)) {
           st.from = *f;
           check_set(s["from"], path + ".from", st.from);

@@ -67,6 +67,8 @@ struct StageSpec {
   ComponentSpec optimizer;
   std::int64_t evaluations = 20;
   std::int64_t batch = 1;          // points asked at once
+  // Score only the tuned joint(s) while tuning (the study's per-joint J); false: all joints.
+  bool objective_on_tuned_joints = true;
 };
 
 struct EpisodeSettings {

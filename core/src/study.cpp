@@ -80,6 +80,26 @@ std::optional<double> scalar_of(const Parameters& p, const std::string& name) {
   return std::nullopt;
 }
 
+// Runs one call into an optimizer. An optimizer that throws cannot go on proposing points, so the
+// study stops: with a RuntimeFailure (exit code 1) that names the optimizer and the call; every
+// trial recorded before stays in the journal.
+template <class Call>
+auto call_optimizer(const std::string& name, const char* call, Call&& f) -> decltype(f()) {
+  const std::string who = "optimizer '" + name + "' " + call;
+  const char* kept = "; the journal keeps every trial recorded before";
+  try {
+    return f();
+  } catch (const ParameterError&) {
+    throw;
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw RuntimeFailure(who + " threw: " + e.what() + kept);
+  } catch (...) {
+    throw RuntimeFailure(who + " threw an exception not derived from std::exception" + kept);
+  }
+}
+
 std::uint64_t episode_seed(const Spec& spec) {
   // Every evaluation episode of a run uses the same seed: the objective is then a deterministic
   // function of the controller parameters, and tuned and baseline sets meet the same noise.
@@ -189,13 +209,27 @@ ResolvedSet TrialFactory::resolve(const ControllerSetSpec& set) const {
 
 ControllerSet TrialFactory::make_controllers(const ResolvedSet& set) const {
   ControllerSet cs;
-  for (const auto& m : set.members)
-    cs.add(m.record->name, registry_.create<Controller>(*m.record, m.params), m.channels);
+  for (const auto& m : set.members) {
+    Instance<Controller> controller;
+    try {
+      controller = registry_.create<Controller>(*m.record, m.params);
+    } catch (const ParameterError&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw RuntimeFailure("controller '" + m.record->name + "' could not be built: " + e.what());
+    } catch (...) {
+      throw RuntimeFailure("controller '" + m.record->name +
+                           "' could not be built: it threw an exception not derived from "
+                           "std::exception");
+    }
+    cs.add(m.record->name, std::move(controller), m.channels);
+  }
   return cs;
 }
 
 TrialResult TrialFactory::evaluate(const ResolvedSet& set, std::uint64_t seed,
-                                   Trace* keep_trace) const {
+                                   Trace* keep_trace,
+                                   const std::vector<std::string>& objective_joints) const {
   TrialResult r;
   auto failed = [&](FailureReason why, std::string msg) {
     r.outcome = Outcome::failure(why, std::move(msg));
@@ -205,7 +239,12 @@ TrialResult TrialFactory::evaluate(const ResolvedSet& set, std::uint64_t seed,
   try {
     plant = make_plant();
   } catch (const std::exception& e) {
-    return failed(FailureReason::kPlantError, std::string("plant could not be built: ") + e.what());
+    return failed(FailureReason::kPlantError,
+                  "plant '" + spec_.plant.plugin + "' could not be built: " + e.what());
+  } catch (...) {
+    return failed(FailureReason::kPlantError, "plant '" + spec_.plant.plugin +
+                                                  "' could not be built: it threw an exception "
+                                                  "not derived from std::exception");
   }
   ControllerSet cs;
   try {
@@ -214,13 +253,12 @@ TrialResult TrialFactory::evaluate(const ResolvedSet& set, std::uint64_t seed,
     return failed(FailureReason::kInvalidParameters,
                   std::string("parameter '") + e.key() + "': " + e.what());
   } catch (const std::exception& e) {
-    return failed(FailureReason::kControllerError,
-                  std::string("controller could not be built: ") + e.what());
+    return failed(FailureReason::kControllerError, e.what());
   }
   try {
     cs.bind(plant->info());
   } catch (const std::exception& e) {
-    return failed(FailureReason::kControllerError, std::string("bind failed: ") + e.what());
+    return failed(FailureReason::kControllerError, e.what());
   }
   const EpisodeOptions opts = episode_options();
   Trace trace;
@@ -235,7 +273,10 @@ TrialResult TrialFactory::evaluate(const ResolvedSet& set, std::uint64_t seed,
                                                        fmt_cost(r.episode.end_time) + " s)");
   } else {
     try {
-      auto objective = registry_.create<Objective>(*spec_.objective.record, spec_.objective.params);
+      Parameters objective_params = spec_.objective.params;
+      if (!objective_joints.empty() && spec_.objective.record->schema.find("joints"))
+        objective_params.set("joints", objective_joints);
+      auto objective = registry_.create<Objective>(*spec_.objective.record, objective_params);
       Score score = objective->evaluate(trace);
       if (!std::isfinite(score.cost)) {
         r.outcome = Outcome::failure(FailureReason::kObjectiveError,
@@ -248,6 +289,10 @@ TrialResult TrialFactory::evaluate(const ResolvedSet& set, std::uint64_t seed,
     } catch (const std::exception& e) {
       r.outcome = Outcome::failure(FailureReason::kObjectiveError,
                                    "objective '" + spec_.objective.plugin + "' threw: " + e.what());
+    } catch (...) {
+      r.outcome = Outcome::failure(FailureReason::kObjectiveError,
+                                   "objective '" + spec_.objective.plugin +
+                                       "' threw an exception not derived from std::exception");
     }
   }
   if (keep_trace) *keep_trace = std::move(trace);
@@ -482,6 +527,10 @@ nlohmann::json Study::run_calibrate(std::size_t index, const StageSpec& stage) {
         } catch (const std::exception& e) {
           throw RuntimeFailure("calibration of " + name + "[" + std::to_string(m) + "] (" +
                                member.record->name + ") failed: " + e.what());
+        } catch (...) {
+          throw RuntimeFailure("calibration of " + name + "[" + std::to_string(m) + "] (" +
+                               member.record->name +
+                               ") failed: it threw an exception not derived from std::exception");
         }
         result = {{"parameters", to_json(cal.parameters)},
                   {"report", cal.report},
@@ -571,10 +620,15 @@ nlohmann::json Study::run_tune(std::size_t index, const StageSpec& stage) {
       }
       space.initial_guesses.push_back(space.to_unit(guess));
     }
-    auto optimizer = registry_.create<Optimizer>(*stage.optimizer.record, stage.optimizer.params);
+    const std::string& optimizer_name = stage.optimizer.plugin;
+    auto optimizer = call_optimizer(optimizer_name, "could not be built", [&] {
+      return registry_.create<Optimizer>(*stage.optimizer.record, stage.optimizer.params);
+    });
     try {
-      optimizer->begin(space, static_cast<std::size_t>(stage.evaluations),
-                       derive_seed(spec_.seed, {index, hash_name(label), 7}));
+      call_optimizer(optimizer_name, "begin", [&] {
+        optimizer->begin(space, static_cast<std::size_t>(stage.evaluations),
+                         derive_seed(spec_.seed, {index, hash_name(label), 7}));
+      });
     } catch (const ParameterError& e) {
       throw InputError({{stage.optimizer.mark, stage.optimizer.key_path + "." + e.key(), e.what()}});
     } catch (const InputError& e) {
@@ -601,8 +655,10 @@ nlohmann::json Study::run_tune(std::size_t index, const StageSpec& stage) {
     while (t < stage.evaluations) {
       const auto q = static_cast<std::size_t>(
           std::min<std::int64_t>(stage.batch, stage.evaluations - t));
-      std::vector<std::vector<double>> asks =
-          q == 1 ? std::vector<std::vector<double>>{optimizer->ask()} : optimizer->ask_batch(q);
+      std::vector<std::vector<double>> asks = call_optimizer(optimizer_name, "ask", [&] {
+        return q == 1 ? std::vector<std::vector<double>>{optimizer->ask()}
+                      : optimizer->ask_batch(q);
+      });
       std::vector<Evaluated> batch(asks.size());
       for (std::size_t b = 0; b < asks.size(); ++b) {
         batch[b].unit = asks[b];
@@ -672,6 +728,7 @@ nlohmann::json Study::run_tune(std::size_t index, const StageSpec& stage) {
         TrialTask& task = tasks.emplace_back();
         task.set = std::move(candidate);
         task.seed = episode_seed(spec_);
+        if (stage.objective_on_tuned_joints) task.objective_joints = group;
       }
       executor_->evaluate(tasks);
       for (std::size_t b = 0; b < batch.size(); ++b)
@@ -686,7 +743,7 @@ nlohmann::json Study::run_tune(std::size_t index, const StageSpec& stage) {
                                failure_reason_from_string(r.reason).value_or(
                                    FailureReason::kPlantError),
                                r.message);
-        optimizer->tell(batch[b].unit, o);
+        call_optimizer(optimizer_name, "tell", [&] { optimizer->tell(batch[b].unit, o); });
         history.push_back(r.ok ? r.cost : std::nan(""));
         if (r.ok && r.cost < best) {
           best = r.cost;

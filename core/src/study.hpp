@@ -63,8 +63,10 @@ class SIMTUNE_API TrialFactory {
   // Resolves a spec's controller set: joint names to channels (throws InputError).
   [[nodiscard]] ResolvedSet resolve(const ControllerSetSpec& set) const;
   // Runs one episode and scores it; never throws for trial-level faults.
+  // `objective_joints` (if not empty) restricts an objective with a `joints` parameter.
   [[nodiscard]] TrialResult evaluate(const ResolvedSet& set, std::uint64_t seed,
-                                     Trace* keep_trace) const;
+                                     Trace* keep_trace,
+                                     const std::vector<std::string>& objective_joints = {}) const;
   [[nodiscard]] const Spec& spec() const { return spec_; }
   [[nodiscard]] const Registry& registry() const { return registry_; }
   [[nodiscard]] EpisodeOptions episode_options() const;
