@@ -1,0 +1,273 @@
+// The MPI executor end to end, through `mpirun -np 2 simtune ...` on loopback: a study and a
+// bench give the same summary as a single process (the known answer: the same trials with the
+// same seeds), every trial is accounted to a rank, and a worker that dies or hangs mid-trial
+// fails that trial (plant_error / timeout) while the run finishes on rank 0.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <regex>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+class TempDir {
+ public:
+  TempDir() {
+    std::random_device rd;
+    path_ =
+        fs::temp_directory_path() / ("simtune-mpi-" + std::to_string(rd()) + std::to_string(rd()));
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  [[nodiscard]] const fs::path& path() const { return path_; }
+  fs::path write(const std::string& name, const std::string& text) const {
+    std::ofstream(path_ / name) << text;
+    return path_ / name;
+  }
+
+ private:
+  fs::path path_;
+};
+
+struct Outcome {
+  int code = -1;
+  std::string output;  // stdout and stderr
+};
+
+Outcome run(const std::string& command) {
+  Outcome o;
+  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
+  if (!pipe) return o;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, pipe)) o.output += buf;
+  const int status = ::pclose(pipe);
+  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return o;
+}
+
+std::string simtune() {
+  return std::string(SIMTUNE_BINARY) + " --plugin-path " + TEST_PLUGIN_DIR + " --plugin-path " +
+         MPI_TEST_PLUGIN_DIR;
+}
+
+// `env` is a list of VAR=value for rank 0 and the workers (mpirun -x).
+std::string mpirun(int ranks, const std::vector<std::string>& env, bool recovery = false) {
+  std::string cmd = std::string(SIMTUNE_MPIEXEC) + " --oversubscribe --allow-run-as-root";
+  if (recovery) cmd += " --enable-recovery";
+  for (const auto& e : env) cmd += " -x " + e;
+  return cmd + " -np " + std::to_string(ranks) + " ";
+}
+
+nlohmann::json summary(const fs::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  if (!in) return nullptr;
+  return nlohmann::json::parse(in);
+}
+
+// A summary without what differs between two runs of the same work: wall times, the job count.
+nlohmann::json comparable(nlohmann::json s) {
+  std::function<void(nlohmann::json&)> strip = [&](nlohmann::json& j) {
+    if (j.is_object()) {
+      for (auto it = j.begin(); it != j.end();) {
+        const std::string& k = it.key();
+        if (k == "wall_seconds" || k == "jobs" || k.find("wall_seconds") != std::string::npos) {
+          it = j.erase(it);
+        } else {
+          strip(it.value());
+          ++it;
+        }
+      }
+    } else if (j.is_array()) {
+      for (auto& e : j) strip(e);
+    }
+  };
+  strip(s);
+  return s;
+}
+
+// Trials per rank from rank 0's closing line "trials evaluated by rank 0: N, rank 1: M ...".
+std::vector<int> trials_per_rank(const std::string& output) {
+  std::vector<int> counts;
+  const std::regex line("trials evaluated by (.*)");
+  std::smatch m;
+  if (!std::regex_search(output, m, line)) return counts;
+  const std::string text = m[1];
+  const std::regex entry("rank ([0-9]+): ([0-9]+)");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), entry);
+       it != std::sregex_iterator(); ++it)
+    counts.push_back(std::stoi((*it)[2]));
+  return counts;
+}
+
+class MpiTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    // CI runs as root, which mpirun refuses unless told.
+    ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+    ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+#if defined(__SANITIZE_ADDRESS__)
+    // Open MPI frees little of what MPI_Init allocates; LeakSanitizer would fail every rank.
+    ::setenv("ASAN_OPTIONS", "detect_leaks=0", 1);
+#endif
+  }
+  TempDir dir;
+};
+
+const char* kStudy = R"(spec_version: 1
+name: mpi-study
+seed: 11
+plant: {plugin: test.oscillator, duration: 3.0, x0: 1.0}
+controllers:
+  baseline:
+    - {plugin: test.pd, joints: all, kp: 2.0, kd: 0.5}
+objective: {plugin: test.iae, effort_weight: 0.01}
+study:
+  - stage: tune_sequential
+    from: baseline
+    joints: [x]
+    candidate:
+      plugin: test.pd
+      kp: 2.0
+      kd: 0.5
+      search: {kp: [0.5, 40.0, log], kd: [0.05, 10.0, log]}
+    optimizer: {plugin: test.random, evaluations: 12, batch: 4}
+  - {stage: compare, controllers: [baseline, tuned]}
+)";
+
+TEST_F(MpiTest, StudyOnTwoRanksEqualsOneProcess) {
+  const auto spec = dir.write("study.yaml", kStudy);
+  const Outcome one = run(simtune() + " run " + spec.string() + " --jobs 1 --no-traces --out " +
+                          (dir.path() / "one").string());
+  ASSERT_EQ(one.code, 0) << one.output;
+  // Rank 0 only dispatches, so every tuning trial must have crossed to rank 1 and back.
+  const Outcome two =
+      run(mpirun(2, {"SIMTUNE_MPI_ROOT_TRIALS=0"}) + simtune() + " run " + spec.string() +
+          " --jobs 1 --no-traces --out " + (dir.path() / "two").string());
+  ASSERT_EQ(two.code, 0) << two.output;
+  const auto a = summary(dir.path() / "one");
+  const auto b = summary(dir.path() / "two");
+  ASSERT_FALSE(a.is_null());
+  ASSERT_FALSE(b.is_null());
+  EXPECT_EQ(comparable(a), comparable(b));
+  EXPECT_EQ(trials_per_rank(two.output), (std::vector<int>{0, 12})) << two.output;
+  ASSERT_TRUE(a["stages"][0]["joints"][0]["best_cost"].is_number());
+}
+
+const char* kSuite = R"(suite_version: 1
+name: mpi-suite
+seed: 5
+seeds: 2
+plant: {plugin: test.oscillator, duration: 2.0}
+objective: {plugin: test.iae, effort_weight: 0.01}
+grid:
+  x0: [0.5, 1.5]
+)";
+
+std::string sets_spec(const std::string& fault) {
+  return R"(spec_version: 1
+name: mpi-sets
+seed: 3
+plant: {plugin: test.oscillator, duration: 2.0}
+controllers:
+  good:
+    - {plugin: test.pd, joints: all, kp: 3.0, kd: 0.8}
+  fragile:
+    - {plugin: test_mpi.fragile, joints: all, kp: 2.0, kd: 0.5, fault: )" +
+         fault + R"(}
+objective: {plugin: test.iae}
+study:
+  - {stage: compare, controllers: [good, fragile]}
+)";
+}
+
+TEST_F(MpiTest, BenchOnTwoRanksEqualsOneProcess) {
+  const auto suite = dir.write("suite.yaml", kSuite);
+  const auto sets = dir.write("sets.yaml", sets_spec("none"));
+  const std::string args = " bench " + suite.string() + " --controllers " + sets.string();
+  const Outcome one = run(simtune() + args + " --jobs 1 --out " + (dir.path() / "one").string());
+  ASSERT_EQ(one.code, 0) << one.output;
+  const Outcome two =
+      run(mpirun(2, {}) + simtune() + args + " --out " + (dir.path() / "two").string());
+  ASSERT_EQ(two.code, 0) << two.output;
+  const auto a = summary(dir.path() / "one");
+  const auto b = summary(dir.path() / "two");
+  ASSERT_FALSE(a.is_null());
+  ASSERT_FALSE(b.is_null());
+  EXPECT_EQ(comparable(a), comparable(b));
+  ASSERT_EQ(a["results"].size(), 8u);  // 2 cases x 2 seeds x 2 sets
+  const auto counts = trials_per_rank(two.output);
+  ASSERT_EQ(counts.size(), 2u) << two.output;
+  EXPECT_EQ(counts[0] + counts[1], 8) << two.output;
+}
+
+// The first trial of the fragile set goes to the only worker, which dies (SIGKILL) or hangs in
+// it. That trial fails with a reason; the rest run on rank 0 and equal the single-process run.
+void expect_one_lost_trial(const TempDir& dir, const std::string& fault,
+                           const std::vector<std::string>& env, bool recovery,
+                           const std::string& reason, const std::string& phrase) {
+  const auto suite = dir.write("suite.yaml", kSuite);
+  const auto sets = dir.write("sets.yaml", sets_spec(fault));
+  const std::string args = " bench " + suite.string() + " --controllers " + sets.string();
+  const Outcome one = run(simtune() + args + " --jobs 1 --out " + (dir.path() / "one").string());
+  ASSERT_EQ(one.code, 0) << one.output;  // outside MPI the fragile set is a plain PD
+  std::vector<std::string> all_env = env;
+  all_env.push_back("SIMTUNE_MPI_ROOT_TRIALS=0");
+  const Outcome two = run(mpirun(2, all_env, recovery) + simtune() + args + " --out " +
+                          (dir.path() / "two").string());
+  const auto a = summary(dir.path() / "one");
+  const auto b = summary(dir.path() / "two");
+  ASSERT_FALSE(b.is_null()) << two.output;
+  ASSERT_EQ(a["results"].size(), b["results"].size());
+  int failed = 0;
+  for (std::size_t i = 0; i < a["results"].size(); ++i) {
+    const auto& ra = a["results"][i];
+    const auto& rb = b["results"][i];
+    if (!rb["ok"].get<bool>()) {
+      ++failed;
+      EXPECT_EQ(rb["controller_set"], "fragile");
+      EXPECT_EQ(rb["case"], a["results"][1]["case"]);
+      EXPECT_EQ(rb["seed_index"], 0);
+      EXPECT_EQ(rb["reason"], reason);
+      EXPECT_NE(rb["message"].get<std::string>().find("MPI rank 1 " + phrase), std::string::npos)
+          << rb["message"];
+      continue;
+    }
+    EXPECT_EQ(ra, rb);
+  }
+  EXPECT_EQ(failed, 1) << two.output;
+  EXPECT_NE(two.output.find("lost"), std::string::npos) << two.output;
+}
+
+TEST_F(MpiTest, WorkerThatDiesFailsItsTrialAndTheRunFinishes) {
+  // Without --enable-recovery Open MPI ends the whole job when a rank dies (the journal keeps
+  // the finished trials for --resume); with it, rank 0 notices the missing heartbeats.
+  expect_one_lost_trial(dir, "die", {"SIMTUNE_MPI_HEARTBEAT_TIMEOUT=2"}, true, "plant_error",
+                        "went silent");
+}
+
+TEST_F(MpiTest, WorkerThatHangsTimesOutAndTheRunFinishes) {
+  expect_one_lost_trial(dir, "hang", {"SIMTUNE_MPI_TRIAL_BUDGET=2"}, false, "timeout",
+                        "returned no result");
+}
+
+TEST_F(MpiTest, BadSettingIsReportedWithTheVariable) {
+  const auto spec = dir.write("study.yaml", kStudy);
+  const Outcome o = run(mpirun(2, {"SIMTUNE_MPI_TRIAL_BUDGET=soon"}) + simtune() + " run " +
+                        spec.string() + " --no-traces --out " + (dir.path() / "x").string());
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_NE(o.output.find("SIMTUNE_MPI_TRIAL_BUDGET"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("soon"), std::string::npos) << o.output;
+}
+
+}  // namespace
