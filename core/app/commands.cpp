@@ -10,6 +10,9 @@
 #include <nlohmann/json.hpp>
 
 #include "bench.hpp"
+#ifdef SIMTUNE_HAVE_MPI
+#include "mpi_executor.hpp"
+#endif
 #include "params_json.hpp"
 #include "spec.hpp"
 #include "study.hpp"
@@ -219,6 +222,9 @@ int cmd_run(const GlobalOptions& g, const std::string& spec_file, const std::str
   options.resume = resume;
   options.jobs = jobs;
   options.write_traces = traces;
+#ifdef SIMTUNE_HAVE_MPI
+  options.make_executor = simtune::mpi::executor_factory();  // empty unless under mpirun
+#endif
   nlohmann::json summary;
   bool failed = false;
   try {
@@ -356,6 +362,9 @@ int cmd_bench(const GlobalOptions& g, const std::string& suite_file,
   options.jobs = jobs;
   options.resume = resume;
   options.baseline = baseline;
+#ifdef SIMTUNE_HAVE_MPI
+  options.make_executor = simtune::mpi::executor_factory();  // empty unless under mpirun
+#endif
   std::cerr << "simtune: bench '" << suite.name << "': " << suite.cases.size() << " cases x "
             << suite.seeds << " seeds x " << entries.size() << " controller sets into "
             << options.out_dir.string() << '\n';

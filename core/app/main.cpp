@@ -3,6 +3,9 @@
 #include <iostream>
 
 #include "commands.hpp"
+#ifdef SIMTUNE_HAVE_MPI
+#include "mpi_executor.hpp"
+#endif
 #include "simtune/log.hpp"
 #include "simtune/version.hpp"
 
@@ -70,6 +73,16 @@ int main(int argc, char** argv) {
   spdlog::set_pattern("%^%l%$: %v");
   spdlog::set_level(g.verbose ? spdlog::level::debug
                               : (quiet ? spdlog::level::warn : spdlog::level::info));
+#ifdef SIMTUNE_HAVE_MPI
+  // Under mpirun (and only then) MPI is initialised; ranks >= 1 serve trials to rank 0, which
+  // runs the command as usual (docs/scaling.md).
+  simtune::mpi::Session mpi_session;
+  if (mpi_session.is_worker()) {
+    if (*run) return mpi_session.serve_run(g.registry, spec);
+    if (*bench) return mpi_session.serve_bench(g.registry, suite);
+    return kExitOk;
+  }
+#endif
   try {
     if (*plugins) return cmd_plugins(g);
     if (*describe) return cmd_describe(g, name);
