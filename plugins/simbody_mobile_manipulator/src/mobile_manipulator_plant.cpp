@@ -62,6 +62,9 @@ Schema MobileManipulatorPlant::schema() {
   s.real("gravity", 9.80665, "gravitational acceleration along -z")
       .with_unit("m/s^2")
       .with_bounds(0.0, 100.0);
+  s.choice("fixed_joints", "merge", {"merge", "weld"},
+           "merge: links on fixed joints join their parent's body (same physics, faster); weld: "
+           "one Simbody body per link on a Weld");
   s.choice("integrator.method", "rk_merson", simulation_integrator_names(),
            "Simbody integrator (fixed_step > 0 turns error control off)");
   s.real("integrator.accuracy", 1e-6, "relative accuracy of error-controlled integrators")
@@ -207,6 +210,7 @@ MobileManipulatorPlant::MobileManipulatorPlant(const Parameters& params) {
   settings.fixed_step = fixed_step_;
   settings.gravity = params.real("gravity");
   settings.rotor_inertia = params.reals_for("rotor_inertia", n);
+  settings.merge_fixed_joints = params.string("fixed_joints") == "merge";
   simulation_ = std::make_unique<SimbodySimulation>(robot_, &scenario_.base, &actuators_, settings);
   joint_margin_ = params.real("divergence.joint_margin");
 

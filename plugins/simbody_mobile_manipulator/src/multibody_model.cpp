@@ -46,18 +46,25 @@ class PrescribedBaseMotion : public SimTK::Motion::Custom::Implementation {
   const BaseTrajectory* base_;
 };
 
-// Applies, on every actuated joint, the lagged drive torque minus the joint friction.
+// Applies, on every actuated joint, the lagged drive torque minus the joint friction. Reads and
+// writes through u indices cached at Model stage: the MobilizedBody accessors cost a handle
+// lookup (dynamic_cast) per call, which showed up as ~10 % of the run time.
 class JointDriveForce : public SimTK::Force::Custom::Implementation {
  public:
   JointDriveForce(const ActuatorModel* actuators, std::vector<SimTK::MobilizedBody> joints)
-      : actuators_(actuators), joints_(std::move(joints)) {}
+      : actuators_(actuators), joints_(std::move(joints)), u_index_(joints_.size(), 0) {}
+  void realizeModel(SimTK::State& state) const override {
+    for (std::size_t j = 0; j < joints_.size(); ++j) {
+      u_index_[j] = joints_[j].getFirstUIndex(state);
+    }
+  }
   void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>&,
                  SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobility_forces) const override {
     const double t = state.getTime();
+    const SimTK::Vector& u = state.getU();
     for (std::size_t j = 0; j < joints_.size(); ++j) {
-      const double qd = joints_[j].getOneU(state, 0);
-      const double tau = actuators_->torque(j, t) - actuators_->friction(j, qd);
-      joints_[j].applyOneMobilityForce(state, 0, tau, mobility_forces);
+      const int ui = u_index_[j];
+      mobility_forces[ui] += actuators_->torque(j, t) - actuators_->friction(j, u[ui]);
     }
   }
   SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
@@ -65,6 +72,24 @@ class JointDriveForce : public SimTK::Force::Custom::Implementation {
  private:
   const ActuatorModel* actuators_;
   std::vector<SimTK::MobilizedBody> joints_;
+  mutable std::vector<int> u_index_;  // filled by realizeModel (a Simbody realize hook)
+};
+
+// Mass properties of several rigidly joined links about the group's frame origin.
+struct MassAccumulator {
+  double mass = 0;
+  Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d inertia_about_origin = Eigen::Matrix3d::Zero();
+  void add(const Inertial& in, const Eigen::Isometry3d& link_in_group) {
+    const Eigen::Matrix3d r = link_in_group.linear();
+    const Eigen::Vector3d c = link_in_group * in.com;
+    mass += in.mass;
+    first_moment += in.mass * c;
+    inertia_about_origin +=
+        r * in.inertia_about_com * r.transpose() +
+        in.mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
+  }
+  void add_about_origin(const Eigen::Matrix3d& inertia) { inertia_about_origin += inertia; }
 };
 
 }  // namespace
@@ -76,35 +101,49 @@ SimTK::Transform to_simbody(const Eigen::Isometry3d& x) {
       r, SimTK::Vec3(x.translation().x(), x.translation().y(), x.translation().z()));
 }
 
-SimTK::MassProperties mass_properties_about_origin(const Inertial& inertial) {
-  const SimTK::Vec3 com(inertial.com.x(), inertial.com.y(), inertial.com.z());
-  // Simbody wants the inertia about the body origin (DESIGN.md section 9).
-  const SimTK::Inertia about_com(to_simbody(inertial.inertia_about_com));
-  return SimTK::MassProperties(inertial.mass, com,
-                               about_com.shiftFromMassCenter(-com, inertial.mass));
-}
-
 MultibodyModel::MultibodyModel(const RobotDescription& robot, const BaseTrajectory* base,
                                const ActuatorModel* actuators,
-                               const std::vector<double>& rotor_inertia, double gravity)
+                               const std::vector<double>& rotor_inertia, double gravity,
+                               FixedJoints fixed_joints)
     : matter_(system_), forces_(system_) {
   SimTK::Force::Gravity(forces_, matter_, -SimTK::ZAxis, gravity);
-  link_bodies_.resize(robot.links.size());
+  const std::size_t links = robot.links.size();
+  link_bodies_.resize(links);
+  link_in_body_.assign(links, SimTK::Transform());
 
-  // Reflected rotor inertia of a joint, lumped on its child link as a thin massless disc about
+  // Which body carries each link: itself, or with kMerge the nearest ancestor reached through a
+  // movable joint (links are in tree order, so parents are resolved first).
+  std::vector<int> carrier(links, -1);
+  std::vector<Eigen::Isometry3d> in_carrier(links, Eigen::Isometry3d::Identity());
+  for (std::size_t l = 0; l < links; ++l) {
+    const int pj = robot.links[l].parent_joint;
+    carrier[l] = static_cast<int>(l);
+    if (pj >= 0 && fixed_joints == FixedJoints::kMerge &&
+        robot.joints[pj].type == Joint::Type::kFixed) {
+      const int parent = robot.joints[pj].parent_link;
+      carrier[l] = carrier[parent];
+      in_carrier[l] = in_carrier[parent] * robot.joints[pj].origin;
+    }
+  }
+  std::vector<MassAccumulator> mass(links);
+  for (std::size_t l = 0; l < links; ++l) {
+    mass[carrier[l]].add(robot.links[l].inertial, in_carrier[l]);
+  }
+  // Reflected rotor inertia of a joint, lumped on its child body as a thin massless disc about
   // the joint axis (axial I_r, transverse I_r / 2, the least a valid inertia allows).
-  std::vector<SimTK::Inertia> rotor_of_link(robot.links.size(), SimTK::Inertia(0));
   for (std::size_t c = 0; c < robot.actuated_joints.size(); ++c) {
     const Joint& j = robot.joints[robot.actuated_joints[c]];
     const double ir = rotor_inertia[c];
-    const Eigen::Matrix3d disc =
-        0.5 * ir * (Eigen::Matrix3d::Identity() + j.axis * j.axis.transpose());
-    rotor_of_link[j.child_link] = SimTK::Inertia(to_simbody(disc));
+    mass[j.child_link].add_about_origin(
+        0.5 * ir * (Eigen::Matrix3d::Identity() + j.axis * j.axis.transpose()));
   }
   auto body_of = [&](std::size_t link) {
-    SimTK::MassProperties mp = mass_properties_about_origin(robot.links[link].inertial);
-    const SimTK::Inertia total = mp.calcInertia() + rotor_of_link[link];
-    return SimTK::Body::Rigid(SimTK::MassProperties(mp.getMass(), mp.getMassCenter(), total));
+    const MassAccumulator& m = mass[link];
+    const Eigen::Vector3d com =
+        m.mass > 0 ? Eigen::Vector3d(m.first_moment / m.mass) : Eigen::Vector3d::Zero();
+    return SimTK::Body::Rigid(
+        SimTK::MassProperties(m.mass, SimTK::Vec3(com.x(), com.y(), com.z()),
+                              SimTK::Inertia(to_simbody(m.inertia_about_origin))));
   };
 
   base_ = SimTK::MobilizedBody::Planar(matter_.Ground(), SimTK::Transform(),
@@ -115,30 +154,42 @@ MultibodyModel::MultibodyModel(const RobotDescription& robot, const BaseTrajecto
   joint_bodies_.resize(robot.actuated_joints.size());
   for (std::size_t ji = 0; ji < robot.joints.size(); ++ji) {
     const Joint& j = robot.joints[ji];
-    SimTK::MobilizedBody& parent = link_bodies_[j.parent_link];
-    const SimTK::Body body = body_of(j.child_link);
+    if (carrier[j.child_link] != j.child_link) continue;  // merged into its parent's body
+    SimTK::MobilizedBody& parent = link_bodies_[carrier[j.parent_link]];
+    const SimTK::Transform joint_in_parent = to_simbody(in_carrier[j.parent_link] * j.origin);
     if (j.type == Joint::Type::kFixed) {
-      link_bodies_[j.child_link] =
-          SimTK::MobilizedBody::Weld(parent, to_simbody(j.origin), body, SimTK::Transform());
+      link_bodies_[j.child_link] = SimTK::MobilizedBody::Weld(
+          parent, joint_in_parent, body_of(j.child_link), SimTK::Transform());
       continue;
     }
     // A Pin turns about the common z axis of its F and M frames: aim z along the URDF axis in
     // both, so that q = 0 leaves the child frame at the joint origin.
     const SimTK::Rotation aim(SimTK::UnitVec3(j.axis.x(), j.axis.y(), j.axis.z()), SimTK::ZAxis);
-    const SimTK::Transform x_pf = to_simbody(j.origin) * SimTK::Transform(aim);
-    const SimTK::Transform x_bm(aim);
-    link_bodies_[j.child_link] = SimTK::MobilizedBody::Pin(parent, x_pf, body, x_bm);
+    link_bodies_[j.child_link] =
+        SimTK::MobilizedBody::Pin(parent, joint_in_parent * SimTK::Transform(aim),
+                                  body_of(j.child_link), SimTK::Transform(aim));
     for (std::size_t c = 0; c < robot.actuated_joints.size(); ++c) {
-      if (robot.actuated_joints[c] == static_cast<int>(ji))
+      if (robot.actuated_joints[c] == static_cast<int>(ji)) {
         joint_bodies_[c] = link_bodies_[j.child_link];
+      }
     }
+  }
+  for (std::size_t l = 0; l < links; ++l) {
+    link_bodies_[l] = link_bodies_[carrier[l]];
+    link_in_body_[l] = to_simbody(in_carrier[l]);
   }
   SimTK::Force::Custom(forces_, new JointDriveForce(actuators, joint_bodies_));
   system_.realizeTopology();
+  SimTK::State& state = system_.updDefaultState();
+  system_.realizeModel(state);
+  for (const auto& b : joint_bodies_) {
+    q_index_.push_back(b.getFirstQIndex(state));
+    u_index_.push_back(b.getFirstUIndex(state));
+  }
 }
 
 Eigen::Isometry3d MultibodyModel::link_pose(const SimTK::State& state, std::size_t link) const {
-  const SimTK::Transform& x = link_bodies_[link].getBodyTransform(state);
+  const SimTK::Transform x = link_bodies_[link].getBodyTransform(state) * link_in_body_[link];
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) out.linear()(r, c) = x.R()[r][c];

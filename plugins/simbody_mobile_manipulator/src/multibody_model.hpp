@@ -1,8 +1,10 @@
 #pragma once
 // The Simbody system built from a RobotDescription: the root link on a Planar mobilizer whose
 // motion (x, y, yaw) is prescribed by a BaseTrajectory, Pin mobilizers for revolute joints (each
-// re-aimed so that its z axis is the URDF axis), Welds for fixed joints, uniform gravity along -z,
-// and one force element that applies the drives' torques and the joint friction.
+// re-aimed so that its z axis is the URDF axis), fixed joints either merged into their parent body
+// (default: the same rigid physics with fewer bodies, so every realize() is cheaper) or as Welds,
+// uniform gravity along -z, and one force element that applies the drives' torques and the joint
+// friction.
 //
 // Every translation unit that includes Simbody must be compiled without NDEBUG: Debian's
 // libsimbody is built with asserts on and a different NDEBUG changes its CacheEntryInfo layout
@@ -27,9 +29,10 @@ class MultibodyModel {
  public:
   // `base` and `actuators` must outlive the model (the plant owns all three). `rotor_inertia` has
   // one reflected rotor inertia [kg*m^2] per actuated joint.
+  enum class FixedJoints { kMerge, kWeld };
   MultibodyModel(const RobotDescription& robot, const BaseTrajectory* base,
                  const ActuatorModel* actuators, const std::vector<double>& rotor_inertia,
-                 double gravity);
+                 double gravity, FixedJoints fixed_joints = FixedJoints::kMerge);
   MultibodyModel(const MultibodyModel&) = delete;
   MultibodyModel& operator=(const MultibodyModel&) = delete;
 
@@ -38,11 +41,21 @@ class MultibodyModel {
   [[nodiscard]] const SimTK::SimbodyMatterSubsystem& matter() const { return matter_; }
   [[nodiscard]] const SimTK::State& default_state() const { return system_.getDefaultState(); }
 
-  // One mobilized body per link (links joined by fixed joints get their own welded body, so a
-  // link's frame is its body's frame).
+  // The mobilized body that carries a link, and the link's frame in that body.
   [[nodiscard]] const SimTK::MobilizedBody& link_body(std::size_t link) const {
     return link_bodies_[link];
   }
+  [[nodiscard]] const SimTK::Transform& link_in_body(std::size_t link) const {
+    return link_in_body_[link];
+  }
+  // Joint coordinates and speeds of a state, read through cached indices (no handle lookups).
+  [[nodiscard]] double joint_q(const SimTK::State& state, std::size_t channel) const {
+    return state.getQ()[q_index_[channel]];
+  }
+  [[nodiscard]] double joint_u(const SimTK::State& state, std::size_t channel) const {
+    return state.getU()[u_index_[channel]];
+  }
+  [[nodiscard]] int body_count() const { return matter_.getNumBodies(); }
   // The Pin mobilizer of each actuated joint, in channel order.
   [[nodiscard]] const SimTK::MobilizedBody& joint_body(std::size_t channel) const {
     return joint_bodies_[channel];
@@ -59,11 +72,11 @@ class MultibodyModel {
   SimTK::GeneralForceSubsystem forces_;
   SimTK::MobilizedBody::Planar base_;
   std::vector<SimTK::MobilizedBody> link_bodies_;
+  std::vector<SimTK::Transform> link_in_body_;
   std::vector<SimTK::MobilizedBody> joint_bodies_;
+  std::vector<int> q_index_, u_index_;
 };
 
-// Helpers shared with the tests.
 SimTK::Transform to_simbody(const Eigen::Isometry3d& x);
-SimTK::MassProperties mass_properties_about_origin(const Inertial& inertial);
 
 }  // namespace simtune::mobile_manipulator

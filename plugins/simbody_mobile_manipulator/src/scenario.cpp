@@ -139,7 +139,7 @@ MotionLimits read_limits(Reader& r, const YAML::Node& node) {
   r.only_keys(
       node, "limits",
       {"base_speed", "base_acceleration", "base_jerk", "yaw_rate", "yaw_acceleration", "yaw_jerk"});
-  l.base_speed = r.number(node, "base_speed", "limits", l.base_speed, 0, 10);
+  l.base_speed = r.number(node, "base_speed", "limits", l.base_speed, 0, 100);
   l.base_acceleration = r.number(node, "base_acceleration", "limits", l.base_acceleration, 0, 50);
   l.base_jerk = r.number(node, "base_jerk", "limits", l.base_jerk, 0, 1e5);
   l.yaw_rate = r.number(node, "yaw_rate", "limits", l.yaw_rate, 0, 20);
@@ -258,6 +258,8 @@ BaseTrajectory read_base(Reader& r, const YAML::Node& node, const MotionLimits& 
     } else if (type == "stop") {
       piece.linear_level = -speed / (length - ramp);  // reaches exactly zero at the end
       if (label.empty()) label = "base_stop";
+    } else if (type == "turn" && label.empty()) {
+      label = "turn_start";
     }
     if (type == "accelerate" || type == "stop") {
       const double a = std::abs(piece.linear_level);

@@ -10,7 +10,9 @@ namespace simtune::mobile_manipulator {
 struct SimbodySimulation::Impl {
   Impl(const RobotDescription& robot, const BaseTrajectory* base, const ActuatorModel* actuators,
        const Settings& settings)
-      : model(robot, base, actuators, settings.rotor_inertia, settings.gravity),
+      : model(robot, base, actuators, settings.rotor_inertia, settings.gravity,
+              settings.merge_fixed_joints ? MultibodyModel::FixedJoints::kMerge
+                                          : MultibodyModel::FixedJoints::kWeld),
         integrator(make_integrator(settings.method, model.system(), settings.accuracy,
                                    settings.fixed_step)) {}
   MultibodyModel model;
@@ -60,8 +62,8 @@ double SimbodySimulation::time() const { return impl_->integrator->getTime(); }
 void SimbodySimulation::joint_state(std::vector<double>& q, std::vector<double>& qd) const {
   const SimTK::State& s = impl_->integrator->getState();
   for (std::size_t c = 0; c < impl_->model.channel_count(); ++c) {
-    q[c] = impl_->model.joint_body(c).getOneQ(s, 0);
-    qd[c] = impl_->model.joint_body(c).getOneU(s, 0);
+    q[c] = impl_->model.joint_q(s, c);
+    qd[c] = impl_->model.joint_u(s, c);
   }
 }
 

@@ -26,6 +26,7 @@ class SimbodySimulation {
     double fixed_step = 0;              // [s]; 0 = error-controlled
     double gravity = 9.80665;           // [m/s^2] along -z
     std::vector<double> rotor_inertia;  // [kg*m^2] per actuated joint
+    bool merge_fixed_joints = true;     // false: one welded body per link
   };
   enum class Advance { kOk, kNoProgress, kEnded, kFailed };
 
@@ -52,8 +53,8 @@ class SimbodySimulation {
   // Torques [N*m] that hold the arm still at q with the base at rest at its start pose (gravity
   // only), from Simbody's inverse dynamics. For validation.
   [[nodiscard]] std::vector<double> holding_torques(const std::vector<double>& q) const;
-  // Realises a fresh default state through Stage::Acceleration; returns the number of bodies
-  // including Ground. For the NDEBUG-pitfall test.
+  // Realises a fresh default state through Stage::Acceleration; returns the number of mobilized
+  // bodies including Ground. For the NDEBUG-pitfall test.
   [[nodiscard]] int realize_default_state() const;
 
  private:

@@ -1,2 +1,214 @@
+// Plant behaviour: drives (saturation, lag), sensors (delay, quantisation, seeded noise),
+// divergence and collision statuses instead of exceptions, observation layout.
 #include <gtest/gtest.h>
-TEST(Placeholder, plant) {}
+
+#include <cmath>
+
+#include "actuator_model.hpp"
+#include "sensor_model.hpp"
+#include "test_support.hpp"
+
+namespace simtune::mobile_manipulator {
+namespace {
+
+Parameters ur5_parameters(const std::string& scenario, std::map<std::string, Value> extra = {}) {
+  extra["model"] = testing::model_path("robots/mir100_ur5_bh282.urdf");
+  extra["scenario"] = scenario;
+  return testing::plant_parameters(extra);
+}
+
+std::size_t extra_index(const PlantInfo& info, const std::string& name) {
+  for (std::size_t i = 0; i < info.extra_names.size(); ++i) {
+    if (info.extra_names[i] == name) return i;
+  }
+  ADD_FAILURE() << "no extra named " << name;
+  return 0;
+}
+
+TEST(ActuatorModel, SaturatesAndFollowsTheFirstOrderLagExactly) {
+  ActuatorModel::Config c;
+  c.effort_limit = {150.0, 28.0};
+  c.lag = 0.004;
+  c.viscous = {2.0, 0.0};
+  c.coulomb = {3.0, 0.0};
+  c.smoothing_velocity = 0.01;
+  ActuatorModel drives(c);
+  const double effort[] = {100.0, 1e6};
+  drives.begin_tick(0.0, effort);
+  for (const double t : {0.0, 0.001, 0.004, 0.02}) {
+    EXPECT_NEAR(drives.torque(0, t), 100.0 * (1 - std::exp(-t / 0.004)), 1e-12);
+    EXPECT_NEAR(drives.torque(1, t), 28.0 * (1 - std::exp(-t / 0.004)), 1e-12);
+  }
+  // The next tick starts from the torque reached, not from the command.
+  const double zero[] = {0.0, 0.0};
+  drives.begin_tick(0.001, zero);
+  EXPECT_NEAR(drives.torque(0, 0.002), 100.0 * (1 - std::exp(-0.25)) * std::exp(-0.25), 1e-12);
+  // Friction: viscous plus tanh-smoothed Coulomb.
+  EXPECT_NEAR(drives.friction(0, 0.5), 2.0 * 0.5 + 3.0 * std::tanh(50.0), 1e-12);
+  EXPECT_NEAR(drives.friction(0, -0.005), -0.01 - 3.0 * std::tanh(0.5), 1e-12);
+}
+
+TEST(SensorModel, DelaysQuantisesAndDifferencesPositions) {
+  SensorModel::Config c;
+  c.channels = 1;
+  c.delay_ticks = 2;
+  c.quantisation = 0.01;
+  c.period = 0.001;
+  SensorModel sensor(c);
+  const std::vector<double> zero = {0.0};
+  sensor.reset(5, zero, zero);
+  const std::vector<double> q = {0.1234, 0.2468, 0.3702}, qd = {0.0};
+  std::vector<double> seen;
+  for (double v : q) {
+    sensor.sample(std::vector<double>{v}, qd);
+    seen.push_back(sensor.q()[0]);
+  }
+  EXPECT_DOUBLE_EQ(seen[0], 0.0);  // two ticks of delay: still the initial value
+  EXPECT_DOUBLE_EQ(seen[1], 0.0);
+  EXPECT_NEAR(seen[2], 0.12, 1e-15);                // 0.1234 quantised to 0.01
+  EXPECT_NEAR(sensor.qd()[0], 0.12 / 0.001, 1e-9);  // backward difference
+}
+
+TEST(SensorModel, NoiseIsSeededAndHasTheRequestedSpread) {
+  SensorModel::Config c;
+  c.channels = 1;
+  c.delay_ticks = 0;
+  c.noise_std = 0.001;
+  auto draw = [&](std::uint64_t seed) {
+    SensorModel sensor(c);
+    const std::vector<double> zero = {0.0};
+    sensor.reset(seed, zero, zero);
+    std::vector<double> out;
+    for (int k = 0; k < 20000; ++k) {
+      sensor.sample(zero, zero);
+      out.push_back(sensor.q()[0]);
+    }
+    return out;
+  };
+  const auto a = draw(11), b = draw(11), other = draw(12);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, other);
+  double sum2 = 0;
+  for (double v : a) sum2 += v * v;
+  EXPECT_NEAR(std::sqrt(sum2 / a.size()), 0.001, 0.00003);
+}
+
+TEST(MobileManipulatorPlant, ChannelsEventsAndObservationLayout) {
+  MobileManipulatorPlant plant(ur5_parameters(testing::model_path("scenarios/grab_and_go.yaml")));
+  const PlantInfo& info = plant.info();
+  ASSERT_EQ(info.channels.size(), 6u);
+  EXPECT_EQ(info.channels[0].name, "shoulder_pan");
+  EXPECT_EQ(info.channels[5].name, "wrist_3");
+  EXPECT_EQ(info.channels[1].effort_limit, 150.0);
+  EXPECT_EQ(info.channels[4].effort_limit, 28.0);
+  EXPECT_DOUBLE_EQ(info.control_period, 0.001);
+  EXPECT_DOUBLE_EQ(info.duration, 25.0);
+  EXPECT_FALSE(info.events.empty());
+  Observation obs;
+  plant.reset(7);
+  plant.observe(obs);
+  ASSERT_EQ(obs.extras.size(), info.extra_names.size());
+  EXPECT_EQ(obs.extras[extra_index(info, "payload_mass")], 3.5);
+  EXPECT_GT(obs.extras[extra_index(info, "clearance")], 0.0);
+  // At t = 0 the reference is the initial pose and the measurement is that pose, quantised.
+  for (std::size_t c = 0; c < 6; ++c) {
+    EXPECT_EQ(obs.q_ref[c], plant.scenario().initial_pose[c]);
+    EXPECT_NEAR(obs.q[c], obs.q_ref[c], 2 * M_PI / (1 << 20));
+  }
+}
+
+TEST(MobileManipulatorPlant, ScenarioPayloadAppliesUnlessTheParameterIsGiven) {
+  const auto heavy = testing::model_path("scenarios/heavy_payload.yaml");
+  EXPECT_EQ(MobileManipulatorPlant(ur5_parameters(heavy)).payload_mass(), 5.0);
+  EXPECT_EQ(MobileManipulatorPlant(ur5_parameters(heavy, {{"payload.mass", 2.0}})).payload_mass(),
+            2.0);
+}
+
+TEST(MobileManipulatorPlant, NonFiniteEffortIsAStatusAndTheEpisodeStaysFailedUntilReset) {
+  MobileManipulatorPlant plant(ur5_parameters(testing::model_path("scenarios/static_hold.yaml")));
+  std::vector<double> effort(6, 0.0);
+  effort[2] = std::nan("");
+  const StepStatus s = plant.step(effort);
+  EXPECT_EQ(s.code, StepCode::kNonFinite);
+  EXPECT_STREQ(s.detail, "effort is not finite");
+  effort[2] = 0;
+  EXPECT_EQ(plant.step(effort).code, StepCode::kNonFinite);
+  plant.reset(1);
+  EXPECT_TRUE(plant.step(effort).ok());
+}
+
+TEST(MobileManipulatorPlant, RunawayJointEndsTheEpisodeWithJointLimitStatus) {
+  MobileManipulatorPlant plant(
+      ur5_parameters(testing::model_path("scenarios/static_hold.yaml"), {{"collision.rate", 0.0}}));
+  std::vector<double> effort(6, 0.0);
+  effort[5] = 28.0;  // wrist_3 spins up against 0.5 N m s/rad of viscous friction
+  StepStatus s;
+  int ticks = 0;
+  while (s.ok() && ticks < 5000) {
+    s = plant.step(effort);
+    ++ticks;
+  }
+  EXPECT_EQ(s.code, StepCode::kJointLimit);
+  EXPECT_NE(std::string(s.detail).find("wrist_3"), std::string::npos) << s.detail;
+  EXPECT_GT(plant.true_positions()[5], 2 * M_PI + 0.5);
+}
+
+TEST(MobileManipulatorPlant, ContactEndsTheEpisodeWhenAskedAndIsReported) {
+  // The drill hanging into the base's top plate.
+  const std::string scenario = testing::write_temp_file("contact.yaml", R"(
+scenario_version: 1
+name: payload_in_base
+duration: 1.0
+joints:
+  initial: {shoulder_pan: 0.0, shoulder_lift: -1.9, elbow: 2.4, wrist_1: -2.07, wrist_2: -1.5708,
+            wrist_3: 0.0}
+)");
+  MobileManipulatorPlant plant(ur5_parameters(scenario, {{"collision.stop_on_contact", true}}));
+  plant.reset(1);
+  const std::vector<double> zero(6, 0.0);
+  StepStatus s;
+  for (int k = 0; k < 20 && s.ok(); ++k) s = plant.step(zero);
+  EXPECT_EQ(s.code, StepCode::kCollision);
+  const auto stats = plant.episode_stats();
+  EXPECT_LT(stats["min_clearance_m"].get<double>(), 0.0);
+  EXPECT_EQ(stats["first_contact"]["body_a"], "mir_base");
+  EXPECT_EQ(stats["first_contact"]["body_b"], "payload");
+  EXPECT_EQ(stats["first_contact"]["time_s"], 0.0);
+}
+
+TEST(MobileManipulatorPlant, HoldModeKeepsTheInitialPoseAsReference) {
+  MobileManipulatorPlant plant(ur5_parameters(testing::model_path("scenarios/grab_and_go.yaml"),
+                                              {{"reference_mode", std::string("hold")}}));
+  const std::vector<double> zero(6, 0.0);
+  for (int k = 0; k < 3000; ++k) ASSERT_TRUE(plant.step(zero).ok());
+  Observation obs;
+  plant.observe(obs);
+  for (std::size_t c = 0; c < 6; ++c) {
+    EXPECT_EQ(obs.q_ref[c], plant.scenario().initial_pose[c]);
+    EXPECT_EQ(obs.qd_ref[c], 0.0);
+  }
+  EXPECT_NEAR(obs.time, 3.0, 1e-12);
+}
+
+TEST(MobileManipulatorPlant, EpisodesAreDeterministicForASeed) {
+  auto run = [](std::uint64_t seed) {
+    MobileManipulatorPlant plant(
+        ur5_parameters(testing::model_path("scenarios/grab_and_go.yaml"),
+                       {{"sensor.noise_std", 1e-4}, {"collision.rate", 0.0}}));
+    plant.reset(seed);
+    Observation obs;
+    std::vector<double> effort(6, 0.0);
+    for (int k = 0; k < 300; ++k) {
+      plant.observe(obs);
+      for (std::size_t c = 0; c < 6; ++c) effort[c] = 300.0 * (obs.q_ref[c] - obs.q[c]);
+      EXPECT_TRUE(plant.step(effort).ok());
+    }
+    plant.observe(obs);
+    return obs.q;
+  };
+  EXPECT_EQ(run(4), run(4));
+  EXPECT_NE(run(4), run(5));
+}
+
+}  // namespace
+}  // namespace simtune::mobile_manipulator

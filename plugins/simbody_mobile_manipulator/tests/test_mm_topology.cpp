@@ -16,8 +16,8 @@ TEST(MobileManipulatorTopology, PlantBuiltWithProjectFlagsRealizesEveryStage) {
       testing::plant_parameters({{"model", testing::model_path("robots/mir100_ur5_bh282.urdf")},
                                  {"scenario", testing::model_path("scenarios/grab_and_go.yaml")}});
   MobileManipulatorPlant plant(params);
-  // Ground + one body per link, realised through Stage::Acceleration.
-  EXPECT_EQ(plant.simulation().realize_default_state(), 1 + int(plant.robot().links.size()));
+  // Ground, the base and one body per arm joint (fixed links merged), through Acceleration.
+  EXPECT_EQ(plant.simulation().realize_default_state(), 1 + 1 + 6);
   EXPECT_EQ(plant.info().channels.size(), 6u);
   // And an episode step goes through every stage of the integrator as well.
   const std::vector<double> effort(6, 0.0);
