@@ -75,25 +75,27 @@ void JointExperiment::hold_others(const Observation& obs, std::vector<double>& e
 double JointExperiment::measure_bias(double settle_time) {
   plant_.reset(seed_);
   const auto ticks = static_cast<std::int64_t>(std::llround(settle_time / period_));
+  const std::size_t c = config_.channel;
+  const char* const kFix =
+      "; lower tuning.hold.kp / tuning.hold.kd, or set tuning.settle_time: 0 and give tuning.bias";
   double sum = 0;
   std::int64_t counted = 0;
   for (std::int64_t k = 0; k < ticks; ++k) {
     plant_.observe(obs_);
     hold_others(obs_, effort_, true);
     if (k >= ticks / 2) {
-      sum += effort_[config_.channel];
+      // A static load is only measured if the hold PD is not saturated while settling.
+      if (std::abs(effort_[c]) >= limit_)
+        fail("the hold PD saturated the joint's effort during the settle phase (t = " +
+             number(obs_.time) + " s)" + kFix);
+      sum += effort_[c];
       ++counted;
     }
     const auto status = plant_.step(effort_);
     if (!status.ok())
       fail(std::string("the hold PD did not hold the joint during the settle phase (") +
-           status.detail +
-           "); lower tuning.hold.kp / tuning.hold.kd, or set "
-           "tuning.settle_time: 0 and give tuning.bias");
+           status.detail + ")" + kFix);
   }
-  plant_.observe(obs_);
-  const double drift = std::abs(obs_.q[config_.channel] - operating_point_[config_.channel]);
-  if (!std::isfinite(drift)) fail("the settle phase ended with a non-finite position");
   return counted ? sum / static_cast<double>(counted) : 0.0;
 }
 

@@ -63,9 +63,9 @@ void add_tuning_parameters(Schema& s) {
               "effort limit per unit rate")
       .with_unit("effort*s/position")
       .with_bounds(0.0, std::nullopt);
-  s.real("tuning.settle_time", 0.0,
-         "hold the joint under test with the PD this long first and take its mean effort as the "
-         "bias (static load, gravity); 0 = no settle phase")
+  s.real("tuning.settle_time", 0.5,
+         "hold the joint under test with the PD this long first and take its mean effort over the "
+         "second half as the bias (static load, gravity); 0 = no settle phase")
       .with_unit("s")
       .with_bounds(0.0, std::nullopt);
   s.real_list("tuning.bias", std::vector<double>{},

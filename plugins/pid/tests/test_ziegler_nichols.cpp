@@ -131,6 +131,25 @@ std::vector<PresetCase> preset_cases() {
            [](double w) { return -std::atan(w) - std::atan2(0.4 * w, 4 - w * w); },
            [](double w) { return 4.0 / (std::sqrt(1 + w * w) * std::hypot(4 - w * w, 0.4 * w)); },
            1.0, 4.0)});
+  // e^{-s}/(1+s): -w - atan(w) = -pi.
+  cases.push_back(
+      {"lag_dead_time",
+       {{"preset", std::string("lag_dead_time")}, {"control_period", 0.002}, {"duration", 60.0}},
+       analytic_ultimate([](double w) { return -w - std::atan(w); },
+                         [](double w) { return 1.0 / std::sqrt(1 + w * w); }, 0.1, 3.0)});
+  // 1/((1+s)(1+s/2)(1+s/4)(1+s/8)).
+  cases.push_back(
+      {"multi_lag",
+       {{"preset", std::string("multi_lag")}, {"control_period", 0.001}, {"duration", 30.0}},
+       analytic_ultimate(
+           [](double w) {
+             return -std::atan(w) - std::atan(0.5 * w) - std::atan(0.25 * w) - std::atan(0.125 * w);
+           },
+           [](double w) {
+             return 1.0 / std::sqrt((1 + w * w) * (1 + 0.25 * w * w) * (1 + w * w / 16) *
+                                    (1 + w * w / 64));
+           },
+           0.1, 50.0)});
   return cases;
 }
 
@@ -149,7 +168,7 @@ TEST_P(UltimateGainOnPresets, MatchesTheAnalyticPhaseCrossover) {
   EXPECT_NEAR(tu, pc.expected.tu, 0.01 * pc.expected.tu) << pc.name;
 }
 
-INSTANTIATE_TEST_SUITE_P(Presets, UltimateGainOnPresets, ::testing::Range<std::size_t>(0, 6));
+INSTANTIATE_TEST_SUITE_P(Presets, UltimateGainOnPresets, ::testing::Range<std::size_t>(0, 8));
 
 // The exact symmetric relay limit cycle of a continuous process (Astrom & Hagglund 1984): with
 // u = +d on a half period tau, x(tau) = Phi x0 + Gamma d = -x0 and y(0) = C x0 = 0 fix tau; the
