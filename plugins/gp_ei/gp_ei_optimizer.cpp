@@ -68,7 +68,7 @@ Schema GpEiOptimizer::schema() {
   s.choice("batch.strategy", "kriging_believer",
            {"kriging_believer", "constant_liar", "local_penalisation"},
            "how ask_batch(q) (and asks with pending points) spread the batch");
-  s.real("lengthscale.prior_median", 0.2,
+  s.real("lengthscale.prior_median", 0.15,
          "median of the log-normal length-scale prior, times sqrt(d) (unit-cube units)")
       .with_bounds(1e-3, 100.0);
   return s;
