@@ -7,6 +7,28 @@
 
 namespace simtune {
 
+namespace {
+
+// Called from a catch block: describes the exception in flight, naming the plugin and the call
+// ("controller 'pid' update threw: ..."), whatever its type, so that a plugin throwing something
+// not derived from std::exception is contained too.
+std::string in_flight(const char* kind, const std::string& name, const char* call) {
+  const std::string who = std::string(kind) + " '" + name + "' " + call;
+  try {
+    throw;
+  } catch (const std::exception& e) {
+    return who + " threw: " + e.what();
+  } catch (...) {
+    return who + " threw an exception not derived from std::exception";
+  }
+}
+
+[[noreturn]] void rethrow_naming(const char* kind, const std::string& name, const char* call) {
+  throw RuntimeFailure(in_flight(kind, name, call));
+}
+
+}  // namespace
+
 void ControllerSet::add(std::string name,
                         Instance<Controller> controller,
                         std::vector<std::size_t> channels) {
@@ -34,7 +56,11 @@ void ControllerSet::bind(const PlantInfo& info) {
   telemetry_offset_.clear();
   telemetry_count_.clear();
   for (auto& m : members_) {
-    m.controller->bind(info, m.channels);
+    try {
+      m.controller->bind(info, m.channels);
+    } catch (...) {
+      rethrow_naming("controller", m.name, "bind");
+    }
     auto names = m.controller->telemetry_names();
     telemetry_offset_.push_back(telemetry_names_.size());
     telemetry_count_.push_back(names.size());
@@ -44,20 +70,35 @@ void ControllerSet::bind(const PlantInfo& info) {
 }
 
 void ControllerSet::reset() {
-  for (auto& m : members_) m.controller->reset();
+  for (auto& m : members_) {
+    try {
+      m.controller->reset();
+    } catch (...) {
+      rethrow_naming("controller", m.name, "reset");
+    }
+  }
 }
 
 void ControllerSet::update(const Observation& obs, std::span<double> effort) {
   for (std::size_t m = 0; m < members_.size(); ++m) {
-    members_[m].controller->update(obs, scratch_);
+    try {
+      members_[m].controller->update(obs, scratch_);
+    } catch (...) {
+      rethrow_naming("controller", members_[m].name, "update");
+    }
     for (std::size_t c : members_[m].channels)
       if (owner_[c] == m) effort[c] = scratch_[c];
   }
 }
 
 void ControllerSet::telemetry(std::span<double> out) const {
-  for (std::size_t m = 0; m < members_.size(); ++m)
-    members_[m].controller->telemetry(out.subspan(telemetry_offset_[m], telemetry_count_[m]));
+  for (std::size_t m = 0; m < members_.size(); ++m) {
+    try {
+      members_[m].controller->telemetry(out.subspan(telemetry_offset_[m], telemetry_count_[m]));
+    } catch (...) {
+      rethrow_naming("controller", members_[m].name, "telemetry");
+    }
+  }
 }
 
 void prepare_trace(Trace& trace, const PlantInfo& info, const ControllerSet& set,
@@ -144,21 +185,26 @@ EpisodeResult run_episode(Plant& plant, ControllerSet& controllers, const Episod
 
   try {
     plant.reset(seed);
-  } catch (const std::exception& e) {
-    fail(FailureReason::kPlantError, std::string("plant '") + info.name + "' reset threw: " + e.what());
+  } catch (...) {
+    fail(FailureReason::kPlantError, in_flight("plant", info.name, "reset"));
     return result;
   }
   try {
     controllers.reset();
   } catch (const std::exception& e) {
-    fail(FailureReason::kControllerError, std::string("controller reset threw: ") + e.what());
+    fail(FailureReason::kControllerError, e.what());
     return result;
   }
 
   std::int64_t k = 0;
   // Everything inside this loop works on preallocated buffers: no allocation, no I/O.
   for (; k <= ticks; ++k) {
-    plant.observe(obs);
+    try {
+      plant.observe(obs);
+    } catch (...) {
+      fail(FailureReason::kPlantError, in_flight("plant", info.name, "observe"));
+      break;
+    }
     for (std::size_t c = 0; c < n; ++c) {
       const double q = obs.q[c];
       if (!std::isfinite(q) || !std::isfinite(obs.qd[c])) {
@@ -180,7 +226,7 @@ EpisodeResult run_episode(Plant& plant, ControllerSet& controllers, const Episod
     try {
       controllers.update(obs, effort);
     } catch (const std::exception& e) {
-      fail(FailureReason::kControllerError, std::string("controller threw: ") + e.what());
+      fail(FailureReason::kControllerError, e.what());
       break;
     }
     for (std::size_t c = 0; c < n; ++c) {
@@ -210,22 +256,30 @@ EpisodeResult run_episode(Plant& plant, ControllerSet& controllers, const Episod
     }
     if (!result.ok) break;
 
-    if (trace && options.record && k % options.record_every == 0)
-      record_sample(*trace, obs, effort, telemetry, controllers);
+    if (trace && options.record && k % options.record_every == 0) {
+      try {
+        record_sample(*trace, obs, effort, telemetry, controllers);
+      } catch (const std::exception& e) {
+        fail(FailureReason::kControllerError, e.what());
+        break;
+      }
+    }
     if (k == ticks) break;  // the last sample is recorded at t = duration
 
     StepStatus status;
     try {
       status = plant.step(effort);
-    } catch (const std::exception& e) {
-      fail(FailureReason::kPlantError, std::string("plant step threw: ") + e.what());
+    } catch (...) {
+      fail(FailureReason::kPlantError, in_flight("plant", info.name, "step"));
       break;
     }
     if (!status.ok()) {
       fail(reason_of(status.code), status.detail);
       break;
     }
-    if (options.trial_timeout > 0 && (k & 255) == 0) {
+    // Checked every tick (a clock read costs tens of ns, a plant step microseconds or more), so
+    // a trial overruns its budget by at most one tick.
+    if (options.trial_timeout > 0) {
       const double wall = std::chrono::duration<double>(Clock::now() - start).count();
       if (wall > options.trial_timeout) {
         fail(FailureReason::kTimeout, "trial exceeded its wall-time budget of " +
@@ -239,8 +293,8 @@ EpisodeResult run_episode(Plant& plant, ControllerSet& controllers, const Episod
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   try {
     result.plant_stats = plant.episode_stats();
-  } catch (const std::exception&) {
-    result.plant_stats = nlohmann::json::object();
+  } catch (...) {
+    result.plant_stats = nlohmann::json::object();  // the statistics are lost, not the trial
   }
   return result;
 }
