@@ -98,30 +98,45 @@ Journal Journal::create(const fs::path& file, const std::string& spec_hash, std:
   if (fs::exists(file, ec))
     fail(file, "already exists; continue that run with --resume or choose another --out folder "
                "(an existing journal is never overwritten)");
-  Journal j(file, open_db(file, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE));
+  // Built under a temporary name and renamed into place once complete, so that a run killed while
+  // creating its journal leaves either no journal or a complete one, never a half-made file that
+  // --resume would have to refuse as foreign.
+  const fs::path partial = file.string() + ".partial";
+  for (const char* suffix : {"", "-journal", "-wal", "-shm"})
+    fs::remove(partial.string() + suffix, ec);
+  {
+    Journal j(partial, open_db(partial, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE));
+    j.exec(
+        "BEGIN;"
+        "CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);"
+        "CREATE TABLE trials(id INTEGER PRIMARY KEY, stage_index INTEGER NOT NULL, stage TEXT NOT "
+        "NULL, trial INTEGER NOT NULL, joint TEXT NOT NULL, controller_set TEXT NOT NULL, "
+        "case_name TEXT NOT NULL, parameters TEXT NOT NULL, ok INTEGER NOT NULL, cost REAL, reason "
+        "TEXT NOT NULL, message TEXT NOT NULL, metrics TEXT NOT NULL, wall_seconds REAL NOT NULL, "
+        "UNIQUE(stage_index, joint, trial, case_name, controller_set));"
+        "CREATE TABLE calibrations(stage_index INTEGER NOT NULL, controller_set TEXT NOT NULL, "
+        "entry INTEGER NOT NULL, result TEXT NOT NULL, PRIMARY KEY(stage_index, controller_set, "
+        "entry));");
+    {
+      Statement s(j.db_, "INSERT INTO meta(key, value) VALUES (?, ?)", partial);
+      const std::pair<std::string, std::string> meta[] = {{"format", kFormat},
+                                                          {"format_version", kFormatVersion},
+                                                          {"spec_hash", spec_hash},
+                                                          {"seed", std::to_string(seed)},
+                                                          {"kind", kind}};
+      for (const auto& [k, v] : meta) {
+        sqlite3_reset(s.get());
+        s.text(1, k);
+        s.text(2, v);
+        if (sqlite3_step(s.get()) != SQLITE_DONE) fail(partial, sqlite3_errmsg(j.db_));
+      }
+    }
+    j.exec("COMMIT;");
+  }  // closed: everything is in the one file
+  fs::rename(partial, file, ec);
+  if (ec) fail(file, "cannot move the new journal into place: " + ec.message());
+  Journal j(file, open_db(file, SQLITE_OPEN_READWRITE));
   j.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
-  j.exec(
-      "BEGIN;"
-      "CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);"
-      "CREATE TABLE trials(id INTEGER PRIMARY KEY, stage_index INTEGER NOT NULL, stage TEXT NOT "
-      "NULL, trial INTEGER NOT NULL, joint TEXT NOT NULL, controller_set TEXT NOT NULL, "
-      "case_name TEXT NOT NULL, parameters TEXT NOT NULL, ok INTEGER NOT NULL, cost REAL, reason "
-      "TEXT NOT NULL, message TEXT NOT NULL, metrics TEXT NOT NULL, wall_seconds REAL NOT NULL, "
-      "UNIQUE(stage_index, joint, trial, case_name, controller_set));"
-      "CREATE TABLE calibrations(stage_index INTEGER NOT NULL, controller_set TEXT NOT NULL, "
-      "entry INTEGER NOT NULL, result TEXT NOT NULL, PRIMARY KEY(stage_index, controller_set, "
-      "entry));"
-      "COMMIT;");
-  Statement s(j.db_, "INSERT INTO meta(key, value) VALUES (?, ?)", file);
-  const std::pair<std::string, std::string> meta[] = {
-      {"format", kFormat}, {"format_version", kFormatVersion}, {"spec_hash", spec_hash},
-      {"seed", std::to_string(seed)}, {"kind", kind}};
-  for (const auto& [k, v] : meta) {
-    sqlite3_reset(s.get());
-    s.text(1, k);
-    s.text(2, v);
-    if (sqlite3_step(s.get()) != SQLITE_DONE) fail(file, sqlite3_errmsg(j.db_));
-  }
   return j;
 }
 
