@@ -13,6 +13,7 @@
 #ifdef SIMTUNE_HAVE_MPI
 #include "mpi_executor.hpp"
 #endif
+#include "isolated_executor.hpp"
 #include "params_json.hpp"
 #include "spec.hpp"
 #include "study.hpp"
@@ -225,6 +226,11 @@ int cmd_run(const GlobalOptions& g, const std::string& spec_file, const std::str
 #ifdef SIMTUNE_HAVE_MPI
   options.make_executor = simtune::mpi::executor_factory();  // empty unless under mpirun
 #endif
+  if (g.isolate)
+    options.make_executor = [timeout = spec.episode.trial_timeout](
+                                std::vector<const TrialFactory*> factories, std::size_t n) {
+      return make_isolated_executor(std::move(factories), n, timeout);
+    };
   nlohmann::json summary;
   bool failed = false;
   try {

@@ -17,6 +17,7 @@ struct GlobalOptions {
   RegistryOptions registry;
   bool json = false;
   bool verbose = false;
+  bool isolate = false;  // run: every tuning trial in a forked child (isolated_executor.hpp)
 };
 
 int cmd_plugins(const GlobalOptions& g);

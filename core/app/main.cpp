@@ -46,6 +46,10 @@ int main(int argc, char** argv) {
   run->add_flag("--resume", resume, "Continue the run in --out from its journal");
   run->add_option("--jobs", jobs, "Parallel trials (default: number of cores)");
   run->add_flag("--no-traces", no_traces, "Do not write traces/*.csv");
+  run->add_flag("--isolate", g.isolate,
+                "Run each tuning trial in a forked child process: a plugin that crashes or never "
+                "returns fails that trial (killed after 1.5 x episode.trial_timeout + 1 s) "
+                "instead of ending the run");
 
   std::string suite, baseline;
   std::vector<std::string> controllers;
