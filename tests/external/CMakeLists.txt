@@ -1,0 +1,30 @@
+# The plugin SDK from the outside: install this build into a temporary prefix, build the template
+# plugin project (docs/examples), plugins the loader must refuse (tests/external/broken_plugins)
+# and the plugin guide's walk-through against it, and load them with the installed `simtune`
+# (run_external_test.cmake says what is checked).
+# It runs the first-party Simbody plant and iae_cost; a build without them (SIMTUNE_ONLY_PLUGINS)
+# has nothing to run the plugins on.
+foreach(needed simbody_mobile_manipulator objectives)
+  if(NOT TARGET simtune_plugin_${needed})
+    message(STATUS "tests/external: plugin folder '${needed}' is not built; "
+                   "the out-of-tree plugin test is not registered")
+    return()
+  endif()
+endforeach()
+
+set(SIMTUNE_EXTERNAL_WORK_DIR ${CMAKE_CURRENT_BINARY_DIR}/work)
+add_test(NAME external.plugin_sdk
+  COMMAND ${CMAKE_COMMAND}
+    -DSIMTUNE_BUILD_DIR=${PROJECT_BINARY_DIR}
+    -DSIMTUNE_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DWORK_DIR=${SIMTUNE_EXTERNAL_WORK_DIR}
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+    -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_external_test.cmake)
+# It installs everything the build produced (so it runs after a full build, as in CI) and builds
+# three small projects with two jobs each.
+set_tests_properties(external.plugin_sdk PROPERTIES
+  LABELS integration
+  TIMEOUT 1500
+  PROCESSORS 2)
