@@ -6,6 +6,7 @@
 //   bench_optimizers [--json] [--seeds S] [--evaluations N] [--first-seed K]
 //                    [--optimizers gp_ei,random_search,...] [--problems branin,hartmann6,...]
 //                    [--gp KEY=VALUE ...]   (override gp_ei parameters, e.g. --gp kernel=se_ard)
+//                    [--batch Q]            (ask Q points at a time with ask_batch, then tell all)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -105,7 +106,7 @@ struct CaseResult {
 };
 
 CaseResult run_case(const OptimizerConfig& config, const std::string& function, std::size_t seeds,
-                    std::uint64_t first_seed, std::size_t evaluations,
+                    std::uint64_t first_seed, std::size_t evaluations, std::size_t batch,
                     const std::vector<std::size_t>& checkpoints) {
   Parameters given;
   given.set("function", function);
@@ -119,19 +120,27 @@ CaseResult run_case(const OptimizerConfig& config, const std::string& function, 
     auto optimizer = config.make();
     optimizer->begin(problem.space(), evaluations, first_seed + s);
     double best = INFINITY;
-    for (std::size_t k = 1; k <= evaluations; ++k) {
+    std::size_t done = 0;
+    while (done < evaluations) {
+      const std::size_t q = std::min(batch, evaluations - done);
       const auto t0 = Clock::now();
-      const auto u = optimizer->ask();
-      const auto t1 = Clock::now();
-      const auto outcome = problem.evaluate(problem.space().to_physical(u));
-      const auto t2 = Clock::now();
-      optimizer->tell(u, outcome);
-      const auto t3 = Clock::now();
-      result.overhead_ms.push_back(
-          std::chrono::duration<double, std::milli>((t1 - t0) + (t3 - t2)).count());
-      if (outcome.ok) best = std::min(best, outcome.cost);
-      for (std::size_t c = 0; c < checkpoints.size(); ++c)
-        if (checkpoints[c] == k) result.regret[c].push_back(best - minimum);
+      const auto points =
+          q == 1 ? std::vector<std::vector<double>>{optimizer->ask()} : optimizer->ask_batch(q);
+      auto spent = Clock::now() - t0;
+      for (const auto& u : points) {
+        const auto outcome = problem.evaluate(problem.space().to_physical(u));
+        const auto t1 = Clock::now();
+        optimizer->tell(u, outcome);
+        spent += Clock::now() - t1;
+        if (outcome.ok) best = std::min(best, outcome.cost);
+        ++done;
+        for (std::size_t c = 0; c < checkpoints.size(); ++c)
+          if (checkpoints[c] == done) result.regret[c].push_back(best - minimum);
+      }
+      // Overhead per evaluated point, so that batch and sequential runs compare directly.
+      const double per_point = std::chrono::duration<double, std::milli>(spent).count() /
+                               static_cast<double>(points.size());
+      for (std::size_t j = 0; j < points.size(); ++j) result.overhead_ms.push_back(per_point);
     }
   }
   return result;
@@ -141,7 +150,7 @@ CaseResult run_case(const OptimizerConfig& config, const std::string& function, 
 
 int main(int argc, char** argv) {
   bool json = false;
-  std::size_t seeds = 20, evaluations = 30;
+  std::size_t seeds = 20, evaluations = 30, batch = 1;
   std::uint64_t first_seed = 1;
   std::vector<std::string> optimizer_names, problem_names;
   std::map<std::string, simtune::Value> gp_overrides;
@@ -160,6 +169,8 @@ int main(int argc, char** argv) {
         first_seed = std::stoull(value());
       else if (arg == "--evaluations")
         evaluations = std::stoul(value());
+      else if (arg == "--batch")
+        batch = std::stoul(value());
       else if (arg == "--optimizers")
         optimizer_names = split(value());
       else if (arg == "--problems")
@@ -168,13 +179,15 @@ int main(int argc, char** argv) {
         gp_overrides.insert(parse_gp_override(value()));
       else if (arg == "--help" || arg == "-h") {
         std::cout << "usage: bench_optimizers [--json] [--seeds S] [--first-seed K] "
-                     "[--evaluations N] [--optimizers a,b] [--problems a,b] [--gp KEY=VALUE]\n";
+                     "[--evaluations N] [--optimizers a,b] [--problems a,b] [--gp KEY=VALUE] "
+                     "[--batch Q]\n";
         return 0;
       } else {
         throw std::invalid_argument("unknown option " + arg);
       }
     }
-    if (seeds == 0 || evaluations == 0) throw std::invalid_argument("seeds and evaluations >= 1");
+    if (seeds == 0 || evaluations == 0 || batch == 0)
+      throw std::invalid_argument("seeds, evaluations and batch must be >= 1");
   } catch (const std::exception& e) {
     std::cerr << "bench_optimizers: " << e.what() << "\n";
     return 2;
@@ -207,8 +220,8 @@ int main(int argc, char** argv) {
 
   nlohmann::json out = nlohmann::json::array();
   if (!json) {
-    std::printf("%zu seeds x %zu evaluations; simple regret median [q25, q75]\n\n", seeds,
-                evaluations);
+    std::printf("%zu seeds x %zu evaluations (batch %zu); simple regret median [q25, q75]\n\n",
+                seeds, evaluations, batch);
     std::printf("| %-17s | %-11s |", "optimizer", "problem");
     for (auto c : checkpoints) std::printf(" regret@%-19zu |", c);
     std::printf(" overhead ms/iter |\n|---|---|");
@@ -217,7 +230,8 @@ int main(int argc, char** argv) {
   }
   for (const auto& problem : problem_names) {
     for (const auto* config : chosen) {
-      const CaseResult r = run_case(*config, problem, seeds, first_seed, evaluations, checkpoints);
+      const CaseResult r =
+          run_case(*config, problem, seeds, first_seed, evaluations, batch, checkpoints);
       const double overhead = quantile(r.overhead_ms, 0.5);
       if (json) {
         nlohmann::json row{{"optimizer", r.optimizer},
