@@ -25,8 +25,9 @@ controllers:
   baseline:
     - plugin: pid
       joints: all
-      derivative: {time_constant: 0.002}
-      tuning: {method: ziegler_nichols, experiment: ultimate_gain, rule: classic}
+      # P-only trials of 1.5 s each, bracketing + regula falsi on Kp until the oscillation
+      # neither grows nor decays (docs/controllers.md, section 4).
+      tuning: {method: ziegler_nichols, experiment: ultimate_gain, rule: classic, max_duration: 1.5}
 objective: {plugin: quadratic_cost, p: 1.0, q: 0.5, samples: 246}
 episode: {max_saturation_time: 2.0, trial_timeout: 300}
 study:
@@ -39,7 +40,6 @@ study:
     candidate:
       plugin: nonlinear_pid
       relative: true          # kp_min, kp_max, kd_max are multiples of the joint's ZN kp, kd
-      derivative: {time_constant: 0.002}
       kp_min: 1.0
       kp_max: 1.0
       kd_max: 1.0
