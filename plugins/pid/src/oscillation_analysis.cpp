@@ -84,9 +84,12 @@ OscillationEstimate analyse_extrema(const std::vector<Extremum>& extrema, std::s
   // Half-swing k spans extrema k-1 and k (k > skip).
   double sk = 0, sa = 0, skk = 0, ska = 0, st = 0, skt = 0;
   std::size_t n = 0;
+  bool constant = true;
+  const double first_swing = std::abs(extrema[skip + 1].value - extrema[skip].value);
   for (std::size_t k = skip + 1; k < extrema.size(); ++k) {
     const double swing = std::abs(extrema[k].value - extrema[k - 1].value);
     if (!(swing > 0)) return out;
+    constant = constant && swing == first_swing;
     const double x = static_cast<double>(k);
     const double la = std::log(swing);
     sk += x;
@@ -107,6 +110,7 @@ OscillationEstimate analyse_extrema(const std::vector<Extremum>& extrema, std::s
   out.period = 2 * half_period;
   out.amplitude = 0.5 * std::abs(extrema.back().value - extrema[extrema.size() - 2].value);
   out.used = n;
+  out.constant_swings = constant;
   return out;
 }
 

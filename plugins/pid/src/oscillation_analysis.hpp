@@ -40,6 +40,7 @@ struct OscillationEstimate {
   double period = 0;             // [s]
   double amplitude = 0;          // half peak-to-peak of the last swing
   std::size_t used = 0;          // number of half-swings in the fit
+  bool constant_swings = false;  // every fitted swing exactly equal (a quantised limit cycle)
 };
 
 // Least-squares fit over the extrema after the first `skip`: ln|v_k - v_{k-1}| against k gives

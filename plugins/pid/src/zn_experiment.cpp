@@ -66,19 +66,19 @@ void JointExperiment::hold_others(const Observation& obs, std::vector<double>& e
   const auto& channels = plant_.info().channels;
   for (std::size_t c = 0; c < channels.size(); ++c) {
     if (c == config_.channel && !include_test) continue;
-    const double u =
-        config_.hold_kp[c] * (operating_point_[c] - obs.q[c]) - config_.hold_kd[c] * obs.qd[c];
+    const double u = config_.hold_bias[c] + config_.hold_kp[c] * (operating_point_[c] - obs.q[c]) -
+                     config_.hold_kd[c] * obs.qd[c];
     effort[c] = std::clamp(u, -channels[c].effort_limit, channels[c].effort_limit);
   }
 }
 
-double JointExperiment::measure_bias(double settle_time) {
+std::vector<double> JointExperiment::measure_biases(double settle_time) {
   plant_.reset(seed_);
   const auto ticks = static_cast<std::int64_t>(std::llround(settle_time / period_));
   const std::size_t c = config_.channel;
   const char* const kFix =
       "; lower tuning.hold.kp / tuning.hold.kd, or set tuning.settle_time: 0 and give tuning.bias";
-  double sum = 0;
+  std::vector<double> sum(effort_.size(), 0.0);
   std::int64_t counted = 0;
   for (std::int64_t k = 0; k < ticks; ++k) {
     plant_.observe(obs_);
@@ -88,7 +88,7 @@ double JointExperiment::measure_bias(double settle_time) {
       if (std::abs(effort_[c]) >= limit_)
         fail("the hold PD saturated the joint's effort during the settle phase (t = " +
              number(obs_.time) + " s)" + kFix);
-      sum += effort_[c];
+      for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += effort_[i];
       ++counted;
     }
     const auto status = plant_.step(effort_);
@@ -96,7 +96,8 @@ double JointExperiment::measure_bias(double settle_time) {
       fail(std::string("the hold PD did not hold the joint during the settle phase (") +
            status.detail + ")" + kFix);
   }
-  return counted ? sum / static_cast<double>(counted) : 0.0;
+  for (auto& v : sum) v = counted ? v / static_cast<double>(counted) : 0.0;
+  return sum;
 }
 
 TrialRecord JointExperiment::p_only_trial(double kp, Trace* trace) {
@@ -136,6 +137,13 @@ TrialRecord JointExperiment::p_only_trial(double kp, Trace* trace) {
     if (detector.extrema().size() >= config_.skip_extrema + config_.fit_extrema + 1) break;
   }
   const auto estimate = analyse_extrema(detector.extrema(), config_.skip_extrema);
+  if (estimate.oscillating && estimate.constant_swings) {
+    // Exactly repeating swings are a limit cycle between sensor quantisation levels (or of
+    // friction), not a sustained linear oscillation: the linear loop is still damped.
+    record.growth_per_period = -kInf;
+    record.outcome = "quantisation or friction limit cycle (constant swings)";
+    return record;
+  }
   if (!estimate.oscillating) {
     record.growth_per_period = -kInf;
     record.outcome = "no oscillation (" + std::to_string(detector.extrema().size()) + " extrema)";

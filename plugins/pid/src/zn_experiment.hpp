@@ -26,6 +26,7 @@ struct ExperimentConfig {
   double relay_hysteresis = 0;  // [position] epsilon
   bool relay_adapt_bias = true;
   std::vector<double> hold_kp, hold_kd;  // per plant channel
+  std::vector<double> hold_bias;         // per plant channel [effort], added to the hold PD
   std::size_t trace_points = 200;
 };
 
@@ -61,9 +62,9 @@ class JointExperiment {
   // `plant` is a fresh instance; every trial starts with plant.reset(seed).
   JointExperiment(Plant& plant, std::uint64_t seed, ExperimentConfig config);
 
-  // Holds every channel with the PD for `settle_time` and returns the mean effort of the joint
-  // under test over the second half (its static load, e.g. gravity). Throws RuntimeFailure.
-  double measure_bias(double settle_time);
+  // Holds every channel with the PD for `settle_time` and returns the mean effort of each channel
+  // over the second half (its static load, e.g. gravity). Throws RuntimeFailure.
+  std::vector<double> measure_biases(double settle_time);
   UltimateGainResult ultimate_gain();  // throws RuntimeFailure when no Ku exists in the range
   RelayResult relay();                 // throws RuntimeFailure when no limit cycle forms
 

@@ -114,6 +114,7 @@ ExperimentConfig ZieglerNicholsTuner::config_for(std::size_t j, const PlantInfo&
     if (cfg.hold_kp[k] < 0) cfg.hold_kp[k] = 5.0 * info.channels[k].effort_limit;
     if (cfg.hold_kd[k] < 0) cfg.hold_kd[k] = 0.2 * info.channels[k].effort_limit;
   }
+  cfg.hold_bias.assign(all, 0.0);
   cfg.trace_points = static_cast<std::size_t>(params_.integer("tuning.trace_points"));
   return cfg;
 }
@@ -140,14 +141,16 @@ Calibration ZieglerNicholsTuner::run(Experiment& experiment) {
     ExperimentConfig cfg = config_for(j, info);
     JointExperiment run(*plant, experiment.seed(), cfg);
     std::string bias_source = "tuning.bias";
+    std::vector<double> loads(info.channels.size(), 0.0);
+    if (settle_time > 0) {
+      // Every channel's static load, so that the held joints start in equilibrium too.
+      loads = run.measure_biases(settle_time);
+      cfg.hold_bias = loads;
+      cfg.hold_bias[c] = 0;
+    }
     if (std::isnan(given_bias[j])) {
-      if (settle_time > 0) {
-        cfg.bias = run.measure_bias(settle_time);
-        bias_source = "settle phase";
-      } else {
-        cfg.bias = 0;
-        bias_source = "none";
-      }
+      cfg.bias = loads[c];
+      bias_source = settle_time > 0 ? "settle phase" : "none";
     } else {
       cfg.bias = given_bias[j];
     }

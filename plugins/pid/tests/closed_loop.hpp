@@ -32,7 +32,8 @@ struct Sample {
 
 // Runs `ticks` control periods from plant.reset(seed); stops early on a failed step.
 inline std::vector<Sample> run_closed_loop(Plant& plant, Controller& controller, std::size_t ticks,
-                                           std::uint64_t seed = 1) {
+                                           std::uint64_t seed = 1,
+                                           StepStatus* last_status = nullptr) {
   const auto& info = plant.info();
   std::vector<std::size_t> all(info.channels.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
@@ -49,7 +50,9 @@ inline std::vector<Sample> run_closed_loop(Plant& plant, Controller& controller,
     controller.update(obs, effort);
     controller.telemetry(telemetry);
     out.push_back({obs.time, obs.q, obs.q_ref, effort, telemetry});
-    if (!plant.step(effort).ok()) break;
+    const StepStatus status = plant.step(effort);
+    if (last_status) *last_status = status;
+    if (!status.ok()) break;
   }
   return out;
 }
