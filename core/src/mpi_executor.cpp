@@ -124,6 +124,7 @@ std::vector<Spec> bench_case_specs(const Suite& suite) {
 struct Message {
   int source = 0;
   int tag = 0;
+  std::size_t bytes = 0;
   nlohmann::json body;
 };
 
@@ -144,6 +145,7 @@ std::optional<Message> poll(const boost::mpi::communicator& world, int source) {
   Message m;
   m.source = got.source();
   m.tag = got.tag();
+  m.bytes = bytes.size();
   try {
     m.body = nlohmann::json::from_cbor(bytes);
   } catch (const nlohmann::json::exception& e) {
@@ -234,8 +236,9 @@ struct Worker {
   Clock::time_point last_heard;
   Clock::time_point busy_since;
   std::uint64_t ticket = 0;
-  std::size_t slot = 0;  // index of the trial in flight in the current batch
-  Bytes outbox;          // bytes of the last task, alive until its send completes
+  std::size_t slot = 0;     // index of the trial in flight in its batch
+  std::uint64_t batch = 0;  // serial of that batch
+  Bytes outbox;             // bytes of the last task, alive until its send completes
   std::optional<boost::mpi::request> sending;
   std::size_t trials = 0;
 };
@@ -287,9 +290,12 @@ struct Session::State {
   std::vector<Worker> workers;  // ranks 1..size-1
   std::uint64_t next_ticket = 1;
   std::atomic<std::size_t> root_trials{0};
-  Batch* batch = nullptr;   // the evaluate() in progress, if any
+  Batch* batch = nullptr;  // the evaluate() in progress, if any
+  std::uint64_t batch_serial = 0;
   bool served = false;      // a worker that ran serve()
   bool dispatched = false;  // rank 0 made an executor
+  // Traffic, for the closing line (docs/scaling.md quotes it).
+  std::size_t tasks_sent = 0, task_bytes = 0, results_received = 0, result_bytes = 0;
 
   Worker& worker(int r) { return workers.at(static_cast<std::size_t>(r - 1)); }
 
@@ -297,7 +303,7 @@ struct Session::State {
     w.status = Worker::Status::kLost;
     w.note = message;
     SIMTUNE_LOG_WARN("MPI: {}", message);
-    if (batch) batch->finish(w.slot, failed_trial(why, message));
+    if (batch && w.batch == batch_serial) batch->finish(w.slot, failed_trial(why, message));
   }
 
   // Handles one message on rank 0.
@@ -322,13 +328,17 @@ struct Session::State {
         }
         break;
       case kResult:
-        if (w.status != Worker::Status::kBusy || !batch ||
+        if (w.status != Worker::Status::kBusy ||
             m.body.value("ticket", std::uint64_t{0}) != w.ticket)
           break;  // a late answer from a rank already given up on
         if (w.sending) w.sending->wait();
         w.sending.reset();
         w.status = Worker::Status::kReady;
+        // The answer to a batch that ended early (an exception on rank 0): the rank is free.
+        if (!batch || w.batch != batch_serial) break;
         ++w.trials;
+        ++results_received;
+        result_bytes += m.bytes;
         try {
           batch->finish(w.slot, result_from_json(m.body.at("result")));
         } catch (const std::exception& e) {
@@ -391,6 +401,7 @@ class MpiExecutor final : public TrialExecutor {
     batch.tasks = tasks;
     for (std::size_t i = 0; i < tasks.size(); ++i) batch.pending.push_back(i);
     state_.batch = &batch;
+    ++state_.batch_serial;
     std::thread local;
     if (settings_.root_runs_trials) local = std::thread([&] { run_local(batch); });
     // Whatever happens below, the local thread stops and is joined before `batch` goes away.
@@ -502,9 +513,12 @@ class MpiExecutor final : public TrialExecutor {
         batch.give_back(*i);
         continue;
       }
+      ++state_.tasks_sent;
+      state_.task_bytes += w.outbox.size();
       w.status = Worker::Status::kBusy;
       w.ticket = ticket;
       w.slot = *i;
+      w.batch = state_.batch_serial;
       w.busy_since = w.last_heard = Clock::now();
       sent = true;
     }
@@ -738,8 +752,14 @@ Session::~Session() {
         lost = true;
       }
     }
-    if (s.dispatched || lost)
+    if (s.dispatched || lost) {
       std::cerr << "simtune: MPI: " << s.size << " ranks; trials evaluated by " << counts << '\n';
+      auto mean = [](std::size_t total, std::size_t n) { return n ? total / n : 0; };
+      std::cerr << "simtune: MPI: " << s.tasks_sent << " tasks sent (mean "
+                << mean(s.task_bytes, s.tasks_sent) << " B), " << s.results_received
+                << " results received (mean " << mean(s.result_bytes, s.results_received)
+                << " B)\n";
+    }
     if (lost) {
       std::cerr << "simtune: MPI: ending the job with MPI_Abort: MPI_Finalize would wait for the "
                    "lost rank(s) forever. The results above are complete and saved.\n";

@@ -247,6 +247,11 @@ void expect_one_lost_trial(const TempDir& dir, const std::string& fault,
   }
   EXPECT_EQ(failed, 1) << two.output;
   EXPECT_NE(two.output.find("lost"), std::string::npos) << two.output;
+  // Rank 0 ends the job with MPI_Abort(1) (the lost rank would block MPI_Finalize); mpirun
+  // passes that code on unless --enable-recovery, where it always returns 0.
+  if (!recovery) {
+    EXPECT_EQ(two.code, 1) << two.output;
+  }
 }
 
 TEST_F(MpiTest, WorkerThatDiesFailsItsTrialAndTheRunFinishes) {
