@@ -3,13 +3,14 @@
 // real-time factor, the integrator steps and the largest joint-angle deviation from a reference
 // run (Runge-Kutta-Merson at accuracy 1e-12).
 //
-//   bench_plant [--json] [--repeats N] [--accuracy A] [--integrators a,b,...] [--no-collision]
+//   bench_plant [--json] [--repeats N] [--accuracy A] [--integrators a,b:step,...] [--no-collision]
 //               [--model URDF] [--scenario YAML]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -43,8 +44,15 @@ struct PdController {
   }
 };
 
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 struct Run {
   double wall_s = 0;
+  double cpu_s = 0;
   long steps = 0;
   double min_clearance = 0;
   bool ok = true;
@@ -74,6 +82,7 @@ Run run_episode(mm::MobileManipulatorPlant& plant, bool record) {
   Run run;
   if (record) run.q.reserve(ticks);
   const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = thread_cpu_seconds();
   plant.reset(1);
   for (std::size_t k = 0; k < ticks; ++k) {
     plant.observe(obs);
@@ -87,6 +96,7 @@ Run run_episode(mm::MobileManipulatorPlant& plant, bool record) {
     if (record) run.q.push_back(plant.true_positions());
   }
   run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  run.cpu_s = thread_cpu_seconds() - cpu_start;
   const auto stats = plant.episode_stats();
   run.steps = stats.value("steps", 0L);
   run.min_clearance = stats.value("min_clearance_m", std::nan(""));
@@ -132,9 +142,10 @@ Options parse(int argc, char** argv) {
       std::stringstream list(value());
       for (std::string name; std::getline(list, name, ',');) o.integrators.push_back(name);
     } else {
-      std::fprintf(stderr,
-                   "usage: bench_plant [--json] [--repeats N] [--accuracy A] "
-                   "[--integrators a,b,...] [--no-collision] [--model URDF] [--scenario YAML]\n");
+      std::fprintf(
+          stderr,
+          "usage: bench_plant [--json] [--repeats N] [--accuracy A] "
+          "[--integrators a,b:step,...] [--no-collision] [--model URDF] [--scenario YAML]\n");
       std::exit(arg == "--help" || arg == "-h" ? 0 : 2);
     }
   }
@@ -152,22 +163,31 @@ int main(int argc, char** argv) {
     const double duration = reference_plant.info().duration;
 
     nlohmann::json rows = nlohmann::json::array();
-    for (const auto& method : o.integrators) {
-      mm::MobileManipulatorPlant plant(plant_parameters(o, method, o.accuracy, 0));
-      std::vector<double> walls;
-      Run last;
-      for (int r = 0; r < o.repeats; ++r) {
-        last = run_episode(plant, r == 0);
-        if (r == 0) last.q.swap(last.q);
-        walls.push_back(last.wall_s);
-        if (r == 0 && !last.ok) break;
-      }
+    for (const auto& entry : o.integrators) {
+      const auto colon = entry.find(':');
+      const std::string method = entry.substr(0, colon);
+      const double fixed_step =
+          colon == std::string::npos ? 0.0 : std::stod(entry.substr(colon + 1));
+      mm::MobileManipulatorPlant plant(plant_parameters(o, method, o.accuracy, fixed_step));
       Run first = run_episode(plant, true);  // the recorded run for the accuracy figure
+      std::vector<double> walls, cpus;
+      for (int r = 0; first.ok && r < o.repeats; ++r) {
+        const Run timed = run_episode(plant, false);
+        walls.push_back(timed.wall_s);
+        cpus.push_back(timed.cpu_s);
+      }
+      if (walls.empty()) {
+        walls.push_back(first.wall_s);
+        cpus.push_back(first.cpu_s);
+      }
       std::sort(walls.begin(), walls.end());
+      std::sort(cpus.begin(), cpus.end());
       const double median = walls[walls.size() / 2];
       nlohmann::json row = {{"integrator", method},
-                            {"accuracy", o.accuracy},
+                            {"fixed_step_s", fixed_step},
+                            {"accuracy", fixed_step > 0 ? 0.0 : o.accuracy},
                             {"wall_s", median},
+                            {"cpu_s", cpus[cpus.size() / 2]},
                             {"rtf", duration / median},
                             {"steps", first.steps},
                             {"max_error_rad", max_deviation(first, reference)},
@@ -175,7 +195,7 @@ int main(int argc, char** argv) {
                             {"ok", first.ok}};
       if (!first.ok) row["failure"] = first.failure;
       rows.push_back(row);
-      std::fprintf(stderr, "bench_plant: %s done\n", method.c_str());
+      std::fprintf(stderr, "bench_plant: %s done\n", entry.c_str());
     }
     if (o.json) {
       std::printf("%s\n", rows.dump(2).c_str());
@@ -183,8 +203,9 @@ int main(int argc, char** argv) {
     }
     std::printf("grab_and_go, %.0f s, 1 kHz ZOH, PD controller, median of %d runs%s\n", duration,
                 o.repeats, o.collision ? ", clearance monitor at 100 Hz" : "");
-    std::printf("reference: rk_merson at accuracy 1e-12, %.2f s wall, %ld steps\n",
-                reference.wall_s, reference.steps);
+    std::printf("reference: rk_merson at accuracy 1e-12, %.2f s wall, %ld steps%s\n",
+                reference.wall_s, reference.steps,
+                reference.ok ? "" : (" FAILED: " + reference.failure).c_str());
     std::printf("| %-20s | %8s | %8s | %7s | %8s | %13s |\n", "integrator", "accuracy", "wall [s]",
                 "RTF", "steps", "max err [rad]");
     std::printf("|%s|%s|%s|%s|%s|%s|\n", std::string(22, '-').c_str(), std::string(10, '-').c_str(),

@@ -1,5 +1,7 @@
 #include "multibody_model.hpp"
 
+#include "simtune/error.hpp"
+
 namespace simtune::mobile_manipulator {
 namespace {
 
@@ -139,6 +141,14 @@ MultibodyModel::MultibodyModel(const RobotDescription& robot, const BaseTrajecto
   }
   auto body_of = [&](std::size_t link) {
     const MassAccumulator& m = mass[link];
+    // Simbody refuses a body with inertia but no mass (an assertion that blames itself): here
+    // only the rotor inertia on a massless body can make one (the URDF reader checks the rest).
+    if (!(m.mass > 0) && !m.inertia_about_origin.isZero(0)) {
+      throw ParameterError("model", robot.file + ": link '" + robot.links[link].name +
+                                        "' has no mass (nor has any link fixed to it), but its "
+                                        "joint adds a reflected rotor inertia to it; give it an "
+                                        "<inertial> with a mass, or set rotor_inertia to 0");
+    }
     const Eigen::Vector3d com =
         m.mass > 0 ? Eigen::Vector3d(m.first_moment / m.mass) : Eigen::Vector3d::Zero();
     return SimTK::Body::Rigid(

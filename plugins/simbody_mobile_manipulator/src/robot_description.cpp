@@ -3,7 +3,9 @@
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -35,6 +37,59 @@ int line_of_joint(const std::string& text, const std::string& joint_name) {
     }
   }
   return 0;
+}
+
+// The line of `<link name="...">` in the text (0 when not found).
+int line_of_link(const std::string& text, const std::string& link_name) {
+  for (const char quote : {'"', '\''}) {
+    const std::string needle = std::string("name=") + quote + link_name + quote;
+    std::size_t pos = 0;
+    while ((pos = text.find(needle, pos)) != std::string::npos) {
+      const std::size_t tag = text.rfind('<', pos);
+      if (tag != std::string::npos && text.compare(tag, 5, "<link") == 0) {
+        return 1 + static_cast<int>(std::count(text.begin(), text.begin() + pos, '\n'));
+      }
+      pos += needle.size();
+    }
+  }
+  return 0;
+}
+
+// Mass properties no rigid body has are refused here, naming the link: Simbody would refuse them
+// later with an assertion that blames itself ("Internal bug detected: Mass is zero but inertia is
+// nonzero"), or an inertia whose principal moments break the triangle inequality (found by
+// tests/fuzz).
+void check_inertial(const std::string& path, const std::string& text, const std::string& link,
+                    const Inertial& in) {
+  const int line = line_of_link(text, link);
+  const std::string where =
+      path + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": link '" + link + "'";
+  if (!std::isfinite(in.mass) || in.mass < 0) {
+    throw ParameterError("model", where + " has mass " + std::to_string(in.mass) +
+                                      "; a mass is a finite number >= 0 kg");
+  }
+  if (!in.com.allFinite() || !in.inertia_about_com.allFinite()) {
+    throw ParameterError("model", where + " has a non-finite inertial origin or inertia");
+  }
+  if (in.mass == 0) {
+    if (!in.inertia_about_com.isZero(0)) {
+      throw ParameterError("model", where + " has an inertia but no mass; give <mass value> > 0 "
+                                            "or remove the <inertia>");
+    }
+    return;
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(in.inertia_about_com);
+  const Eigen::Vector3d moments = solver.eigenvalues();  // ascending
+  const double slop = 1e-9 * std::max(moments.cwiseAbs().sum(), 1e-300);
+  if (solver.info() != Eigen::Success || moments[0] < -slop ||
+      moments[0] + moments[1] < moments[2] - slop) {
+    throw ParameterError("model", where + " has an inertia with principal moments " +
+                                      std::to_string(moments[0]) + ", " +
+                                      std::to_string(moments[1]) + ", " +
+                                      std::to_string(moments[2]) +
+                                      " kg*m^2; a rigid body's are >= 0 and each at most the "
+                                      "sum of the other two");
+  }
 }
 
 Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
@@ -101,6 +156,7 @@ RobotDescription load_robot_description(const std::string& path) {
           out.inertial.mass = in.mass;
           out.inertial.com = frame.translation();
           out.inertial.inertia_about_com = frame.linear() * principal * frame.linear().transpose();
+          check_inertial(path, text, link->name, out.inertial);
         }
         for (const auto& collision : link->collision_array) {
           if (!collision || !collision->geometry) continue;

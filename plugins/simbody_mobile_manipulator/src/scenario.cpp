@@ -49,6 +49,11 @@ class Reader {
       return;
     }
     for (const auto& kv : map) {
+      // A key that is itself a list or a map (`{a: 1}: 2`) has no name (found by tests/fuzz).
+      if (!kv.first.IsScalar()) {
+        error(kv.first, path, "expected a key name, found " + scalar_text(kv.first));
+        continue;
+      }
       const auto key = kv.first.as<std::string>();
       if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
         error(kv.first, path.empty() ? key : path + "." + key,
@@ -424,6 +429,11 @@ std::vector<JointReference> read_joints(Reader& r, const YAML::Node& node,
       continue;
     }
     for (const auto& kv : target) {
+      if (!kv.first.IsScalar()) {
+        r.error(kv.first, path + ".target",
+                "expected a joint name, found " + Reader::scalar_text(kv.first));
+        continue;
+      }
       const auto name = kv.first.as<std::string>();
       const std::string key = path + ".target." + name;
       const int c = channel_index(name);
