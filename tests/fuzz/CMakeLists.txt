@@ -1,0 +1,83 @@
+# Fuzzing the loaders (docs/reliability.md). Two parts:
+#  - always: fuzz_regressions, a GoogleTest that replays every crashing input kept in
+#    regressions/<target>/ and every seed through the same harness the fuzzers use;
+#  - with SIMTUNE_FUZZ=ON (clang, `cmake --preset fuzz`): one libFuzzer executable per loader and
+#    a CTest test per target, labelled `fuzz`, that fuzzes for SIMTUNE_FUZZ_SECONDS from the seed
+#    corpus. Build them with `cmake --build --preset fuzz --target simtune_fuzz_all`, run with
+#    `ctest --preset fuzz`. New corpus entries accumulate in build/<dir>/tests/fuzz/corpus/.
+include(GoogleTest)
+
+set(fuzz_source_root ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_library(simtune_fuzz_harness STATIC loader_harness.cpp)
+target_include_directories(simtune_fuzz_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+  PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+target_link_libraries(simtune_fuzz_harness PUBLIC simtune::core simtune::build_options
+  simtune::mobile_manipulator_impl yaml-cpp)
+target_compile_definitions(simtune_fuzz_harness PRIVATE
+  SIMTUNE_FUZZ_TEST_PLUGIN_DIR="${PROJECT_BINARY_DIR}/tests/plugins/good"
+  SIMTUNE_SOURCE_ROOT="${SIMTUNE_SOURCE_ROOT}")
+add_dependencies(simtune_fuzz_harness simtune_plugin_test_plugins)
+
+add_executable(fuzz_regressions regression_test.cpp)
+target_link_libraries(fuzz_regressions PRIVATE simtune_fuzz_harness GTest::gtest_main)
+target_compile_definitions(fuzz_regressions PRIVATE SIMTUNE_SOURCE_ROOT="${SIMTUNE_SOURCE_ROOT}")
+gtest_discover_tests(fuzz_regressions PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)
+
+if(NOT SIMTUNE_FUZZ)
+  return()
+endif()
+
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "SIMTUNE_FUZZ needs clang (libFuzzer): use `cmake --preset fuzz`")
+endif()
+set(SIMTUNE_FUZZ_SECONDS 60 CACHE STRING "Fuzzing time per target for the `fuzz` CTest tests [s]")
+set(SIMTUNE_FUZZ_INPUT_TIMEOUT 20 CACHE STRING "libFuzzer -timeout: one input slower than this [s] is a hang")
+
+# Every simtune target gets coverage instrumentation and the sanitizers, so the fuzzers see the
+# core, the test plugins and the mobile manipulator code (Debian's yaml-cpp, urdfdom, Simbody
+# and FCL are not instrumented: crashes there are still caught, coverage is not guided there).
+target_compile_options(simtune_build_options INTERFACE -fsanitize=fuzzer-no-link)
+if(NOT SIMTUNE_SANITIZE)
+  target_compile_options(simtune_build_options INTERFACE
+    -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(simtune_build_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+add_custom_target(simtune_fuzz_all)
+# target -> seed directories (those that exist in this checkout) and its dictionary.
+set(fuzz_seeds_spec ${fuzz_source_root}/seeds/spec ${PROJECT_SOURCE_DIR}/bench/specs)
+set(fuzz_seeds_suite ${fuzz_source_root}/seeds/suite ${PROJECT_SOURCE_DIR}/models/suites
+  ${PROJECT_SOURCE_DIR}/bench/specs)
+set(fuzz_seeds_scenario ${PROJECT_SOURCE_DIR}/models/scenarios)
+set(fuzz_seeds_urdf ${PROJECT_SOURCE_DIR}/models/robots)
+set(fuzz_dict_spec spec)
+set(fuzz_dict_suite spec)
+set(fuzz_dict_scenario scenario)
+set(fuzz_dict_urdf urdf)
+
+foreach(target spec suite scenario urdf)
+  add_executable(fuzz_${target} fuzz_${target}.cpp)
+  target_link_libraries(fuzz_${target} PRIVATE simtune_fuzz_harness)
+  target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  add_dependencies(simtune_fuzz_all fuzz_${target})
+
+  set(corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus/${target})
+  set(artifacts ${CMAKE_CURRENT_BINARY_DIR}/artifacts/${target})
+  file(MAKE_DIRECTORY ${corpus} ${artifacts})
+  set(dirs ${corpus})
+  foreach(seed_dir ${fuzz_seeds_${target}} ${fuzz_source_root}/regressions/${target})
+    if(IS_DIRECTORY ${seed_dir})
+      list(APPEND dirs ${seed_dir})
+    endif()
+  endforeach()
+  # The first directory receives new inputs; the others (sources) are only read.
+  add_test(NAME fuzz.${target}
+    COMMAND fuzz_${target} -max_total_time=${SIMTUNE_FUZZ_SECONDS}
+            -timeout=${SIMTUNE_FUZZ_INPUT_TIMEOUT} -rss_limit_mb=2560 -max_len=16384
+            -dict=${fuzz_source_root}/dictionaries/${fuzz_dict_${target}}.dict
+            -artifact_prefix=${artifacts}/ -print_final_stats=1 ${dirs})
+  math(EXPR budget "${SIMTUNE_FUZZ_SECONDS} + 300")
+  set_tests_properties(fuzz.${target} PROPERTIES LABELS "fuzz" TIMEOUT ${budget}
+    ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+endforeach()

@@ -1,0 +1,1 @@
+{spec_version: 1, plant: {plugin: test.oscillator, duration: .inf, mass: .nan}, controllers: {a: [{plugin: test.pd, joints: all, kp: [1e308, -1e308]}]}, objective: {plugin: test.iae}, study: [{stage: compare, controllers: [a]}]}
