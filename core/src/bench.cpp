@@ -123,7 +123,11 @@ Suite load_suite(const fs::path& file_in, const Registry& registry) {
   if (root["objective"].IsDefined())
     suite.objective = component_of(root["objective"], "objective", file, problems);
   else problems.push_back({{file, 1, 1}, "objective", "required key 'objective' is missing"});
-  if (const YAML::Node ep = root["episode"]; ep.IsDefined()) {
+  if (const YAML::Node ep = root["episode"]; ep.IsDefined() && !ep.IsMap()) {
+    // Indexing a scalar or list would throw YAML::BadSubscript (found by tests/fuzz).
+    problems.push_back({mark_of(ep, file), "episode",
+                        "expected a map of episode settings, found " + render(ep)});
+  } else if (ep.IsDefined()) {
     auto read = [&](const char* key, double& target) {
       if (ep[key].IsDefined() && !YAML::convert<double>::decode(ep[key], target))
         problems.push_back({mark_of(ep[key], file), std::string("episode.") + key, "expected a number"});
