@@ -28,6 +28,9 @@ controllers:
       # P-only trials of 1.5 s each, bracketing + regula falsi on Kp until the oscillation
       # neither grows nor decays (docs/controllers.md, section 4).
       tuning: {method: ziegler_nichols, experiment: ultimate_gain, rule: classic, max_duration: 1.5}
+      # ZN's Ki (1e5..1e6 N*m/(rad*s) here) winds up while a joint sits at its torque limit and
+      # spins the wrist off its range within 1.3 s; conditional integration prevents that.
+      antiwindup: {method: clamping}
 objective: {plugin: quadratic_cost, p: 1.0, q: 0.5, samples: 246}
 episode: {max_saturation_time: 2.0, trial_timeout: 300}
 study:
@@ -40,6 +43,7 @@ study:
     candidate:
       plugin: nonlinear_pid
       relative: true          # kp_min, kp_max, kd_max are multiples of the joint's ZN kp, kd
+      antiwindup: {method: clamping}
       kp_min: 1.0
       kp_max: 1.0
       kd_max: 1.0

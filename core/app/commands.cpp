@@ -256,12 +256,13 @@ int cmd_run(const GlobalOptions& g, const std::string& spec_file, const std::str
           t.header = {"joint", "Ku", "Tu [s]", "kp", "ki", "kd"};
           t.right_align = {false, true, true, true, true, true};
           for (const auto& j : rep["joints"]) {
-            auto num = [&](const char* k) {
-              return j.contains(k) && j[k].is_number() ? format_number(j[k].get<double>())
-                                                       : std::string("-");
+            auto num = [&](std::initializer_list<const char*> keys) {
+              for (const char* k : keys)
+                if (j.contains(k) && j[k].is_number()) return format_number(j[k].get<double>());
+              return std::string("-");
             };
-            t.rows.push_back({j.value("joint", ""), num("ku"), num("tu"), num("kp"), num("ki"),
-                              num("kd")});
+            t.rows.push_back({j.value("joint", ""), num({"Ku", "ku"}), num({"Tu", "tu"}),
+                              num({"kp"}), num({"ki"}), num({"kd"})});
           }
           std::cout << "\nCalibration of " << set << " (" << m["plugin"].get<std::string>()
                     << "):\n"
