@@ -272,8 +272,11 @@ std::vector<double> GpEiOptimizer::propose(const std::vector<std::vector<double>
         xs.push_back(p);
         ys.conservativeResize(ys.size() + 1);
         ys(ys.size() - 1) = value;
-        current = GaussianProcess(family_, *hyper_, dims_);
-        current.fit(to_matrix(xs, dims_), ys);
+        // Fit before assigning: an unfitted Eigen::LLT has an indeterminate info() flag, and
+        // copying it is undefined behaviour (UBSan flags it).
+        GaussianProcess next(family_, *hyper_, dims_);
+        next.fit(to_matrix(xs, dims_), ys);
+        current = std::move(next);
       }
       fantasy = std::move(current);
     }
