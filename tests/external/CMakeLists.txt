@@ -2,9 +2,9 @@
 # plugin project (docs/examples), plugins the loader must refuse (tests/external/broken_plugins)
 # and the plugin guide's walk-through against it, and load them with the installed `simtune`
 # (run_external_test.cmake says what is checked).
-# It runs the first-party Simbody plant and iae_cost; a build without them (SIMTUNE_ONLY_PLUGINS)
-# has nothing to run the plugins on.
-foreach(needed simbody_mobile_manipulator objectives)
+# It runs the first-party Simbody plant, iae_cost and random_search; a build without them
+# (SIMTUNE_ONLY_PLUGINS) has nothing to run the plugins with.
+foreach(needed simbody_mobile_manipulator objectives baseline_optimizers)
   if(NOT TARGET simtune_plugin_${needed})
     message(STATUS "tests/external: plugin folder '${needed}' is not built; "
                    "the out-of-tree plugin test is not registered")

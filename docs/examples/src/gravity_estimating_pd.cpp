@@ -52,15 +52,8 @@ GravityEstimatingPd::GravityEstimatingPd(const simtune::Parameters& params)
       still_velocity_(params.real("gravity.still_velocity")),
       estimate_limit_fraction_(params.real("gravity.limit")),
       relative_(params.boolean("relative")) {
-  // Values are already typed and inside their bounds; only combinations are checked here.
-  if (relative_) {
-    for (double kp : params.reals("init.kp"))
-      if (!(kp > 0))
-        throw simtune::ParameterError(
-            "init.kp",
-            "relative gains need init.kp > 0 (seed the candidate from a baseline "
-            "with seed_from_baseline: true, or give init.kp)");
-  }
+  // Values are already typed and inside their bounds; combinations that need the number of
+  // joints (per-joint lists, relative gains) are checked in bind().
 }
 
 void GravityEstimatingPd::bind(const simtune::PlantInfo& info,
@@ -71,6 +64,15 @@ void GravityEstimatingPd::bind(const simtune::PlantInfo& info,
   const auto kd = params_.reals_for("kd", n);
   const auto init_kp = params_.reals_for("init.kp", n);
   const auto init_kd = params_.reals_for("init.kd", n);
+  if (relative_) {
+    for (std::size_t j = 0; j < n; ++j)
+      if (!(init_kp[j] > 0))
+        throw simtune::ParameterError(
+            "init.kp", "relative gains need init.kp > 0 for joint '" +
+                           info.channels.at(channels[j]).name +
+                           "' (seed the candidate from a baseline with seed_from_baseline: true, "
+                           "or give init.kp)");
+  }
   gain_ = info.control_period / time_constant_;
   if (estimate_enabled_ && gain_ > 0.1)
     throw simtune::ParameterError("gravity.time_constant",

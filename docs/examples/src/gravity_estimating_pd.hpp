@@ -29,9 +29,10 @@ namespace example {
 class GravityEstimatingPd final : public simtune::Controller {
  public:
   static simtune::Schema schema();
-  // Throws simtune::ParameterError for invalid combinations (relative gains without init.kp).
   explicit GravityEstimatingPd(const simtune::Parameters& params);
 
+  // Throws simtune::ParameterError for combinations that depend on the plant: a per-joint list of
+  // the wrong length, relative gains without init.kp, an estimate faster than 10 control periods.
   void bind(const simtune::PlantInfo& info, std::span<const std::size_t> channels) override;
   void reset() override;
   void update(const simtune::Observation& obs, std::span<double> effort) override;

@@ -140,14 +140,45 @@ TEST(GravityEstimatingPd, EquivalentPidGainsWithTheEstimate) {
   EXPECT_DOUBLE_EQ(g->kd, 10.0);
 }
 
-TEST(GravityEstimatingPd, RelativeWithoutBaselineIsAParameterError) {
+TEST(GravityEstimatingPd, RelativeGainsAcceptABaselineSetAsOneNumber) {
+  // A tune stage with seed_from_baseline sets init.kp and init.kd to single numbers.
   auto given = gains(2.0, 0.5, false);
   given.set("relative", true);
+  given.set("init.kp", 50.0);
+  given.set("init.kd", 4.0);
+  example::GravityEstimatingPd pd(params(given));
+  const auto info = one_joint();
+  const std::size_t owned[] = {0};
+  pd.bind(info, owned);
+  EXPECT_DOUBLE_EQ(pd.linear_gains("shoulder")->kp, 100.0);
+}
+
+TEST(GravityEstimatingPd, RelativeWithoutBaselineIsAParameterErrorAtBind) {
+  auto given = gains(2.0, 0.5, false);
+  given.set("relative", true);
+  example::GravityEstimatingPd pd(params(given));
+  const auto info = one_joint();
+  const std::size_t owned[] = {0};
   try {
-    example::GravityEstimatingPd pd(params(given));
+    pd.bind(info, owned);
     FAIL() << "expected a ParameterError";
   } catch (const simtune::ParameterError& e) {
     EXPECT_EQ(e.key(), "init.kp");
+    EXPECT_NE(std::string(e.what()).find("'shoulder'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(GravityEstimatingPd, ListOfTheWrongLengthIsAParameterErrorAtBind) {
+  auto given = gains(100.0, 10.0, false);
+  given.set("kp", std::vector<double>{100.0, 200.0, 300.0});  // three values, one joint
+  example::GravityEstimatingPd pd(params(given));
+  const auto info = one_joint();
+  const std::size_t owned[] = {0};
+  try {
+    pd.bind(info, owned);
+    FAIL() << "expected a ParameterError";
+  } catch (const simtune::ParameterError& e) {
+    EXPECT_EQ(e.key(), "kp");
   }
 }
 
