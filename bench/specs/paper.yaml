@@ -53,5 +53,6 @@ study:
         tau_p: [0.5, 50.0, log]
         kd_max: [0.5, 3.0]
         tau_d: [0.5, 50.0, log]
-    optimizer: {plugin: gp_ei, evaluations: 20}
+    # The study: GP with a squared-exponential kernel (ARD), expected improvement, 20 evaluations.
+    optimizer: {plugin: gp_ei, kernel: se_ard, evaluations: 20}
   - {stage: compare, controllers: [baseline, tuned]}
