@@ -12,6 +12,20 @@ foreach(needed simbody_mobile_manipulator objectives baseline_optimizers)
   endif()
 endforeach()
 
+# Under SIMTUNE_SANITIZE the installed libsimtune carries the sanitizer runtimes into every
+# program an author links against it, which is not the SDK authors get; the release build runs the
+# full test, and the sanitizer build reports it as skipped (SIMTUNE_EXTERNAL_UNDER_SANITIZERS=ON
+# runs it there too).
+option(SIMTUNE_EXTERNAL_UNDER_SANITIZERS "Run tests/external in a sanitizer build as well" OFF)
+if(SIMTUNE_SANITIZE AND NOT SIMTUNE_EXTERNAL_UNDER_SANITIZERS)
+  add_test(NAME external.plugin_sdk COMMAND ${CMAKE_COMMAND} -E echo
+    "SKIPPED: the out-of-tree plugin SDK test runs in the release build, not under "
+    "SIMTUNE_SANITIZE (set SIMTUNE_EXTERNAL_UNDER_SANITIZERS=ON to run it here)")
+  set_tests_properties(external.plugin_sdk PROPERTIES LABELS integration
+                       SKIP_REGULAR_EXPRESSION "SKIPPED:")
+  return()
+endif()
+
 set(SIMTUNE_EXTERNAL_WORK_DIR ${CMAKE_CURRENT_BINARY_DIR}/work)
 add_test(NAME external.plugin_sdk
   COMMAND ${CMAKE_COMMAND}
