@@ -138,7 +138,11 @@ void send_now(const boost::mpi::communicator& world, int dest, int tag, const nl
 std::optional<Message> poll(const boost::mpi::communicator& world, int source) {
   const auto status = world.iprobe(source, boost::mpi::any_tag);
   if (!status) return std::nullopt;
-  const int n = std::max(1, status->count<char>().value_or(1));
+  // MPI_Get_count directly: Boost's status::count<T>() trips GCC's -Wmaybe-uninitialized.
+  const MPI_Status& raw = *status;
+  int n = 0;
+  if (MPI_Get_count(&raw, MPI_CHAR, &n) != MPI_SUCCESS || n == MPI_UNDEFINED) n = 1;
+  n = std::max(1, n);
   Bytes bytes(static_cast<std::size_t>(n));
   const boost::mpi::status got =
       world.recv(status->source(), status->tag(), reinterpret_cast<char*>(bytes.data()), n);
