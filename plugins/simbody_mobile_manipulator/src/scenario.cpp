@@ -178,6 +178,9 @@ BaseTrajectory read_base(Reader& r, const YAML::Node& node, const MotionLimits& 
   PlanarPose start;
   if (!node.IsDefined()) return BaseTrajectory(start, std::vector<BasePiece>{});
   r.only_keys(node, "base", {"start", "ramp", "segments"});
+  // Indexing a scalar or a list throws YAML::BadSubscript (found by tests/fuzz); only_keys has
+  // reported it.
+  if (!node.IsMap()) return BaseTrajectory(start, std::vector<BasePiece>{});
   if (const YAML::Node s = node["start"]; s.IsDefined()) {
     r.only_keys(s, "base.start", {"x", "y", "yaw"});
     start.x = r.number(s, "x", "base.start", 0.0);
@@ -366,7 +369,9 @@ std::vector<JointReference> read_joints(Reader& r, const YAML::Node& node,
     }
   };
 
-  if (!node.IsDefined()) {
+  if (node.IsDefined() && !node.IsMap())
+    r.error(node, "joints", "expected a map with keys initial, moves");
+  if (!node.IsDefined() || !node.IsMap()) {
     std::vector<JointReference> out;
     for (std::size_t i = 0; i < n; ++i) out.emplace_back(0.0, std::vector<JointMove>{});
     return out;
@@ -376,7 +381,7 @@ std::vector<JointReference> read_joints(Reader& r, const YAML::Node& node,
     r.only_keys(init, "joints.initial", names);
     for (std::size_t i = 0; i < n; ++i) {
       initial[i] = r.number(init, names[i], "joints.initial", 0.0);
-      if (init[names[i]].IsDefined()) {
+      if (init.IsMap() && init[names[i]].IsDefined()) {
         check_position(init[names[i]], "joints.initial." + names[i], static_cast<int>(i),
                        initial[i]);
       }
@@ -498,7 +503,8 @@ Scenario load_scenario(const std::string& path, const std::vector<ChannelInfo>& 
   s.limits = read_limits(r, root["limits"]);
   if (const YAML::Node p = root["payload"]; p.IsDefined()) {
     r.only_keys(p, "payload", {"mass", "com", "size"});
-    if (p["mass"].IsDefined()) s.payload.mass = r.number(p, "mass", "payload", 0.0, 0.0, 50.0);
+    if (p.IsMap() && p["mass"].IsDefined())
+      s.payload.mass = r.number(p, "mass", "payload", 0.0, 0.0, 50.0);
     s.payload.com = r.triple(p, "com", "payload");
     s.payload.size = r.triple(p, "size", "payload");
   }
