@@ -1,0 +1,4 @@
+scenario_version: 1
+name: s
+duration: 1.0
+joints: {initial: 5}
