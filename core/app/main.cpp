@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   CLI::App app{"simtune " SIMTUNE_VERSION_STRING
                ": design, tune and benchmark robot controllers on Simbody models"};
   app.require_subcommand(1);
+  app.fallthrough();  // global options may also follow the command: `simtune plugins -v`
   app.set_version_flag("--version", SIMTUNE_VERSION_STRING);
   GlobalOptions g;
   bool quiet = false;
