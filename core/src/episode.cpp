@@ -23,8 +23,16 @@ std::string in_flight(const char* kind, const std::string& name, const char* cal
   }
 }
 
+// A ParameterError stays one (the trial then fails as invalid_parameters, not as a fault).
 [[noreturn]] void rethrow_naming(const char* kind, const std::string& name, const char* call) {
-  throw RuntimeFailure(in_flight(kind, name, call));
+  try {
+    throw;
+  } catch (const ParameterError& e) {
+    throw ParameterError(e.key(), std::string(kind) + " '" + name + "' " + call +
+                                      " rejected its parameters: " + e.what());
+  } catch (...) {
+    throw RuntimeFailure(in_flight(kind, name, call));
+  }
 }
 
 }  // namespace

@@ -257,6 +257,8 @@ TrialResult TrialFactory::evaluate(const ResolvedSet& set, std::uint64_t seed,
   }
   try {
     cs.bind(plant->info());
+  } catch (const ParameterError& e) {
+    return failed(FailureReason::kInvalidParameters, e.what());
   } catch (const std::exception& e) {
     return failed(FailureReason::kControllerError, e.what());
   }
