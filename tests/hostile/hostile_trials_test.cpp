@@ -119,6 +119,7 @@ TEST(HostileTrials, WildParametersEndInAFiniteCostOrAListedFailure) {
   const std::size_t trials = trial_count();
   Draw draw(20261213);
   std::map<std::string, std::size_t> outcomes;  // "pid ok", "nonlinear_pid diverged", ...
+  std::map<std::string, std::string> example;   // the first message of each kind of failure
   std::size_t finite = 0;
   const auto t0 = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < trials; ++i) {
@@ -147,13 +148,16 @@ TEST(HostileTrials, WildParametersEndInAFiniteCostOrAListedFailure) {
       ASSERT_NE(r.outcome.reason, FailureReason::kNone) << who << r.outcome.message;
       ASSERT_TRUE(failure_reason_from_string(reason).has_value()) << who << reason;
       ASSERT_FALSE(r.outcome.message.empty()) << who << reason;
-      ++outcomes[std::string(linear ? "pid " : "nonlinear_pid ") + reason];
+      const std::string kind = std::string(linear ? "pid " : "nonlinear_pid ") + reason;
+      if (++outcomes[kind] == 1) example[kind] = r.outcome.message;
     }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << "hostile trials: " << trials << " in " << wall << " s, " << finite
             << " with a finite cost\n";
-  for (const auto& [what, count] : outcomes) std::cout << "  " << what << ": " << count << "\n";
+  for (const auto& [what, count] : outcomes)
+    std::cout << "  " << what << ": " << count
+              << (example.count(what) ? " (e.g. " + example[what] + ")" : std::string()) << "\n";
   // Both controllers ran, and the draws were wild enough to reach both kinds of outcome.
   EXPECT_GT(outcomes["pid ok"] + outcomes["nonlinear_pid ok"], 0u);
   EXPECT_LT(finite, trials);
