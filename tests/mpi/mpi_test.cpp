@@ -4,6 +4,7 @@
 // fails that trial (plant_error / timeout) while the run finishes on rank 0.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -11,7 +12,6 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <random>
-#include <regex>
 #include <string>
 
 namespace {
@@ -99,14 +99,17 @@ nlohmann::json comparable(nlohmann::json s) {
 // Trials per rank from rank 0's closing line "trials evaluated by rank 0: N, rank 1: M ...".
 std::vector<int> trials_per_rank(const std::string& output) {
   std::vector<int> counts;
-  const std::regex line("trials evaluated by (.*)");
-  std::smatch m;
-  if (!std::regex_search(output, m, line)) return counts;
-  const std::string text = m[1];
-  const std::regex entry("rank ([0-9]+): ([0-9]+)");
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), entry);
-       it != std::sregex_iterator(); ++it)
-    counts.push_back(std::stoi((*it)[2]));
+  const std::string marker = "trials evaluated by ";
+  const auto begin = output.find(marker);
+  if (begin == std::string::npos) return counts;
+  const std::string line = output.substr(begin, output.find('\n', begin) - begin);
+  for (std::size_t at = line.find("rank "); at != std::string::npos;
+       at = line.find("rank ", at + 1)) {
+    std::size_t i = at + 5;
+    while (i < line.size() && std::isdigit(static_cast<unsigned char>(line[i]))) ++i;
+    if (i == at + 5 || line.compare(i, 2, ": ") != 0) continue;  // "MPI rank 1 went ..." in a note
+    counts.push_back(std::atoi(line.c_str() + i + 2));
+  }
   return counts;
 }
 
