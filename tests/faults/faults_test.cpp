@@ -374,11 +374,13 @@ class Isolation : public FaultyStudy {
         "  - {stage: compare, controllers: [good, tuned]}\n";
     const auto file = tmp_.write("isolate.yaml", spec_text(f));
     const auto out = tmp_.path() / ("isolate" + std::to_string(runs_++));
-    const int code = testing::run_command(std::string(SIMTUNE_BINARY) + " --plugin-path " +
-                                              testing::plugin_dir("faulty").string() + " run " +
-                                              file.string() + " --jobs 2 --no-traces --out " +
-                                              out.string() + (isolate ? " --isolate" : ""),
-                                          output);
+    // Under AddressSanitizer its SEGV handler would symbolise a report for seconds before the
+    // child dies (past the kill budget): let the signal end the child at once, as in Release.
+    const int code = testing::run_command(
+        std::string("ASAN_OPTIONS=\"$ASAN_OPTIONS:handle_segv=0\" ") + SIMTUNE_BINARY +
+            " --plugin-path " + testing::plugin_dir("faulty").string() + " run " + file.string() +
+            " --jobs 2 --no-traces --out " + out.string() + (isolate ? " --isolate" : ""),
+        output);
     *journal = testing::check_journal(out / "journal.sqlite");
     return code;
   }
