@@ -322,6 +322,21 @@ double family_value(const nlohmann::json& metrics, const std::string& family, bo
 }
 }  // namespace
 
+std::vector<Spec> suite_case_specs(const Suite& suite) {
+  std::vector<Spec> specs(suite.cases.size());
+  for (std::size_t i = 0; i < suite.cases.size(); ++i) {
+    Spec& s = specs[i];
+    s.file = suite.file;
+    s.dir = suite.dir;
+    s.name = suite.name;
+    s.seed = suite.seed;
+    s.plant = suite.cases[i].plant;
+    s.objective = suite.objective;
+    s.episode = suite.episode;
+  }
+  return specs;
+}
+
 nlohmann::json run_bench(const Suite& suite, const std::vector<BenchEntry>& entries,
                          const Registry& registry, const BenchOptions& options_in) {
   using Clock = std::chrono::steady_clock;
@@ -340,20 +355,9 @@ nlohmann::json run_bench(const Suite& suite, const std::vector<BenchEntry>& entr
   Journal journal = options.resume ? Journal::resume(journal_file, key, suite.seed, "bench")
                                    : Journal::create(journal_file, key, suite.seed, "bench");
 
-  // One spec per case so the trial factory can build that case's plant.
-  std::vector<Spec> specs(suite.cases.size());
+  const std::vector<Spec> specs = suite_case_specs(suite);
   std::vector<std::unique_ptr<TrialFactory>> factories;
-  for (std::size_t i = 0; i < suite.cases.size(); ++i) {
-    Spec& s = specs[i];
-    s.file = suite.file;
-    s.dir = suite.dir;
-    s.name = suite.name;
-    s.seed = suite.seed;
-    s.plant = suite.cases[i].plant;
-    s.objective = suite.objective;
-    s.episode = suite.episode;
-    factories.push_back(std::make_unique<TrialFactory>(s, registry));
-  }
+  for (const Spec& s : specs) factories.push_back(std::make_unique<TrialFactory>(s, registry));
   const PlantInfo& info = factories.front()->plant_info();
   for (const auto& e : entries) sets_json[e.set.name] = describe_set(e.set, info);
 

@@ -37,6 +37,11 @@ struct Suite {
 // Parses a suite and validates every case's plant parameters; throws InputError.
 SIMTUNE_API Suite load_suite(const std::filesystem::path& file, const Registry& registry);
 
+// One spec per case (that case's plant, the suite's objective and episode settings), from which a
+// TrialFactory builds the case's trials. run_bench and the MPI workers both build their factories
+// from it, so that factory i is the same case on every rank.
+std::vector<Spec> suite_case_specs(const Suite& suite);
+
 struct BenchOptions {
   std::filesystem::path out_dir;
   std::size_t jobs = 0;

@@ -102,23 +102,6 @@ std::string fingerprint(const std::vector<const TrialFactory*>& factories) {
   return fnv1a_hex(text) + "/" + std::to_string(factories.size());
 }
 
-// The per-case specs of a suite, built exactly as run_bench builds them (bench.cpp), so that a
-// worker's factory i is rank 0's factory i.
-std::vector<Spec> bench_case_specs(const Suite& suite) {
-  std::vector<Spec> specs(suite.cases.size());
-  for (std::size_t i = 0; i < suite.cases.size(); ++i) {
-    Spec& s = specs[i];
-    s.file = suite.file;
-    s.dir = suite.dir;
-    s.name = suite.name;
-    s.seed = suite.seed;
-    s.plant = suite.cases[i].plant;
-    s.objective = suite.objective;
-    s.episode = suite.episode;
-  }
-  return specs;
-}
-
 // ---------------------------------------------------------------------------------------------
 // Point-to-point messages over Boost.MPI, as raw bytes.
 struct Message {
@@ -795,7 +778,7 @@ int Session::serve_bench(const RegistryOptions& registry_options, const std::str
     l.registry = std::make_unique<Registry>(registry_options);
     l.registry->discover();
     const Suite suite = load_suite(suite_file, *l.registry);
-    l.specs = bench_case_specs(suite);
+    l.specs = suite_case_specs(suite);
     for (const Spec& s : l.specs)
       l.factories.push_back(std::make_unique<TrialFactory>(s, *l.registry));
   });

@@ -16,14 +16,14 @@ plant:
 objective: {plugin: iae_cost}
 episode: {trial_timeout: 60}
 cases:
-  - {name: lag1, plant: {preset: lag, preset.order: 1}}
-  - {name: lag2, plant: {preset: lag, preset.order: 2}}
-  - {name: lag3, plant: {preset: lag, preset.order: 3}}
-  - {name: lag4, plant: {preset: lag, preset.order: 4}}
-  - {name: lag8, plant: {preset: lag, preset.order: 8}}
-  - {name: lag2_dead_time_L1, plant: {preset: lag2_dead_time, preset.dead_time: 1.0}}
-  - {name: lag_dead_time_L5, plant: {preset: lag_dead_time, preset.dead_time: 5.0, duration: 100.0, load.time: 50.0}}
-  - {name: multi_lag_a05, plant: {preset: multi_lag, preset.alpha: 0.5}}
-  - {name: nonminimum_phase_a05, plant: {preset: nonminimum_phase, preset.alpha: 0.5}}
-  - {name: integrating, plant: {preset: integrating}}
-  - {name: oscillatory, plant: {preset: oscillatory, preset.zeta: 0.1}}
+  - {name: lag1, plant: {preset: {name: lag, order: 1}}}
+  - {name: lag2, plant: {preset: {name: lag, order: 2}}}
+  - {name: lag3, plant: {preset: {name: lag, order: 3}}}
+  - {name: lag4, plant: {preset: {name: lag, order: 4}}}
+  - {name: lag8, plant: {preset: {name: lag, order: 8}}}
+  - {name: lag2_dead_time_L1, plant: {preset: {name: lag2_dead_time, dead_time: 1.0}}}
+  - {name: lag_dead_time_L5, plant: {preset: {name: lag_dead_time, dead_time: 5.0}, duration: 100.0, load.time: 50.0}}
+  - {name: multi_lag_a05, plant: {preset: {name: multi_lag, alpha: 0.5}}}
+  - {name: nonminimum_phase_a05, plant: {preset: {name: nonminimum_phase, alpha: 0.5}}}
+  - {name: integrating, plant: {preset: {name: integrating}}}
+  - {name: oscillatory, plant: {preset: {name: oscillatory, zeta: 0.1}}}

@@ -13,7 +13,7 @@ Schema LtiProcess::schema() {
   Schema s;
   std::vector<std::string> presets{"none"};
   for (const auto& n : preset_names()) presets.push_back(n);
-  s.choice("preset", "lag", presets,
+  s.choice("preset.name", "lag", presets,
            "benchmark process; 'none' = the model given by num/den or A/B/C/D");
   s.real("preset.gain", 1.0, "static gain K of the preset (velocity gain for 'integrating')");
   s.real("preset.time_constant", 1.0, "time constant T of the preset's lags")
@@ -88,7 +88,7 @@ int ticks_of(double delay, double period, const std::string& key) {
 }
 
 StateSpace build_model(const Parameters& p, std::string& formula, double& preset_dead_time) {
-  const auto& preset = p.string("preset");
+  const auto& preset = p.string("preset.name");
   preset_dead_time = 0;
   if (preset != "none") {
     PresetSettings settings;
@@ -105,7 +105,7 @@ StateSpace build_model(const Parameters& p, std::string& formula, double& preset
       preset_dead_time = model.dead_time;
       return from_transfer_function(model.num, model.den);
     } catch (const std::invalid_argument& e) {
-      throw ParameterError("preset", e.what());
+      throw ParameterError("preset.name", e.what());
     }
   }
   const auto& a = p.reals("A");
@@ -119,7 +119,7 @@ StateSpace build_model(const Parameters& p, std::string& formula, double& preset
     }
   }
   if (p.reals("den").empty())
-    throw ParameterError("preset", "preset 'none' needs a model: num and den, or A, B, C (, D)");
+    throw ParameterError("preset.name", "preset 'none' needs a model: num and den, or A, B, C (, D)");
   try {
     formula = "num(s)/den(s)";
     return from_transfer_function(p.reals("num"), p.reals("den"));

@@ -66,7 +66,7 @@ TEST(StateSpace, BiproperTransferFunctionHasFeedThrough) {
 class IntegratorMethods : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(IntegratorMethods, ThirdOrderLagStepResponseMatchesClosedForm) {
-  auto plant = make_process({{"preset", std::string("lag")},
+  auto plant = make_process({{"preset.name", std::string("lag")},
                              {"integrator.method", std::string(GetParam())},
                              {"integrator.rtol", 1e-11},
                              {"integrator.atol", 1e-13}});
@@ -79,7 +79,7 @@ TEST_P(IntegratorMethods, ThirdOrderLagStepResponseMatchesClosedForm) {
 }
 
 TEST_P(IntegratorMethods, ActuatorLagAddsAPole) {
-  auto plant = make_process({{"preset", std::string("lag")},
+  auto plant = make_process({{"preset.name", std::string("lag")},
                              {"preset.order", std::int64_t{1}},
                              {"actuator.lag", 0.5},
                              {"integrator.method", std::string(GetParam())},
@@ -97,10 +97,10 @@ TEST_P(IntegratorMethods, ActuatorLagAddsAPole) {
 INSTANTIATE_TEST_SUITE_P(Lti, IntegratorMethods, ::testing::Values("bdf", "adams", "exact_zoh"));
 
 TEST(LtiProcess, DeadTimeDelaysTheInputByWholeSamples) {
-  auto delayed = make_process({{"preset", std::string("lag2_dead_time")},
+  auto delayed = make_process({{"preset.name", std::string("lag2_dead_time")},
                                {"preset.dead_time", 0.5},
                                {"integrator.method", std::string("exact_zoh")}});
-  auto lag2 = make_process({{"preset", std::string("lag")},
+  auto lag2 = make_process({{"preset.name", std::string("lag")},
                             {"preset.order", std::int64_t{2}},
                             {"integrator.method", std::string("exact_zoh")}});
   EXPECT_EQ(delayed.input_delay_ticks().at(0), 50);
@@ -210,7 +210,7 @@ TEST(LtiProcess, ReferenceScheduleLoadStepAndEvents) {
 
 TEST(LtiProcess, StateSpaceMimoMatchesItsModes) {
   // Two decoupled first-order modes with cross-coupled outputs: y1 = x1 + x2, y2 = x2.
-  auto plant = make_process({{"preset", std::string("none")},
+  auto plant = make_process({{"preset.name", std::string("none")},
                              {"A", std::vector<double>{-1.0, 0.0, 0.0, -4.0}},
                              {"B", std::vector<double>{1.0, 0.0, 0.0, 4.0}},
                              {"C", std::vector<double>{1.0, 1.0, 0.0, 1.0}},
@@ -229,7 +229,7 @@ TEST(LtiProcess, StateSpaceMimoMatchesItsModes) {
   EXPECT_NEAR(obs.q[0], x1 + x2, 1e-8);
   EXPECT_NEAR(obs.q[1], x2, 1e-8);
   EXPECT_THROW(
-      make_process({{"preset", std::string("none")}, {"A", std::vector<double>{1.0, 2.0}}}),
+      make_process({{"preset.name", std::string("none")}, {"A", std::vector<double>{1.0, 2.0}}}),
       ParameterError);
 }
 

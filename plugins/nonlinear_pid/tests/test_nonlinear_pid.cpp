@@ -63,7 +63,7 @@ TEST(NonlinearPid, FlatShapesReproducePidExactly) {
   Settings nl_settings{
       {"kp_min", 6.0}, {"kp_max", 6.0}, {"tau_p", 3.0}, {"kd_max", 0.8}, {"tau_d", 0.0}};
   nl_settings.insert(nl_settings.end(), law.begin(), law.end());
-  const Settings plant_settings{{"preset", std::string("lag")},
+  const Settings plant_settings{{"preset.name", std::string("lag")},
                                 {"actuator.limit", 2.0},  // saturates: exercises the anti-windup
                                 {"load.time", 8.0},
                                 {"load.size", -0.3},

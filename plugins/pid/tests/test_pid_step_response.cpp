@@ -50,7 +50,7 @@ Settings tight_plant(Settings s) {
 TEST(PidStepResponse, PiOnFirstOrderProcessMatchesTheSampledDataSolution) {
   const double K = 2.0, tau = 0.5, h = 0.01, kp = 1.5, ki = 2.0;
   lti::LtiProcess plant(
-      make_parameters(lti::LtiProcess::schema(), tight_plant({{"preset", std::string("lag")},
+      make_parameters(lti::LtiProcess::schema(), tight_plant({{"preset.name", std::string("lag")},
                                                               {"preset.order", std::int64_t{1}},
                                                               {"preset.gain", K},
                                                               {"preset.time_constant", tau},
@@ -80,7 +80,7 @@ TEST(PidStepResponse, FilteredPidOnSecondOrderProcessMatchesTheSampledDataSoluti
   // 1/((s+1)(s+2)) = 1/(s+1) - 1/(s+2): two modes with exact ZOH steps.
   const double h = 0.01, kp = 4.0, ki = 3.0, kd = 0.5, tf = 0.05;
   lti::LtiProcess plant(make_parameters(lti::LtiProcess::schema(),
-                                        tight_plant({{"preset", std::string("none")},
+                                        tight_plant({{"preset.name", std::string("none")},
                                                      {"num", std::vector<double>{1.0}},
                                                      {"den", std::vector<double>{1.0, 3.0, 2.0}},
                                                      {"control_period", h}})));
@@ -129,7 +129,7 @@ TEST(PidAntiWindup, BackCalculationReducesOvershootUnderSaturation) {
   // 1/(1+s)^2 with the actuator at 1.5 (the steady effort is 1) and an aggressive PI.
   auto overshoot = [](const char* method) {
     lti::LtiProcess plant(make_parameters(lti::LtiProcess::schema(),
-                                          {{"preset", std::string("lag")},
+                                          {{"preset.name", std::string("lag")},
                                            {"preset.order", std::int64_t{2}},
                                            {"actuator.limit", 1.5},
                                            {"reference.step_time", 0.0},

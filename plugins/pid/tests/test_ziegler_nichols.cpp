@@ -64,7 +64,7 @@ TEST(ZieglerNichols, UltimateGainOnThirdOrderLagIsEightAndTwoPiOverRootThree) {
   // 1/(s+1)^3: phase -3 atan(w) = -pi at w = sqrt(3); |G| = 1/8. The ZOH at h = 2 ms adds a phase
   // lag of w h / 2 = 1.7 mrad, which moves Ku by -0.3 % and Tu by +0.13 % (docs/controllers.md).
   const auto c =
-      tune({{"preset", std::string("lag")}, {"control_period", 0.002}, {"duration", 60.0}},
+      tune({{"preset.name", std::string("lag")}, {"control_period", 0.002}, {"duration", 60.0}},
            {{"tuning.rule", std::string("classic")}});
   const double ku = reported(c, "Ku"), tu = reported(c, "Tu");
   EXPECT_NEAR(ku, 8.0, 0.01 * 8.0);
@@ -90,14 +90,14 @@ std::vector<PresetCase> preset_cases() {
   std::vector<PresetCase> cases;
   // 1/(s+1)^4: -4 atan(w) = -pi at w = 1, |G| = 1/4.
   cases.push_back({"lag4",
-                   {{"preset", std::string("lag")},
+                   {{"preset.name", std::string("lag")},
                     {"preset.order", std::int64_t{4}},
                     {"control_period", 0.005},
                     {"duration", 100.0}},
                    {4.0, 2 * kPi}});
   // 1/(s+1)^8: w = tan(pi/8), Ku = 1/cos^8(pi/8).
   cases.push_back({"lag8",
-                   {{"preset", std::string("lag")},
+                   {{"preset.name", std::string("lag")},
                     {"preset.order", std::int64_t{8}},
                     {"control_period", 0.01},
                     {"duration", 250.0}},
@@ -105,18 +105,18 @@ std::vector<PresetCase> preset_cases() {
   // 1/(s(s+1)^2): -pi/2 - 2 atan(w) = -pi at w = 1, |G| = 1/2.
   cases.push_back(
       {"integrating",
-       {{"preset", std::string("integrating")}, {"control_period", 0.002}, {"duration", 100.0}},
+       {{"preset.name", std::string("integrating")}, {"control_period", 0.002}, {"duration", 100.0}},
        {2.0, 2 * kPi}});
   // e^{-s}/(1+s)^2: -w - 2 atan(w) = -pi.
   cases.push_back(
       {"lag2_dead_time",
-       {{"preset", std::string("lag2_dead_time")}, {"control_period", 0.002}, {"duration", 100.0}},
+       {{"preset.name", std::string("lag2_dead_time")}, {"control_period", 0.002}, {"duration", 100.0}},
        analytic_ultimate([](double w) { return -w - 2 * std::atan(w); },
                          [](double w) { return 1.0 / (1 + w * w); }, 0.1, 3.0)});
   // (1 - 0.5 s)/(1+s)^3: -atan(0.5 w) - 3 atan(w) = -pi.
   cases.push_back(
       {"nonminimum_phase",
-       {{"preset", std::string("nonminimum_phase")},
+       {{"preset.name", std::string("nonminimum_phase")},
         {"control_period", 0.002},
         {"duration", 100.0}},
        analytic_ultimate(
@@ -126,7 +126,7 @@ std::vector<PresetCase> preset_cases() {
   // 4/((1+s)(s^2+0.4 s+4)): -atan(w) - atan2(0.4 w, 4 - w^2) = -pi.
   cases.push_back(
       {"oscillatory",
-       {{"preset", std::string("oscillatory")}, {"control_period", 0.002}, {"duration", 60.0}},
+       {{"preset.name", std::string("oscillatory")}, {"control_period", 0.002}, {"duration", 60.0}},
        analytic_ultimate(
            [](double w) { return -std::atan(w) - std::atan2(0.4 * w, 4 - w * w); },
            [](double w) { return 4.0 / (std::sqrt(1 + w * w) * std::hypot(4 - w * w, 0.4 * w)); },
@@ -134,13 +134,13 @@ std::vector<PresetCase> preset_cases() {
   // e^{-s}/(1+s): -w - atan(w) = -pi.
   cases.push_back(
       {"lag_dead_time",
-       {{"preset", std::string("lag_dead_time")}, {"control_period", 0.002}, {"duration", 60.0}},
+       {{"preset.name", std::string("lag_dead_time")}, {"control_period", 0.002}, {"duration", 60.0}},
        analytic_ultimate([](double w) { return -w - std::atan(w); },
                          [](double w) { return 1.0 / std::sqrt(1 + w * w); }, 0.1, 3.0)});
   // 1/((1+s)(1+s/2)(1+s/4)(1+s/8)).
   cases.push_back(
       {"multi_lag",
-       {{"preset", std::string("multi_lag")}, {"control_period", 0.001}, {"duration", 30.0}},
+       {{"preset.name", std::string("multi_lag")}, {"control_period", 0.001}, {"duration", 30.0}},
        analytic_ultimate(
            [](double w) {
              return -std::atan(w) - std::atan(0.5 * w) - std::atan(0.25 * w) - std::atan(0.125 * w);
@@ -216,7 +216,7 @@ TEST(ZieglerNichols, RelayOnThirdOrderLagIsWithinItsDescribingFunctionError) {
   const double ku_df = 4 * d / (kPi * cycle.amplitude);
   const double df_error = std::abs(ku_df - 8.0) / 8.0;
   const auto c =
-      tune({{"preset", std::string("lag")}, {"control_period", 0.002}, {"duration", 60.0}},
+      tune({{"preset.name", std::string("lag")}, {"control_period", 0.002}, {"duration", 60.0}},
            {{"tuning.experiment", std::string("relay")}});
   const double ku = reported(c, "Ku"), tu = reported(c, "Tu");
   std::printf(
@@ -238,7 +238,7 @@ TEST(ZieglerNichols, FirstOrderLagHasNoUltimateGainAndTheErrorSaysWhatToEnable) 
   // "oscillation" is 2 control periods long and says nothing about the process.
   for (const char* experiment : {"ultimate_gain", "relay"}) {
     try {
-      tune({{"preset", std::string("lag")},
+      tune({{"preset.name", std::string("lag")},
             {"preset.order", std::int64_t{1}},
             {"integrator.method", std::string("exact_zoh")},
             {"duration", 30.0}},
@@ -255,7 +255,7 @@ TEST(ZieglerNichols, FirstOrderLagHasNoUltimateGainAndTheErrorSaysWhatToEnable) 
 
 TEST(ZieglerNichols, NoOscillationInTheGainRangeIsAClearError) {
   try {
-    tune({{"preset", std::string("lag")},
+    tune({{"preset.name", std::string("lag")},
           {"integrator.method", std::string("exact_zoh")},
           {"control_period", 0.01},
           {"duration", 60.0}},
@@ -304,7 +304,7 @@ TEST(ZieglerNichols, SecondOrderLagOscillatesThroughTheSampleAndHoldAtTheSampled
   // sampled loop oscillate at w ~ 2/sqrt(h). The experiment finds that point of the sampled loop.
   const double h = 0.01;
   const auto expected = sampled_ultimate(lti::from_transfer_function({1.0}, {1.0, 2.0, 1.0}), h);
-  const auto c = tune({{"preset", std::string("lag")},
+  const auto c = tune({{"preset.name", std::string("lag")},
                        {"preset.order", std::int64_t{2}},
                        {"control_period", h},
                        {"integrator.method", std::string("exact_zoh")},
@@ -322,7 +322,7 @@ TEST(ZieglerNichols, ThirdOrderLagMatchesTheSampledUltimatePointClosely) {
   const double h = 0.01;
   const auto expected =
       sampled_ultimate(lti::from_transfer_function({1.0}, {1.0, 3.0, 3.0, 1.0}), h);
-  const auto c = tune({{"preset", std::string("lag")},
+  const auto c = tune({{"preset.name", std::string("lag")},
                        {"control_period", h},
                        {"integrator.method", std::string("exact_zoh")},
                        {"duration", 60.0}},
