@@ -35,3 +35,18 @@ foreach(dir ${test_areas})
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# Every C++ source and header of the project follows .clang-format (checked, not rewritten).
+find_program(CLANG_FORMAT_EXECUTABLE NAMES clang-format clang-format-14)
+if(CLANG_FORMAT_EXECUTABLE)
+  file(GLOB_RECURSE formatted_sources CONFIGURE_DEPENDS
+    ${PROJECT_SOURCE_DIR}/core/*.cpp ${PROJECT_SOURCE_DIR}/core/*.hpp
+    ${PROJECT_SOURCE_DIR}/plugins/*.cpp ${PROJECT_SOURCE_DIR}/plugins/*.hpp
+    ${PROJECT_SOURCE_DIR}/tests/*.cpp ${PROJECT_SOURCE_DIR}/tests/*.hpp
+    ${PROJECT_SOURCE_DIR}/bench/*.cpp ${PROJECT_SOURCE_DIR}/bench/*.hpp
+    ${PROJECT_SOURCE_DIR}/docs/*.cpp ${PROJECT_SOURCE_DIR}/docs/*.hpp)
+  add_test(NAME clang_format
+    COMMAND ${CLANG_FORMAT_EXECUTABLE} --dry-run -Werror --style=file ${formatted_sources}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(clang_format PROPERTIES LABELS "unit")
+endif()

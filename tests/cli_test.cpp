@@ -1,12 +1,11 @@
 // The simtune binary: exit codes, JSON listings, located errors, and a study killed with SIGKILL
 // at several points and resumed each time, ending with the same summary as an uninterrupted run.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <fcntl.h>
 
 #include <chrono>
 #include <fstream>
@@ -157,9 +156,15 @@ TEST(Cli, KilledStudyResumesToTheUninterruptedResult) {
 
   const auto dir = tmp.path() / "killed";
   const auto journal = dir / "journal.sqlite";
-  const std::vector<std::string> base = {SIMTUNE_BINARY, "--plugin-path",
-                                         testing::plugin_dir("good").string(), "run",
-                                         spec.string(), "--jobs", "1", "--out", dir.string()};
+  const std::vector<std::string> base = {SIMTUNE_BINARY,
+                                         "--plugin-path",
+                                         testing::plugin_dir("good").string(),
+                                         "run",
+                                         spec.string(),
+                                         "--jobs",
+                                         "1",
+                                         "--out",
+                                         dir.string()};
   int kills = 0;
   bool finished = false;
   for (int attempt = 0; attempt < 12 && !finished; ++attempt) {

@@ -1,10 +1,11 @@
 // The episode loop on a damped oscillator against its closed-form solution, and every way an
 // episode can fail, each as a failed outcome with its reason.
+#include "episode.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "episode.hpp"
 #include "test_support.hpp"
 
 namespace simtune {
@@ -19,8 +20,8 @@ struct Rig {
     const auto& pr = registry->find(SIMTUNE_KIND_PLANT, "test.oscillator");
     plant = registry->create<Plant>(pr, complete(pr.schema, std::move(plant_given)));
     const auto& cr = registry->find(SIMTUNE_KIND_CONTROLLER, "test.pd");
-    controllers.add("test.pd", registry->create<Controller>(cr, complete(cr.schema, std::move(pd_given))),
-                    {0});
+    controllers.add(
+        "test.pd", registry->create<Controller>(cr, complete(cr.schema, std::move(pd_given))), {0});
     controllers.bind(plant->info());
   }
 };
@@ -52,8 +53,8 @@ TEST(Episode, FreeAndForcedOscillatorMatchClosedForm) {
     EXPECT_NEAR(trace.time.back(), 5.0, 1e-9);
     double worst = 0;
     for (std::size_t k = 0; k < trace.size(); ++k) {
-      worst = std::max(worst, std::abs(trace.q[0][k] -
-                                       analytic(trace.time[k], 1.0, 0.4, 4.0, 1.0, force)));
+      worst = std::max(
+          worst, std::abs(trace.q[0][k] - analytic(trace.time[k], 1.0, 0.4, 4.0, 1.0, force)));
       EXPECT_DOUBLE_EQ(trace.effort[0][k], force);
     }
     EXPECT_LT(worst, 1e-9) << "force " << force;
@@ -76,7 +77,8 @@ TEST(Episode, RecordsEveryKthSampleAndExtras) {
 }
 
 TEST(Episode, UnstableGainsEndAsDivergedNotCrash) {
-  Rig rig(params({{"duration", 50.0}, {"effort_limit", 1e9}}), params({{"kp", std::vector<double>{-50.0}}}));
+  Rig rig(params({{"duration", 50.0}, {"effort_limit", 1e9}}),
+          params({{"kp", std::vector<double>{-50.0}}}));
   Trace trace;
   EpisodeOptions opts;
   prepare_trace(trace, rig.plant->info(), rig.controllers, opts);

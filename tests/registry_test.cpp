@@ -1,8 +1,9 @@
 // Plugin loading: a good plugin, a wrong ABI, a library without a manifest, a missing file and a
 // duplicate name each give a clear, structured result.
+#include "registry.hpp"
+
 #include <sys/stat.h>
 
-#include "registry.hpp"
 #include "test_support.hpp"
 
 namespace simtune {
@@ -64,7 +65,8 @@ TEST(Registry, MissingFileIsAClearError) {
 }
 
 TEST(Registry, DuplicateNameNamesBothFiles) {
-  Registry registry(isolated_options({plugin_dir("good").string(), plugin_dir("duplicate").string()}));
+  Registry registry(
+      isolated_options({plugin_dir("good").string(), plugin_dir("duplicate").string()}));
   try {
     registry.discover();
     FAIL() << "expected a duplicate-name error";
@@ -76,7 +78,8 @@ TEST(Registry, DuplicateNameNamesBothFiles) {
 }
 
 TEST(Registry, UnknownNameListsWhatExistsAndLoadProblems) {
-  Registry registry(isolated_options({plugin_dir("good").string(), plugin_dir("wrong_abi").string()}));
+  Registry registry(
+      isolated_options({plugin_dir("good").string(), plugin_dir("wrong_abi").string()}));
   registry.discover();
   ASSERT_EQ(registry.problems().size(), 1u);
   try {

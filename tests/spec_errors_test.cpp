@@ -33,9 +33,9 @@ study:
 struct BadSpec {
   const char* name;
   std::string text;
-  int line;               // expected line of the first diagnostic
-  std::string key_path;   // expected key path
-  std::string message;    // a fragment of the message
+  int line;              // expected line of the first diagnostic
+  std::string key_path;  // expected key path
+  std::string message;   // a fragment of the message
 };
 
 std::string replace(std::string text, const std::string& from, const std::string& to) {
@@ -72,8 +72,8 @@ TEST_P(SpecErrors, NamesLineKeyAndProblem) {
         EXPECT_NE(d.str().find(bad.key_path), std::string::npos);
       }
     }
-    EXPECT_TRUE(matched) << bad.name << ": expected line " << bad.line << ", key '"
-                         << bad.key_path << "', message with '" << bad.message << "'; got:\n"
+    EXPECT_TRUE(matched) << bad.name << ": expected line " << bad.line << ", key '" << bad.key_path
+                         << "', message with '" << bad.message << "'; got:\n"
                          << all;
   }
 }
@@ -89,26 +89,29 @@ INSTANTIATE_TEST_SUITE_P(
                 "spec_version", "unsupported spec_version 2"},
         BadSpec{"seed_not_integer", replace(g, "seed: 3", "seed: three"), 3, "seed",
                 "expected a non-negative integer"},
-        BadSpec{"unknown_plant_plugin", replace(g, "plugin: test.oscillator", "plugin: nope"),
-                5, "plant.plugin", "unknown plant plugin 'nope'"},
+        BadSpec{"unknown_plant_plugin", replace(g, "plugin: test.oscillator", "plugin: nope"), 5,
+                "plant.plugin", "unknown plant plugin 'nope'"},
         BadSpec{"unknown_plant_parameter", replace(g, "  stiffness: 4.0", "  stifness: 4.0"), 6,
                 "plant.stifness", "unknown parameter"},
-        BadSpec{"wrong_type", replace(g, "stiffness: 4.0", "stiffness: soft"), 6,
-                "plant.stiffness", "expected real, found 'soft'"},
-        BadSpec{"out_of_range", replace(g, "duration: 2.0", "duration: -1"), 7,
-                "plant.duration", "out of range"},
+        BadSpec{"wrong_type", replace(g, "stiffness: 4.0", "stiffness: soft"), 6, "plant.stiffness",
+                "expected real, found 'soft'"},
+        BadSpec{"out_of_range", replace(g, "duration: 2.0", "duration: -1"), 7, "plant.duration",
+                "out of range"},
         BadSpec{"missing_joints", replace(g, "joints: all, ", ""), 10,
                 "controllers.baseline[0].joints", "required key 'joints' is missing"},
         BadSpec{"unknown_joint", replace(g, "joints: all", "joints: [y]"), 10,
                 "controllers.baseline[0].joints", "unknown joint 'y'"},
-        BadSpec{"unknown_controller", replace(g, "{plugin: test.pd, joints", "{plugin: pdx, joints"),
-                10, "controllers.baseline[0].plugin", "unknown controller plugin 'pdx'"},
-        BadSpec{"controller_list_bad", replace(g, "    - {plugin: test.pd, joints: all, kp: 5.0, kd: 1.0}", "    - [1, 2]"),
-                10, "controllers.baseline[0]", "expected a component"},
+        BadSpec{"unknown_controller",
+                replace(g, "{plugin: test.pd, joints", "{plugin: pdx, joints"), 10,
+                "controllers.baseline[0].plugin", "unknown controller plugin 'pdx'"},
+        BadSpec{
+            "controller_list_bad",
+            replace(g, "    - {plugin: test.pd, joints: all, kp: 5.0, kd: 1.0}", "    - [1, 2]"),
+            10, "controllers.baseline[0]", "expected a component"},
         BadSpec{"unknown_stage", replace(g, "stage: compare", "stage: comparee"), 20,
                 "study[1].stage", "unknown stage 'comparee'"},
-        BadSpec{"unknown_set_in_compare", replace(g, "[baseline, tuned]", "[baseline, tunde]"),
-                20, "study[1].controllers", "unknown controller set 'tunde'"},
+        BadSpec{"unknown_set_in_compare", replace(g, "[baseline, tuned]", "[baseline, tunde]"), 20,
+                "study[1].controllers", "unknown controller set 'tunde'"},
         BadSpec{"empty_search_range", replace(g, "kp: [1.0, 20.0]", "kp: [5.0, 5.0]"), 18,
                 "study[0].candidate.search.kp", "empty range"},
         BadSpec{"log_range_nonpositive", replace(g, "kd: [0.1, 5.0, log]", "kd: [0.0, 5.0, log]"),
@@ -121,12 +124,16 @@ INSTANTIATE_TEST_SUITE_P(
                 "study[0].optimizer.evaluations", "out of range"},
         BadSpec{"unknown_optimizer", replace(g, "plugin: test.random", "plugin: gp_eii"), 19,
                 "study[0].optimizer.plugin", "unknown optimizer plugin 'gp_eii'"},
-        BadSpec{"unknown_stage_key", replace(g, "    from: baseline", "    from: baseline\n    form: x"),
-                15, "study[0].form", "unknown key 'form'"},
-        BadSpec{"missing_plant", replace(g, "plant:\n  plugin: test.oscillator\n  stiffness: 4.0\n  duration: 2.0\n", ""),
+        BadSpec{"unknown_stage_key",
+                replace(g, "    from: baseline", "    from: baseline\n    form: x"), 15,
+                "study[0].form", "unknown key 'form'"},
+        BadSpec{"missing_plant",
+                replace(g, "plant:\n  plugin: test.oscillator\n  stiffness: 4.0\n  duration: 2.0\n",
+                        ""),
                 1, "plant", "required key 'plant' is missing"},
-        BadSpec{"controller_parameter_combo", replace(g, "kp: 5.0, kd: 1.0", "kp: [5.0, 1.0], kd: 1.0"),
-                10, "controllers.baseline[0].kd", "kd must have as many values as kp"}),
+        BadSpec{"controller_parameter_combo",
+                replace(g, "kp: 5.0, kd: 1.0", "kp: [5.0, 1.0], kd: 1.0"), 10,
+                "controllers.baseline[0].kd", "kd must have as many values as kp"}),
     [](const ::testing::TestParamInfo<BadSpec>& info) { return info.param.name; });
 
 TEST(Spec, GoodSpecValidatesAndResolvesPathsRelativeToTheSpec) {

@@ -1,5 +1,7 @@
 // Studies end to end on the test oscillator: summary contents, journal, determinism whatever the
 // thread count or batch size, and resume after a lost tail of the journal.
+#include "study.hpp"
+
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
@@ -7,7 +9,6 @@
 
 #include "journal.hpp"
 #include "spec.hpp"
-#include "study.hpp"
 #include "test_support.hpp"
 
 namespace simtune {

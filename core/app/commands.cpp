@@ -82,9 +82,11 @@ int cmd_plugins(const GlobalOptions& g) {
   }
   std::cout << t.str();
   if (!registry.problems().empty()) {
-    std::cout << '\n' << registry.problems().size() << " librar"
+    std::cout << '\n'
+              << registry.problems().size() << " librar"
               << (registry.problems().size() == 1 ? "y" : "ies") << " could not be loaded:\n";
-    for (const auto& p : registry.problems()) std::cout << "  " << p.file << ": " << p.reason << '\n';
+    for (const auto& p : registry.problems())
+      std::cout << "  " << p.file << ": " << p.reason << '\n';
   }
   return kExitOk;
 }
@@ -102,10 +104,13 @@ int cmd_describe(const GlobalOptions& g, const std::string& name) {
   if (g.json) {
     nlohmann::json params = nlohmann::json::array();
     for (const auto& p : r->schema.params()) {
-      nlohmann::json j = {{"name", p.name},         {"type", to_string(p.type)},
+      nlohmann::json j = {{"name", p.name},
+                          {"type", to_string(p.type)},
                           {"default", to_json(p.default_value)},
-                          {"required", p.required()}, {"unit", p.unit},
-                          {"doc", p.doc},           {"tunable", p.tunable},
+                          {"required", p.required()},
+                          {"unit", p.unit},
+                          {"doc", p.doc},
+                          {"tunable", p.tunable},
                           {"scale", p.scale == Scale::kLog ? "log" : "linear"}};
       if (p.min) j["min"] = *p.min;
       if (p.max) j["max"] = *p.max;
@@ -160,7 +165,8 @@ void print_compare_table(const nlohmann::json& compare) {
   std::vector<std::string> sets;
   for (const auto& [name, _] : compare.items()) sets.push_back(name);
   // Put "baseline" first if present, so the change column reads tuned vs baseline.
-  std::stable_partition(sets.begin(), sets.end(), [](const std::string& s) { return s == "baseline"; });
+  std::stable_partition(sets.begin(), sets.end(),
+                        [](const std::string& s) { return s == "baseline"; });
   std::vector<std::string> rows;
   for (const auto& s : sets)
     if (compare[s].contains("metrics"))
@@ -207,8 +213,8 @@ int cmd_check(const GlobalOptions& g, const std::string& spec_file) {
     print_diagnostics(e);
     return kExitBadInput;
   }
-  std::cout << spec_file << ": ok (" << spec.study.size() << " stages, "
-            << spec.controllers.size() << " controller sets)\n";
+  std::cout << spec_file << ": ok (" << spec.study.size() << " stages, " << spec.controllers.size()
+            << " controller sets)\n";
   return kExitOk;
 }
 
@@ -235,8 +241,7 @@ int cmd_run(const GlobalOptions& g, const std::string& spec_file, const std::str
   bool failed = false;
   try {
     Study study(spec, registry, options);
-    std::cerr << "simtune: running '" << spec.name << "' into " << options.out_dir.string()
-              << '\n';
+    std::cerr << "simtune: running '" << spec.name << "' into " << options.out_dir.string() << '\n';
     summary = study.run();
     failed = study.had_failures();
   } catch (const InputError& e) {
@@ -278,12 +283,11 @@ int cmd_run(const GlobalOptions& g, const std::string& spec_file, const std::str
         if (j.contains("best_parameters"))
           for (const auto& [k, v] : j["best_parameters"].items())
             params += (params.empty() ? "" : ", ") + k + "=" + format_number(v.get<double>(), 4);
-        t.rows.push_back({j["joint"].get<std::string>(),
-                          j["best_cost"].is_number() ? format_number(j["best_cost"].get<double>())
-                                                     : "-",
-                          j.contains("best_trial") ? std::to_string(j["best_trial"].get<int>() + 1)
-                                                   : "-",
-                          std::to_string(j["failures"].get<int>()), params});
+        t.rows.push_back(
+            {j["joint"].get<std::string>(),
+             j["best_cost"].is_number() ? format_number(j["best_cost"].get<double>()) : "-",
+             j.contains("best_trial") ? std::to_string(j["best_trial"].get<int>() + 1) : "-",
+             std::to_string(j["failures"].get<int>()), params});
       }
       std::cout << "\nTuning (" << st["candidate"].get<std::string>() << " with "
                 << st["optimizer"].get<std::string>() << ", " << st["evaluations"].get<int>()
@@ -292,7 +296,8 @@ int cmd_run(const GlobalOptions& g, const std::string& spec_file, const std::str
     }
   }
   print_compare_table(summary["compare"]);
-  std::cout << "\n" << summary["trials"].get<std::int64_t>() << " trials in "
+  std::cout << "\n"
+            << summary["trials"].get<std::int64_t>() << " trials in "
             << format_number(summary["wall_seconds"].get<double>(), 4) << " s; results in "
             << options.out_dir.string() << "\n";
   return failed ? kExitFailed : kExitOk;
@@ -330,7 +335,8 @@ int cmd_report(const GlobalOptions& g, const std::string& dir) {
   }
   const pid_t pid = ::fork();
   if (pid == 0) {
-    ::execl(python.c_str(), python.c_str(), script.c_str(), dir.c_str(), static_cast<char*>(nullptr));
+    ::execl(python.c_str(), python.c_str(), script.c_str(), dir.c_str(),
+            static_cast<char*>(nullptr));
     ::_exit(127);
   }
   int status = 0;
@@ -390,9 +396,18 @@ int cmd_bench(const GlobalOptions& g, const std::string& suite_file,
     return kExitOk;
   }
   Table t;
-  t.header = {"controller set", "trials", "failures", "J mean", "J median", "J worst",
-              "vs " + summary["baseline"].get<std::string>(), "IAE", "overshoot", "settling [s]",
-              "peak err after events", "peak torque"};
+  t.header = {"controller set",
+              "trials",
+              "failures",
+              "J mean",
+              "J median",
+              "J worst",
+              "vs " + summary["baseline"].get<std::string>(),
+              "IAE",
+              "overshoot",
+              "settling [s]",
+              "peak err after events",
+              "peak torque"};
   t.right_align = std::vector<bool>(t.header.size(), true);
   t.right_align[0] = false;
   auto num = [](const nlohmann::json& row, const char* key) {
@@ -416,7 +431,8 @@ int cmd_bench(const GlobalOptions& g, const std::string& suite_file,
             << format_number(summary["wall_seconds"].get<double>(), 4) << " s; results in "
             << options.out_dir.string() << '\n';
   bool any_failed = false;
-  for (const auto& row : summary["table"]) any_failed = any_failed || row["failures"].get<int>() > 0;
+  for (const auto& row : summary["table"])
+    any_failed = any_failed || row["failures"].get<int>() > 0;
   return any_failed ? kExitFailed : kExitOk;
 }
 

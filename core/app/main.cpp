@@ -56,8 +56,9 @@ int main(int argc, char** argv) {
   std::vector<std::string> controllers;
   auto* bench = app.add_subcommand("bench", "Evaluate controller sets on every case of a suite");
   bench->add_option("SUITE", suite, "Suite file (YAML)")->required();
-  bench->add_option("--controllers", controllers,
-                    "Specs or run directories whose controller sets to compare")
+  bench
+      ->add_option("--controllers", controllers,
+                   "Specs or run directories whose controller sets to compare")
       ->required();
   bench->add_option("--baseline", baseline, "Set to compare against (default: the first)");
   bench->add_option("--out", out_dir, "Output directory (default: out/bench-<suite name>)");

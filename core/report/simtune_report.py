@@ -474,6 +474,23 @@ def bench_cases(costs):
     return cases
 
 
+def short_case_label(case):
+    """A grid case's name for an axis: 'scenario=../scenarios/hard_stop.yaml,payload.mass=1.0'
+    becomes 'hard_stop mass=1.0' (scenarios and files by their stem, other keys by their last
+    segment)."""
+    parts = []
+    for item in case.split(","):
+        key, sep, value = item.partition("=")
+        if not sep:
+            parts.append(item)
+            continue
+        if key == "scenario" or "/" in value or value.endswith((".yaml", ".yml", ".urdf")):
+            parts.append(os.path.splitext(os.path.basename(value))[0])
+        else:
+            parts.append(f"{key.rsplit('.', 1)[-1]}={value}")
+    return " ".join(parts)
+
+
 def ordered_sets(costs, baseline):
     sets = list(costs)
     if baseline in sets:
@@ -517,7 +534,7 @@ def plot_bench(figures, costs, baseline):
     # Grouped bars per case (median over repeated trials of a case).
     cases = bench_cases(costs)
     width = 0.8 / max(1, len(sets))
-    fig, ax = plt.subplots(figsize=(max(7, 0.55 * len(cases) * len(sets) + 2), 4.5))
+    fig, ax = plt.subplots(figsize=(min(24, max(7, 0.3 * len(cases) * len(sets) + 2)), 5.5))
     top = max(finite) if finite else 1.0
     failed_labelled = False
     for i, s in enumerate(sets):
@@ -537,7 +554,8 @@ def plot_bench(figures, costs, baseline):
                     markeredgewidth=2, transform=ax.get_xaxis_transform(), clip_on=False,
                     label=None if failed_labelled else "failed")
             failed_labelled = True
-    ax.set_xticks(range(len(cases)), cases, rotation=45, ha="right", fontsize=8)
+    ax.set_xticks(range(len(cases)), [short_case_label(c) for c in cases], rotation=55, ha="right",
+                  fontsize=8)
     if finite and min(finite) > 0 and top / min(finite) > 100:
         ax.set_yscale("log")
     ax.set_ylabel("cost J")

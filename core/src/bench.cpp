@@ -10,8 +10,8 @@
 #include <sstream>
 
 #include "executor.hpp"
-#include "params_json.hpp"
 #include "parallel.hpp"
+#include "params_json.hpp"
 #include "seeds.hpp"
 #include "simtune/version.hpp"
 
@@ -43,13 +43,15 @@ void flatten(const YAML::Node& node, const std::string& prefix,
              std::vector<std::pair<std::string, YAML::Node>>& out) {
   for (auto it = node.begin(); it != node.end(); ++it) {
     const std::string key = prefix + it->first.Scalar();
-    if (it->second.IsMap()) flatten(it->second, key + ".", out);
-    else out.emplace_back(key, it->second);
+    if (it->second.IsMap())
+      flatten(it->second, key + ".", out);
+    else
+      out.emplace_back(key, it->second);
   }
 }
 
-ComponentSpec component_of(const YAML::Node& node, const std::string& path,
-                           const std::string& file, std::vector<Diagnostic>& problems) {
+ComponentSpec component_of(const YAML::Node& node, const std::string& path, const std::string& file,
+                           std::vector<Diagnostic>& problems) {
   ComponentSpec c;
   c.key_path = path;
   c.mark = mark_of(node, file);
@@ -65,8 +67,10 @@ ComponentSpec component_of(const YAML::Node& node, const std::string& path,
   for (auto it = node.begin(); it != node.end(); ++it) {
     const std::string key = it->first.Scalar();
     if (key == "plugin") continue;
-    if (it->second.IsMap()) flatten(it->second, key + ".", c.raw);
-    else c.raw.emplace_back(key, it->second);
+    if (it->second.IsMap())
+      flatten(it->second, key + ".", c.raw);
+    else
+      c.raw.emplace_back(key, it->second);
   }
   return c;
 }
@@ -88,26 +92,29 @@ Suite load_suite(const fs::path& file_in, const Registry& registry) {
   try {
     root = YAML::Load(buf.str());
   } catch (const YAML::Exception& e) {
-    throw InputError({{{file, e.mark.line + 1, e.mark.column + 1}, "", "YAML syntax error: " + e.msg}});
+    throw InputError(
+        {{{file, e.mark.line + 1, e.mark.column + 1}, "", "YAML syntax error: " + e.msg}});
   }
   std::vector<Diagnostic> problems;
   if (!root.IsMap()) throw InputError({{{file, 1, 1}, "", "a suite is a YAML map"}});
-  const std::vector<std::string> allowed = {"suite_version", "name", "description", "seed",
-                                            "seeds", "plant", "objective", "episode", "grid",
-                                            "cases"};
+  const std::vector<std::string> allowed = {"suite_version", "name",  "description", "seed",
+                                            "seeds",         "plant", "objective",   "episode",
+                                            "grid",          "cases"};
   for (auto it = root.begin(); it != root.end(); ++it) {
     const std::string k = it->first.Scalar();
     if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      problems.push_back({mark_of(it->first, file), k, "unknown key '" + k + "'; allowed: " + list});
+      problems.push_back(
+          {mark_of(it->first, file), k, "unknown key '" + k + "'; allowed: " + list});
     }
   }
   int version = 0;
   if (!root["suite_version"].IsDefined() ||
       !YAML::convert<int>::decode(root["suite_version"], version) || version != 1)
-    problems.push_back({mark_of(root["suite_version"].IsDefined() ? root["suite_version"] : root, file),
-                        "suite_version", "expected suite_version: 1"});
+    problems.push_back(
+        {mark_of(root["suite_version"].IsDefined() ? root["suite_version"] : root, file),
+         "suite_version", "expected suite_version: 1"});
   suite.name = root["name"].IsDefined() ? root["name"].Scalar() : suite.file.stem().string();
   if (root["description"].IsDefined()) suite.description = root["description"].Scalar();
   if (root["seed"].IsDefined() && !YAML::convert<std::uint64_t>::decode(root["seed"], suite.seed))
@@ -115,29 +122,34 @@ Suite load_suite(const fs::path& file_in, const Registry& registry) {
                         "expected a non-negative integer, found " + render(root["seed"])});
   if (root["seeds"].IsDefined() &&
       (!YAML::convert<std::int64_t>::decode(root["seeds"], suite.seeds) || suite.seeds < 1))
-    problems.push_back({mark_of(root["seeds"], file), "seeds",
-                        "expected a positive integer (episodes per case), found " +
-                            render(root["seeds"])});
-  if (root["plant"].IsDefined()) suite.plant = component_of(root["plant"], "plant", file, problems);
-  else problems.push_back({{file, 1, 1}, "plant", "required key 'plant' is missing"});
+    problems.push_back(
+        {mark_of(root["seeds"], file), "seeds",
+         "expected a positive integer (episodes per case), found " + render(root["seeds"])});
+  if (root["plant"].IsDefined())
+    suite.plant = component_of(root["plant"], "plant", file, problems);
+  else
+    problems.push_back({{file, 1, 1}, "plant", "required key 'plant' is missing"});
   if (root["objective"].IsDefined())
     suite.objective = component_of(root["objective"], "objective", file, problems);
-  else problems.push_back({{file, 1, 1}, "objective", "required key 'objective' is missing"});
+  else
+    problems.push_back({{file, 1, 1}, "objective", "required key 'objective' is missing"});
   if (const YAML::Node ep = root["episode"]; ep.IsDefined() && !ep.IsMap()) {
     // Indexing a scalar or list would throw YAML::BadSubscript (found by tests/fuzz).
-    problems.push_back({mark_of(ep, file), "episode",
-                        "expected a map of episode settings, found " + render(ep)});
+    problems.push_back(
+        {mark_of(ep, file), "episode", "expected a map of episode settings, found " + render(ep)});
   } else if (ep.IsDefined()) {
     auto read = [&](const char* key, double& target) {
       if (ep[key].IsDefined() && !YAML::convert<double>::decode(ep[key], target))
-        problems.push_back({mark_of(ep[key], file), std::string("episode.") + key, "expected a number"});
+        problems.push_back(
+            {mark_of(ep[key], file), std::string("episode.") + key, "expected a number"});
     };
     read("max_saturation_time", suite.episode.max_saturation_time);
     read("divergence_margin", suite.episode.divergence_margin);
     read("trial_timeout", suite.episode.trial_timeout);
     if (ep["record_every"].IsDefined() &&
         !YAML::convert<std::int64_t>::decode(ep["record_every"], suite.episode.record_every))
-      problems.push_back({mark_of(ep["record_every"], file), "episode.record_every", "expected an integer"});
+      problems.push_back(
+          {mark_of(ep["record_every"], file), "episode.record_every", "expected an integer"});
   }
 
   // Cases: the grid's every combination, then the explicit list.
@@ -184,7 +196,8 @@ Suite load_suite(const fs::path& file_in, const Registry& registry) {
         c.name = list[i]["name"].Scalar();
         if (list[i]["plant"].IsDefined()) {
           if (!list[i]["plant"].IsMap())
-            problems.push_back({mark_of(list[i]["plant"], file), path + ".plant", "expected a map"});
+            problems.push_back(
+                {mark_of(list[i]["plant"], file), path + ".plant", "expected a map"});
           else
             flatten(list[i]["plant"], "", c.overrides);
         }
@@ -203,18 +216,19 @@ Suite load_suite(const fs::path& file_in, const Registry& registry) {
   try {
     suite.plant.record = &registry.find(SIMTUNE_KIND_PLANT, suite.plant.plugin);
   } catch (const PluginLoadError& e) {
-    throw InputError({{suite.plant.mark, "plant.plugin",
-                       "unknown plant plugin '" + suite.plant.plugin + "'; available: " + e.available}});
+    throw InputError(
+        {{suite.plant.mark, "plant.plugin",
+          "unknown plant plugin '" + suite.plant.plugin + "'; available: " + e.available}});
   }
   try {
     suite.objective.record = &registry.find(SIMTUNE_KIND_OBJECTIVE, suite.objective.plugin);
   } catch (const PluginLoadError& e) {
-    throw InputError({{suite.objective.mark, "objective.plugin",
-                       "unknown objective plugin '" + suite.objective.plugin + "'; available: " +
-                           e.available}});
+    throw InputError(
+        {{suite.objective.mark, "objective.plugin",
+          "unknown objective plugin '" + suite.objective.plugin + "'; available: " + e.available}});
   }
-  suite.objective.params = read_parameters(suite.objective, suite.objective.record->schema,
-                                           suite.dir, problems);
+  suite.objective.params =
+      read_parameters(suite.objective, suite.objective.record->schema, suite.dir, problems);
   for (std::size_t i = 0; i < suite.cases.size(); ++i) {
     auto& c = suite.cases[i];
     c.plant = suite.plant;
@@ -244,7 +258,8 @@ std::vector<BenchEntry> load_bench_controllers(const std::vector<std::string>& a
     if (fs::is_directory(p, ec)) {
       const fs::path summary_file = p / "summary.json";
       if (!fs::exists(summary_file, ec)) {
-        problems.push_back({{arg, 0, 0}, "--controllers",
+        problems.push_back({{arg, 0, 0},
+                            "--controllers",
                             "not a run directory (no summary.json); run a spec into it first"});
         continue;
       }
@@ -253,12 +268,15 @@ std::vector<BenchEntry> load_bench_controllers(const std::vector<std::string>& a
         std::ifstream in(summary_file);
         summary = nlohmann::json::parse(in);
       } catch (const std::exception& e) {
-        problems.push_back({{summary_file.string(), 0, 0}, "", std::string("unreadable: ") + e.what()});
+        problems.push_back(
+            {{summary_file.string(), 0, 0}, "", std::string("unreadable: ") + e.what()});
         continue;
       }
       if (!summary.contains("sets") || !summary["sets"].is_object()) {
-        problems.push_back({{summary_file.string(), 0, 0}, "sets",
-                            "the run directory holds no controller sets (did the run finish a stage?)"});
+        problems.push_back(
+            {{summary_file.string(), 0, 0},
+             "sets",
+             "the run directory holds no controller sets (did the run finish a stage?)"});
         continue;
       }
       for (const auto& [name, members] : summary["sets"].items()) {
@@ -284,8 +302,9 @@ std::vector<BenchEntry> load_bench_controllers(const std::vector<std::string>& a
           }
           if (needs) {
             problems.push_back({s.mark, "controllers." + s.name,
-                                "set '" + s.name + "' needs calibration; run the spec first "
-                                "(simtune run) and pass its run directory"});
+                                "set '" + s.name +
+                                    "' needs calibration; run the spec first "
+                                    "(simtune run) and pass its run directory"});
             continue;
           }
           out.push_back({std::move(set), p.stem().string()});
@@ -433,12 +452,14 @@ nlohmann::json run_bench(const Suite& suite, const std::vector<BenchEntry>& entr
   if (!baseline_found) {
     std::string list;
     for (const auto& e : entries) list += (list.empty() ? "" : ", ") + e.set.name;
-    throw InputError({{{"", 0, 0}, "--baseline",
-                       "no controller set named '" + baseline + "'; sets: " + list}});
+    throw InputError(
+        {{{"", 0, 0}, "--baseline", "no controller set named '" + baseline + "'; sets: " + list}});
   }
-  const std::vector<std::pair<std::string, bool>> families = {
-      {"iae", false}, {"overshoot", true}, {"settling_time", true},
-      {"peak_error_after_events", true}, {"peak_effort", true}};
+  const std::vector<std::pair<std::string, bool>> families = {{"iae", false},
+                                                              {"overshoot", true},
+                                                              {"settling_time", true},
+                                                              {"peak_error_after_events", true},
+                                                              {"peak_effort", true}};
   nlohmann::json table = nlohmann::json::array();
   std::map<std::string, double> mean_cost;
   for (const auto& e : entries) {
@@ -468,8 +489,7 @@ nlohmann::json run_bench(const Suite& suite, const std::vector<BenchEntry>& entr
       for (double v : costs) sum += v;
       const std::size_t n = sorted.size();
       row["cost_mean"] = sum / static_cast<double>(n);
-      row["cost_median"] =
-          n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+      row["cost_median"] = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
       row["cost_worst"] = sorted.back();
       mean_cost[e.set.name] = sum / static_cast<double>(n);
     } else {
@@ -478,7 +498,8 @@ nlohmann::json run_bench(const Suite& suite, const std::vector<BenchEntry>& entr
     for (const auto& [f, use_max] : families) {
       const auto& v = fam[f];
       if (v.empty()) continue;
-      if (f == "peak_effort") row[f + "_max"] = *std::max_element(v.begin(), v.end());
+      if (f == "peak_effort")
+        row[f + "_max"] = *std::max_element(v.begin(), v.end());
       else {
         double s = 0;
         for (double x : v) s += x;
@@ -490,7 +511,8 @@ nlohmann::json run_bench(const Suite& suite, const std::vector<BenchEntry>& entr
   for (auto& row : table) {
     const std::string n = row["controller_set"];
     if (mean_cost.count(n) && mean_cost.count(baseline) && mean_cost[baseline] != 0)
-      row["cost_change_vs_baseline"] = (mean_cost[n] - mean_cost[baseline]) / std::abs(mean_cost[baseline]);
+      row["cost_change_vs_baseline"] =
+          (mean_cost[n] - mean_cost[baseline]) / std::abs(mean_cost[baseline]);
   }
   nlohmann::json results = nlohmann::json::array();
   for (const auto& r : records)
@@ -520,7 +542,8 @@ nlohmann::json run_bench(const Suite& suite, const std::vector<BenchEntry>& entr
       {"seeds", suite.seeds},
       {"simtune_version", kVersion},
       {"plant", {{"plugin", suite.plant.plugin}, {"channels", channels}}},
-      {"objective", {{"plugin", suite.objective.plugin}, {"parameters", to_json(suite.objective.params)}}},
+      {"objective",
+       {{"plugin", suite.objective.plugin}, {"parameters", to_json(suite.objective.params)}}},
       {"baseline", baseline},
       {"cases", cases},
       {"table", table},

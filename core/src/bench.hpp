@@ -3,10 +3,9 @@
 // noise levels, model mismatch), on equal terms (same cases, same seeds), in parallel.
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "spec.hpp"
 #include "study.hpp"
@@ -47,7 +46,7 @@ struct BenchOptions {
   std::size_t jobs = 0;
   bool resume = false;
   bool progress = true;
-  std::string baseline;  // set name; empty = first
+  std::string baseline;           // set name; empty = first
   ExecutorFactory make_executor;  // empty: local threads
 };
 

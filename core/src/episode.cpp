@@ -37,8 +37,7 @@ std::string in_flight(const char* kind, const std::string& name, const char* cal
 
 }  // namespace
 
-void ControllerSet::add(std::string name,
-                        Instance<Controller> controller,
+void ControllerSet::add(std::string name, Instance<Controller> controller,
                         std::vector<std::size_t> channels) {
   members_.push_back({std::move(name), std::move(controller), std::move(channels)});
 }
@@ -48,9 +47,10 @@ void ControllerSet::bind(const PlantInfo& info) {
   owner_.assign(n, members_.size());
   for (std::size_t m = 0; m < members_.size(); ++m)
     for (std::size_t c : members_[m].channels) {
-      if (c >= n) throw RuntimeFailure("controller '" + members_[m].name + "' names channel " +
-                                       std::to_string(c) + " of a plant with " +
-                                       std::to_string(n) + " channels");
+      if (c >= n)
+        throw RuntimeFailure("controller '" + members_[m].name + "' names channel " +
+                             std::to_string(c) + " of a plant with " + std::to_string(n) +
+                             " channels");
       owner_[c] = m;
     }
   std::string unassigned;
@@ -142,12 +142,18 @@ namespace {
 
 FailureReason reason_of(StepCode code) {
   switch (code) {
-    case StepCode::kOk: return FailureReason::kNone;
-    case StepCode::kNonFinite: return FailureReason::kNonFinite;
-    case StepCode::kJointLimit: return FailureReason::kDiverged;
-    case StepCode::kCollision: return FailureReason::kCollision;
-    case StepCode::kIntegrator: return FailureReason::kIntegrator;
-    case StepCode::kPlantError: return FailureReason::kPlantError;
+    case StepCode::kOk:
+      return FailureReason::kNone;
+    case StepCode::kNonFinite:
+      return FailureReason::kNonFinite;
+    case StepCode::kJointLimit:
+      return FailureReason::kDiverged;
+    case StepCode::kCollision:
+      return FailureReason::kCollision;
+    case StepCode::kIntegrator:
+      return FailureReason::kIntegrator;
+    case StepCode::kPlantError:
+      return FailureReason::kPlantError;
   }
   return FailureReason::kPlantError;
 }
@@ -258,8 +264,8 @@ EpisodeResult run_episode(Plant& plant, ControllerSet& controllers, const Episod
       }
     }
     if (culprit < controllers.members().size()) {
-      fail(FailureReason::kControllerError, "controller '" + controllers.members()[culprit].name +
-                                                "' produced a non-finite effort");
+      fail(FailureReason::kControllerError,
+           "controller '" + controllers.members()[culprit].name + "' produced a non-finite effort");
       break;
     }
     if (!result.ok) break;

@@ -5,10 +5,9 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "instance.hpp"
 #include "simtune/controller.hpp"
@@ -29,8 +28,7 @@ class SIMTUNE_API ControllerSet {
     std::vector<std::size_t> channels;
   };
 
-  void add(std::string name, Instance<Controller> controller,
-           std::vector<std::size_t> channels);
+  void add(std::string name, Instance<Controller> controller, std::vector<std::size_t> channels);
   // Binds every member; checks that every channel has exactly one final owner. Throws
   // RuntimeFailure naming the unassigned channels.
   void bind(const PlantInfo& info);
@@ -53,11 +51,11 @@ class SIMTUNE_API ControllerSet {
 };
 
 struct EpisodeOptions {
-  double duration = 0;                  // [s]; 0 = the plant's scenario duration
-  std::int64_t record_every = 1;        // record every k-th tick
-  double max_saturation_time = 1e300;   // [s] of continuous saturation on any channel
-  double divergence_margin = 3.14159;   // [rad] beyond a channel's position limits
-  double trial_timeout = 0;             // [s] wall time; 0 = none
+  double duration = 0;                 // [s]; 0 = the plant's scenario duration
+  std::int64_t record_every = 1;       // record every k-th tick
+  double max_saturation_time = 1e300;  // [s] of continuous saturation on any channel
+  double divergence_margin = 3.14159;  // [rad] beyond a channel's position limits
+  double trial_timeout = 0;            // [s] wall time; 0 = none
   bool record = true;
 };
 
@@ -65,7 +63,7 @@ struct EpisodeResult {
   bool ok = true;
   FailureReason reason = FailureReason::kNone;
   std::string message;
-  double end_time = 0;     // simulated time reached [s]
+  double end_time = 0;  // simulated time reached [s]
   std::int64_t ticks = 0;
   double wall_seconds = 0;
   nlohmann::json plant_stats = nlohmann::json::object();

@@ -58,8 +58,8 @@ TrialResult result_from_json(const nlohmann::json& j) {
   TrialResult r;
   r.outcome.ok = j.at("ok").get<bool>();
   r.outcome.cost = j.at("cost").is_number() ? j.at("cost").get<double>() : 0.0;
-  r.outcome.reason =
-      failure_reason_from_string(j.at("reason").get<std::string>()).value_or(FailureReason::kPlantError);
+  r.outcome.reason = failure_reason_from_string(j.at("reason").get<std::string>())
+                         .value_or(FailureReason::kPlantError);
   r.outcome.message = j.at("message").get<std::string>();
   for (const auto& [k, v] : j.at("metrics").items())
     r.metrics[k] = v.is_number() ? v.get<double>() : std::nan("");

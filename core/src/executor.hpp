@@ -6,10 +6,9 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <span>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "study.hpp"
 
@@ -22,7 +21,7 @@ struct TrialTask {
   // When not empty, the objective scores only these joints (a tune stage's tuned joints);
   // applies to objectives whose schema has a `joints` parameter.
   std::vector<std::string> objective_joints;
-  TrialResult result;       // filled by the executor
+  TrialResult result;  // filled by the executor
 };
 
 class SIMTUNE_API TrialExecutor {

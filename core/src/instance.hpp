@@ -9,8 +9,10 @@ struct PluginDeleter {
   void (*destroy)(void*) = nullptr;
   template <class T>
   void operator()(T* p) const {
-    if (destroy) destroy(static_cast<void*>(p));
-    else delete p;
+    if (destroy)
+      destroy(static_cast<void*>(p));
+    else
+      delete p;
   }
 };
 template <class T>

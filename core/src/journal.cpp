@@ -96,8 +96,9 @@ Journal Journal::create(const fs::path& file, const std::string& spec_hash, std:
                         const std::string& kind) {
   std::error_code ec;
   if (fs::exists(file, ec))
-    fail(file, "already exists; continue that run with --resume or choose another --out folder "
-               "(an existing journal is never overwritten)");
+    fail(file,
+         "already exists; continue that run with --resume or choose another --out folder "
+         "(an existing journal is never overwritten)");
   // Built under a temporary name and renamed into place once complete, so that a run killed while
   // creating its journal leaves either no journal or a complete one, never a half-made file that
   // --resume would have to refuse as foreign.
@@ -143,7 +144,8 @@ Journal Journal::create(const fs::path& file, const std::string& spec_hash, std:
 Journal Journal::resume(const fs::path& file, const std::string& spec_hash, std::uint64_t seed,
                         const std::string& kind) {
   std::error_code ec;
-  if (!fs::exists(file, ec)) fail(file, "does not exist; nothing to resume (start without --resume)");
+  if (!fs::exists(file, ec))
+    fail(file, "does not exist; nothing to resume (start without --resume)");
   Journal j(file, open_db(file, SQLITE_OPEN_READWRITE));
   std::map<std::string, std::string> meta;
   {

@@ -5,11 +5,10 @@
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "simtune/export.hpp"
 
@@ -19,15 +18,15 @@ namespace simtune {
 
 struct TrialRecord {
   std::int64_t stage_index = 0;
-  std::string stage;           // calibrate, tune, tune_sequential, compare, bench
-  std::int64_t trial = 0;      // index within (stage, joint)
-  std::string joint;           // tuned joint, or "" for whole-set trials
+  std::string stage;       // calibrate, tune, tune_sequential, compare, bench
+  std::int64_t trial = 0;  // index within (stage, joint)
+  std::string joint;       // tuned joint, or "" for whole-set trials
   std::string controller_set;
-  std::string case_name;       // bench case, or ""
+  std::string case_name;  // bench case, or ""
   nlohmann::json parameters = nlohmann::json::object();
   bool ok = false;
   double cost = 0;
-  std::string reason;          // FailureReason name, "none" when ok
+  std::string reason;  // FailureReason name, "none" when ok
   std::string message;
   nlohmann::json metrics = nlohmann::json::object();
   double wall_seconds = 0;

@@ -7,14 +7,22 @@ namespace simtune {
 
 const char* to_string(ParamType type) {
   switch (type) {
-    case ParamType::kReal: return "real";
-    case ParamType::kInteger: return "integer";
-    case ParamType::kBool: return "bool";
-    case ParamType::kString: return "string";
-    case ParamType::kEnum: return "enum";
-    case ParamType::kPath: return "path";
-    case ParamType::kRealList: return "real list";
-    case ParamType::kStringList: return "string list";
+    case ParamType::kReal:
+      return "real";
+    case ParamType::kInteger:
+      return "integer";
+    case ParamType::kBool:
+      return "bool";
+    case ParamType::kString:
+      return "string";
+    case ParamType::kEnum:
+      return "enum";
+    case ParamType::kPath:
+      return "path";
+    case ParamType::kRealList:
+      return "real list";
+    case ParamType::kStringList:
+      return "string list";
   }
   return "?";
 }
@@ -260,7 +268,8 @@ std::string check_value(const ParamSpec& spec, const Value& value) {
         for (const auto& s : *v) {
           bool ok = false;
           for (const auto& a : spec.allowed) ok = ok || a == s;
-          if (!ok) return "value '" + s + "' is not allowed; allowed: " + allowed_list(spec.allowed);
+          if (!ok)
+            return "value '" + s + "' is not allowed; allowed: " + allowed_list(spec.allowed);
         }
       }
       return {};
@@ -290,17 +299,20 @@ Parameters complete(const Schema& schema, Parameters given, const std::string& k
     if (spec->type == ParamType::kReal) {
       if (const auto* i = std::get_if<std::int64_t>(&v)) v = static_cast<double>(*i);
     } else if (spec->type == ParamType::kRealList) {
-      if (const auto* i = std::get_if<std::int64_t>(&v)) v = std::vector<double>{double(*i)};
-      else if (const auto* d = std::get_if<double>(&v)) v = std::vector<double>{*d};
+      if (const auto* i = std::get_if<std::int64_t>(&v))
+        v = std::vector<double>{double(*i)};
+      else if (const auto* d = std::get_if<double>(&v))
+        v = std::vector<double>{*d};
     }
     out.set(name, std::move(v), e.mark, e.defaulted);
   }
   for (const auto& spec : schema.params()) {
     if (out.has(spec.name) || given.has(spec.name)) continue;
     if (spec.required()) {
-      problems.push_back({{}, key_prefix + spec.name,
-                          std::string("required parameter is missing (") +
-                              to_string(spec.type) + ": " + spec.doc + ")"});
+      problems.push_back({{},
+                          key_prefix + spec.name,
+                          std::string("required parameter is missing (") + to_string(spec.type) +
+                              ": " + spec.doc + ")"});
       continue;
     }
     out.set(spec.name, spec.default_value, {}, true);

@@ -35,21 +35,35 @@ Parameters parameters_from_json(const nlohmann::json& object, const Schema& sche
     Value value;
     try {
       switch (spec->type) {
-        case ParamType::kReal: value = v.get<double>(); break;
-        case ParamType::kInteger: value = v.get<std::int64_t>(); break;
-        case ParamType::kBool: value = v.get<bool>(); break;
+        case ParamType::kReal:
+          value = v.get<double>();
+          break;
+        case ParamType::kInteger:
+          value = v.get<std::int64_t>();
+          break;
+        case ParamType::kBool:
+          value = v.get<bool>();
+          break;
         case ParamType::kString:
         case ParamType::kEnum:
-        case ParamType::kPath: value = v.get<std::string>(); break;
-        case ParamType::kRealList:
-          if (v.is_number()) value = std::vector<double>{v.get<double>()};
-          else value = v.get<std::vector<double>>();
+        case ParamType::kPath:
+          value = v.get<std::string>();
           break;
-        case ParamType::kStringList: value = v.get<std::vector<std::string>>(); break;
+        case ParamType::kRealList:
+          if (v.is_number())
+            value = std::vector<double>{v.get<double>()};
+          else
+            value = v.get<std::vector<double>>();
+          break;
+        case ParamType::kStringList:
+          value = v.get<std::vector<std::string>>();
+          break;
       }
     } catch (const nlohmann::json::exception&) {
-      problems.push_back({{origin, 0, 0}, name,
-                          std::string("expected ") + to_string(spec->type) + ", found " + v.dump()});
+      problems.push_back(
+          {{origin, 0, 0},
+           name,
+           std::string("expected ") + to_string(spec->type) + ", found " + v.dump()});
       continue;
     }
     if (v.is_null() && !spec->required()) continue;

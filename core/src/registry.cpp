@@ -15,12 +15,18 @@ namespace fs = std::filesystem;
 
 const char* kind_name(std::uint32_t kind) {
   switch (kind) {
-    case SIMTUNE_KIND_PLANT: return "plant";
-    case SIMTUNE_KIND_CONTROLLER: return "controller";
-    case SIMTUNE_KIND_OBJECTIVE: return "objective";
-    case SIMTUNE_KIND_OPTIMIZER: return "optimizer";
-    case SIMTUNE_KIND_PROBLEM: return "problem";
-    default: return "unknown";
+    case SIMTUNE_KIND_PLANT:
+      return "plant";
+    case SIMTUNE_KIND_CONTROLLER:
+      return "controller";
+    case SIMTUNE_KIND_OBJECTIVE:
+      return "objective";
+    case SIMTUNE_KIND_OPTIMIZER:
+      return "optimizer";
+    case SIMTUNE_KIND_PROBLEM:
+      return "problem";
+    default:
+      return "unknown";
   }
 }
 
@@ -69,8 +75,7 @@ std::vector<SearchDir> Registry::search_dirs() const {
     const fs::path exe = boost::dll::program_location().string();
     const fs::path build_dir = SIMTUNE_BUILD_PLUGIN_DIR;
     const fs::path beside = exe.parent_path().parent_path() / "lib" / "simtune" / "plugins";
-    const fs::path install_dir =
-        exe.parent_path().parent_path() / SIMTUNE_INSTALL_PLUGIN_SUBDIR;
+    const fs::path install_dir = exe.parent_path().parent_path() / SIMTUNE_INSTALL_PLUGIN_SUBDIR;
     if (fs::exists(beside, ec) && fs::equivalent(beside, build_dir, ec)) {
       dirs.push_back({build_dir, "build tree"});
     } else if (fs::exists(install_dir, ec)) {
@@ -157,14 +162,13 @@ void Registry::load_file(const fs::path& file_in) {
   if (m->manifest_size != sizeof(simtune_manifest_v1) ||
       m->manifest_align != alignof(simtune_manifest_v1) ||
       m->entry_size != sizeof(simtune_entry_v1))
-    throw PluginLoadError("manifest layout mismatch (size " + std::to_string(m->manifest_size) +
-                              "/" + std::to_string(sizeof(simtune_manifest_v1)) + ", alignment " +
-                              std::to_string(m->manifest_align) + "/" +
-                              std::to_string(alignof(simtune_manifest_v1)) + ", entry size " +
-                              std::to_string(m->entry_size) + "/" +
-                              std::to_string(sizeof(simtune_entry_v1)) +
-                              "): rebuild the plugin against this simtune",
-                          "", file.string(), "");
+    throw PluginLoadError(
+        "manifest layout mismatch (size " + std::to_string(m->manifest_size) + "/" +
+            std::to_string(sizeof(simtune_manifest_v1)) + ", alignment " +
+            std::to_string(m->manifest_align) + "/" + std::to_string(alignof(simtune_manifest_v1)) +
+            ", entry size " + std::to_string(m->entry_size) + "/" +
+            std::to_string(sizeof(simtune_entry_v1)) + "): rebuild the plugin against this simtune",
+        "", file.string(), "");
   if (m->entry_count > 0 && m->entries == nullptr)
     throw PluginLoadError("manifest lists entries but gives no table", "", file.string(), "");
 
@@ -219,7 +223,8 @@ const PluginRecord& Registry::find(std::uint32_t kind, const std::string& name) 
   if (const auto* other = find_any(name))
     reason += " ('" + name + "' is a " + kind_name(other->kind) + " plugin)";
   std::string searched;
-  for (const auto& d : search_dirs()) searched += "\n    " + d.path.string() + " (" + d.origin + ")";
+  for (const auto& d : search_dirs())
+    searched += "\n    " + d.path.string() + " (" + d.origin + ")";
   if (!searched.empty()) reason += "\n  searched:" + searched;
   for (const auto& p : problems_) reason += "\n  could not load " + p.file + ": " + p.reason;
   throw PluginLoadError(reason, name, "", available);

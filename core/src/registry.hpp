@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "simtune/parameters.hpp"
 #include "instance.hpp"
+#include "simtune/parameters.hpp"
 #include "simtune/plugin.hpp"
 
 namespace boost::dll {
@@ -27,8 +27,6 @@ class SIMTUNE_API PluginLoadError : public std::runtime_error {
   ~PluginLoadError() override;
   std::string reason, requested, file, available;
 };
-
-
 
 struct PluginRecord {
   std::uint32_t kind = 0;

@@ -11,13 +11,15 @@ SearchSpace::SearchSpace(std::vector<Dimension> dims) : dims_(std::move(dims)) {
   if (dims_.empty()) problems.push_back({{}, "search", "the search space has no dimensions"});
   for (const auto& d : dims_) {
     if (!std::isfinite(d.lower) || !std::isfinite(d.upper) || !(d.lower < d.upper))
-      problems.push_back({{}, "search." + d.name,
+      problems.push_back({{},
+                          "search." + d.name,
                           "empty or invalid range [" + std::to_string(d.lower) + ", " +
                               std::to_string(d.upper) + "]; lower must be below upper"});
     else if (d.log && d.lower <= 0)
-      problems.push_back({{}, "search." + d.name,
-                          "log scale needs a positive lower bound (found " +
-                              std::to_string(d.lower) + ")"});
+      problems.push_back(
+          {{},
+           "search." + d.name,
+           "log scale needs a positive lower bound (found " + std::to_string(d.lower) + ")"});
   }
   if (!problems.empty()) throw InputError(std::move(problems));
 }
@@ -47,18 +49,30 @@ std::vector<double> SearchSpace::to_unit(std::span<const double> physical) const
 
 const char* to_string(FailureReason reason) {
   switch (reason) {
-    case FailureReason::kNone: return "none";
-    case FailureReason::kDiverged: return "diverged";
-    case FailureReason::kNonFinite: return "non_finite";
-    case FailureReason::kSaturation: return "saturation";
-    case FailureReason::kCollision: return "collision";
-    case FailureReason::kIntegrator: return "integrator";
-    case FailureReason::kTimeout: return "timeout";
-    case FailureReason::kControllerError: return "controller_error";
-    case FailureReason::kPlantError: return "plant_error";
-    case FailureReason::kObjectiveError: return "objective_error";
-    case FailureReason::kInvalidParameters: return "invalid_parameters";
-    case FailureReason::kCalibration: return "calibration";
+    case FailureReason::kNone:
+      return "none";
+    case FailureReason::kDiverged:
+      return "diverged";
+    case FailureReason::kNonFinite:
+      return "non_finite";
+    case FailureReason::kSaturation:
+      return "saturation";
+    case FailureReason::kCollision:
+      return "collision";
+    case FailureReason::kIntegrator:
+      return "integrator";
+    case FailureReason::kTimeout:
+      return "timeout";
+    case FailureReason::kControllerError:
+      return "controller_error";
+    case FailureReason::kPlantError:
+      return "plant_error";
+    case FailureReason::kObjectiveError:
+      return "objective_error";
+    case FailureReason::kInvalidParameters:
+      return "invalid_parameters";
+    case FailureReason::kCalibration:
+      return "calibration";
   }
   return "unknown";
 }

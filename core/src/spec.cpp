@@ -10,10 +10,14 @@ namespace fs = std::filesystem;
 
 const char* to_string(StageKind kind) {
   switch (kind) {
-    case StageKind::kCalibrate: return "calibrate";
-    case StageKind::kTune: return "tune";
-    case StageKind::kTuneSequential: return "tune_sequential";
-    case StageKind::kCompare: return "compare";
+    case StageKind::kCalibrate:
+      return "calibrate";
+    case StageKind::kTune:
+      return "tune";
+    case StageKind::kTuneSequential:
+      return "tune_sequential";
+    case StageKind::kCompare:
+      return "compare";
   }
   return "?";
 }
@@ -84,7 +88,8 @@ class SpecReader {
       bool known = false;
       for (const auto& a : allowed) known = known || a == key;
       if (!known)
-        error(it->first, join_path(path, key), "unknown key '" + key + "'; allowed: " + join(allowed));
+        error(it->first, join_path(path, key),
+              "unknown key '" + key + "'; allowed: " + join(allowed));
     }
   }
 
@@ -200,17 +205,20 @@ Spec load_spec(const fs::path& file_in) {
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw InputError({{{file, e.mark.line + 1, e.mark.column + 1}, "",
-                       "YAML syntax error: " + e.msg}});
+    throw InputError(
+        {{{file, e.mark.line + 1, e.mark.column + 1}, "", "YAML syntax error: " + e.msg}});
   }
   SpecReader r(file);
   if (!root.IsMap()) {
-    r.error(root, "", "a spec is a YAML map with spec_version, plant, controllers, objective, "
-                      "study; found " + render(root));
+    r.error(root, "",
+            "a spec is a YAML map with spec_version, plant, controllers, objective, "
+            "study; found " +
+                render(root));
     throw InputError(r.problems);
   }
-  r.check_keys(root, "", {"spec_version", "name", "description", "seed", "plant", "controllers",
-                          "objective", "episode", "study"});
+  r.check_keys(root, "",
+               {"spec_version", "name", "description", "seed", "plant", "controllers", "objective",
+                "episode", "study"});
 
   if (auto v = r.number<int>(root, "spec_version", "", true, "an integer")) {
     if (*v != kSpecVersion)
@@ -231,14 +239,16 @@ Spec load_spec(const fs::path& file_in) {
   if (root["objective"].IsDefined())
     spec.objective = r.component(root["objective"], "objective", {});
 
-  if (const YAML::Node ep = root["episode"]; ep.IsDefined() &&
-                                            r.expect_map(ep, "episode", "episode settings")) {
+  if (const YAML::Node ep = root["episode"];
+      ep.IsDefined() && r.expect_map(ep, "episode", "episode settings")) {
     r.check_keys(ep, "episode",
                  {"record_every", "max_saturation_time", "divergence_margin", "trial_timeout"});
     if (auto v = r.number<std::int64_t>(ep, "record_every", "episode", false, "an integer")) {
-      if (*v < 1) r.error(ep["record_every"], "episode.record_every",
-                          "value " + std::to_string(*v) + " is out of range; allowed: >= 1");
-      else spec.episode.record_every = *v;
+      if (*v < 1)
+        r.error(ep["record_every"], "episode.record_every",
+                "value " + std::to_string(*v) + " is out of range; allowed: >= 1");
+      else
+        spec.episode.record_every = *v;
     }
     auto positive = [&](const char* key, double& target) {
       if (auto v = r.number<double>(ep, key, "episode", false, "a number")) {
@@ -269,8 +279,8 @@ Spec load_spec(const fs::path& file_in) {
         list = seq;
       }
       if (!list.IsSequence() || list.size() == 0) {
-        r.error(it->second, path, "expected a non-empty list of controllers, found " +
-                                      render(it->second));
+        r.error(it->second, path,
+                "expected a non-empty list of controllers, found " + render(it->second));
         continue;
       }
       for (std::size_t i = 0; i < list.size(); ++i) {
@@ -284,8 +294,10 @@ Spec load_spec(const fs::path& file_in) {
                     "required key 'joints' is missing (use 'all' or a list of joint names)");
           } else {
             e.joints_mark = mark_of(j, file);
-            if (j.IsScalar() && j.Scalar() == "all") e.all_joints = true;
-            else e.joints = r.names(j, epath + ".joints");
+            if (j.IsScalar() && j.Scalar() == "all")
+              e.all_joints = true;
+            else
+              e.joints = r.names(j, epath + ".joints");
           }
         }
         set.entries.push_back(std::move(e));
@@ -330,10 +342,13 @@ Spec load_spec(const fs::path& file_in) {
         }
       } else if (*kind == "tune" || *kind == "tune_sequential") {
         st.kind = *kind == "tune" ? StageKind::kTune : StageKind::kTuneSequential;
-        r.check_keys(s, path, {"stage", "from", "as", "joints", "candidate", "optimizer", "cost_on"});
+        r.check_keys(s, path,
+                     {"stage", "from", "as", "joints", "candidate", "optimizer", "cost_on"});
         if (auto c = r.scalar(s, "cost_on", path, false)) {
-          if (*c == "tuned_joints") st.objective_on_tuned_joints = true;
-          else if (*c == "all_joints") st.objective_on_tuned_joints = false;
+          if (*c == "tuned_joints")
+            st.objective_on_tuned_joints = true;
+          else if (*c == "all_joints")
+            st.objective_on_tuned_joints = false;
           else
             r.error(s["cost_on"], path + ".cost_on",
                     "unknown value '" + *c + "'; allowed: tuned_joints, all_joints");
@@ -344,9 +359,9 @@ Spec load_spec(const fs::path& file_in) {
         }
         st.output = r.scalar(s, "as", path, false).value_or("tuned");
         if (known_sets.count(st.output) && st.output != st.from)
-          r.error(s["as"].IsDefined() ? s["as"] : s, path + ".as",
-                  "controller set '" + st.output +
-                      "' already exists; name the tuned set with 'as:'");
+          r.error(
+              s["as"].IsDefined() ? s["as"] : s, path + ".as",
+              "controller set '" + st.output + "' already exists; name the tuned set with 'as:'");
         known_sets.insert(st.output);
         if (!s["joints"].IsDefined())
           r.error(s, path + ".joints", "required key 'joints' is missing");
@@ -376,28 +391,31 @@ Spec load_spec(const fs::path& file_in) {
                 p.mark = mark_of(it->second, file);
                 const std::string ppath = spath + "." + p.name;
                 const YAML::Node range = it->second;
-                const bool shape_ok = range.IsSequence() && (range.size() == 2 || range.size() == 3);
+                const bool shape_ok =
+                    range.IsSequence() && (range.size() == 2 || range.size() == 3);
                 double lo = 0, hi = 0;
                 if (!shape_ok || !YAML::convert<double>::decode(range[0], lo) ||
                     !YAML::convert<double>::decode(range[1], hi)) {
-                  r.error(range, ppath, "expected [lower, upper] or [lower, upper, log], found " +
-                                            render(range));
+                  r.error(range, ppath,
+                          "expected [lower, upper] or [lower, upper, log], found " + render(range));
                   continue;
                 }
                 if (range.size() == 3) {
                   const std::string scale = range[2].Scalar();
-                  if (scale == "log") p.log = true;
+                  if (scale == "log")
+                    p.log = true;
                   else if (scale != "linear")
                     r.error(range[2], ppath, "unknown scale '" + scale + "'; allowed: linear, log");
                 }
                 p.lower = lo;
                 p.upper = hi;
                 if (!(lo < hi))
-                  r.error(range, ppath, "empty range " + render(range) +
-                                            "; the lower bound must be below the upper bound");
+                  r.error(range, ppath,
+                          "empty range " + render(range) +
+                              "; the lower bound must be below the upper bound");
                 else if (p.log && lo <= 0)
-                  r.error(range, ppath, "log range " + render(range) +
-                                            " needs a positive lower bound");
+                  r.error(range, ppath,
+                          "log range " + render(range) + " needs a positive lower bound");
                 st.search.push_back(p);
               }
               if (search.size() == 0) r.error(search, spath, "the search block is empty");
@@ -427,8 +445,9 @@ Spec load_spec(const fs::path& file_in) {
           }
         }
       } else {
-        r.error(s["stage"], path + ".stage",
-                "unknown stage '" + *kind + "'; allowed: calibrate, tune, tune_sequential, compare");
+        r.error(
+            s["stage"], path + ".stage",
+            "unknown stage '" + *kind + "'; allowed: calibrate, tune, tune_sequential, compare");
         continue;
       }
       spec.study.push_back(std::move(st));
@@ -449,12 +468,13 @@ Parameters read_parameters(const ComponentSpec& component, const Schema& schema,
     if (!spec) {
       std::vector<std::string> known;
       for (const auto& p : schema.params()) known.push_back(p.name);
-      problems.push_back({mark, prefix + name, "unknown parameter for plugin '" +
-                                                   component.plugin + "'; known: " + join(known)});
+      problems.push_back(
+          {mark, prefix + name,
+           "unknown parameter for plugin '" + component.plugin + "'; known: " + join(known)});
       continue;
     }
-    const std::string bad = std::string("expected ") + to_string(spec->type) + ", found " +
-                            render(node);
+    const std::string bad =
+        std::string("expected ") + to_string(spec->type) + ", found " + render(node);
     Value value;
     bool ok = true;
     switch (spec->type) {
@@ -488,10 +508,11 @@ Parameters read_parameters(const ComponentSpec& component, const Schema& schema,
         if (!p.empty() && p.is_relative()) p = (base_dir / p).lexically_normal();
         std::error_code ec;
         if (!node.Scalar().empty() && !fs::exists(p, ec)) {
-          problems.push_back({mark, prefix + name, "file not found: " + p.string() +
-                                                       " (relative paths are resolved against "
-                                                       "the spec file's folder " +
-                                                       base_dir.string() + ")"});
+          problems.push_back({mark, prefix + name,
+                              "file not found: " + p.string() +
+                                  " (relative paths are resolved against "
+                                  "the spec file's folder " +
+                                  base_dir.string() + ")"});
           continue;
         }
         value = node.Scalar().empty() ? std::string() : p.string();
@@ -588,9 +609,9 @@ void validate_spec(Spec& spec, const Registry& registry) {
             problems.push_back({p.mark, st.key_path + ".candidate.search." + p.name,
                                 "'" + st.candidate.plugin + "' has no parameter '" + p.name + "'"});
           else if (!ps->tunable)
-            problems.push_back({p.mark, st.key_path + ".candidate.search." + p.name,
-                                "parameter '" + p.name + "' of '" + st.candidate.plugin +
-                                    "' is not tunable"});
+            problems.push_back(
+                {p.mark, st.key_path + ".candidate.search." + p.name,
+                 "parameter '" + p.name + "' of '" + st.candidate.plugin + "' is not tunable"});
         }
       }
       needs_objective = true;
@@ -598,7 +619,8 @@ void validate_spec(Spec& spec, const Registry& registry) {
     if (st.kind == StageKind::kCompare) needs_objective = true;
   }
   if (spec.objective.plugin.empty() && needs_objective)
-    problems.push_back({{spec.file.string(), 0, 0}, "objective",
+    problems.push_back({{spec.file.string(), 0, 0},
+                        "objective",
                         "required key 'objective' is missing (tune and compare stages need it)"});
   else
     validate_component(spec.objective, SIMTUNE_KIND_OBJECTIVE, registry, spec.dir, problems);

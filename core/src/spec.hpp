@@ -2,13 +2,13 @@
 // The study spec: YAML with spec_version 1 (docs/spec.md). Loading is two steps: load_spec()
 // checks the structure; validate_spec() checks every component's parameters against its plugin's
 // schema. Both collect every problem and throw one InputError.
+#include <yaml-cpp/yaml.h>
+
 #include <cstdint>
 #include <filesystem>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <yaml-cpp/yaml.h>
 
 #include "registry.hpp"
 #include "simtune/error.hpp"
@@ -25,7 +25,7 @@ struct ComponentSpec {
   std::string key_path;  // e.g. "controllers.baseline[0]"
   SourceMark mark;
   std::vector<std::pair<std::string, YAML::Node>> raw;
-  Parameters params;     // filled by validate_spec
+  Parameters params;  // filled by validate_spec
   const PluginRecord* record = nullptr;
 };
 
@@ -61,21 +61,21 @@ struct StageSpec {
   std::string from;               // tune*: the set to start from
   std::string output;             // tune*: the name of the resulting set (default "tuned")
   std::vector<std::string> joints;
-  ComponentSpec candidate;        // tune*: the controller placed on the joint(s)
+  ComponentSpec candidate;  // tune*: the controller placed on the joint(s)
   std::vector<SearchParamSpec> search;
   bool seed_from_baseline = true;  // pass the replaced controller's linear gains as init.*
   ComponentSpec optimizer;
   std::int64_t evaluations = 20;
-  std::int64_t batch = 1;          // points asked at once
+  std::int64_t batch = 1;  // points asked at once
   // Score only the tuned joint(s) while tuning (the study's per-joint J); false: all joints.
   bool objective_on_tuned_joints = true;
 };
 
 struct EpisodeSettings {
-  std::int64_t record_every = 1;        // record one sample per this many control ticks
-  double max_saturation_time = 1e300;   // [s] continuous saturation before the trial fails
-  double divergence_margin = 3.14159;   // [rad] beyond a joint's limits that counts as diverged
-  double trial_timeout = 0;             // [s] wall time per trial; 0 = none
+  std::int64_t record_every = 1;       // record one sample per this many control ticks
+  double max_saturation_time = 1e300;  // [s] continuous saturation before the trial fails
+  double divergence_margin = 3.14159;  // [rad] beyond a joint's limits that counts as diverged
+  double trial_timeout = 0;            // [s] wall time per trial; 0 = none
 };
 
 struct Spec {

@@ -11,8 +11,8 @@
 #include <sstream>
 
 #include "executor.hpp"
-#include "params_json.hpp"
 #include "parallel.hpp"
+#include "params_json.hpp"
 #include "seeds.hpp"
 #include "simtune/version.hpp"
 
@@ -190,9 +190,9 @@ ResolvedSet TrialFactory::resolve(const ControllerSetSpec& set) const {
           mark = rc.params.entry(ex.key()).mark;
         problems.push_back({mark, e.component.key_path + "." + ex.key(), ex.what()});
       } catch (const std::exception& ex) {
-        problems.push_back({e.component.mark, e.component.key_path,
-                            "controller '" + e.component.plugin + "' could not be built: " +
-                                ex.what()});
+        problems.push_back(
+            {e.component.mark, e.component.key_path,
+             "controller '" + e.component.plugin + "' could not be built: " + ex.what()});
       }
     }
     out.members.push_back(std::move(rc));
@@ -227,8 +227,7 @@ ControllerSet TrialFactory::make_controllers(const ResolvedSet& set) const {
   return cs;
 }
 
-TrialResult TrialFactory::evaluate(const ResolvedSet& set, std::uint64_t seed,
-                                   Trace* keep_trace,
+TrialResult TrialFactory::evaluate(const ResolvedSet& set, std::uint64_t seed, Trace* keep_trace,
                                    const std::vector<std::string>& objective_joints) const {
   TrialResult r;
   auto failed = [&](FailureReason why, std::string msg) {
@@ -271,8 +270,8 @@ TrialResult TrialFactory::evaluate(const ResolvedSet& set, std::uint64_t seed,
   for (const auto& [k, v] : r.episode.plant_stats.items())
     if (v.is_number()) r.metrics["plant." + k] = v.get<double>();
   if (!r.episode.ok) {
-    r.outcome = Outcome::failure(r.episode.reason, r.episode.message + " (at t = " +
-                                                       fmt_cost(r.episode.end_time) + " s)");
+    r.outcome = Outcome::failure(
+        r.episode.reason, r.episode.message + " (at t = " + fmt_cost(r.episode.end_time) + " s)");
   } else {
     try {
       Parameters objective_params = spec_.objective.params;
@@ -281,9 +280,9 @@ TrialResult TrialFactory::evaluate(const ResolvedSet& set, std::uint64_t seed,
       auto objective = registry_.create<Objective>(*spec_.objective.record, objective_params);
       Score score = objective->evaluate(trace);
       if (!std::isfinite(score.cost)) {
-        r.outcome = Outcome::failure(FailureReason::kObjectiveError,
-                                     "objective '" + spec_.objective.plugin +
-                                         "' returned a non-finite cost");
+        r.outcome = Outcome::failure(
+            FailureReason::kObjectiveError,
+            "objective '" + spec_.objective.plugin + "' returned a non-finite cost");
       } else {
         r.outcome = Outcome::success(score.cost);
       }
@@ -306,9 +305,8 @@ nlohmann::json describe_set(const ResolvedSet& set, const PlantInfo& info) {
   for (const auto& m : set.members) {
     nlohmann::json joints = nlohmann::json::array();
     for (std::size_t c : m.channels) joints.push_back(info.channels[c].name);
-    nlohmann::json entry = {{"plugin", m.record->name},
-                            {"joints", joints},
-                            {"parameters", to_json(m.params)}};
+    nlohmann::json entry = {
+        {"plugin", m.record->name}, {"joints", joints}, {"parameters", to_json(m.params)}};
     if (!m.calibration.is_null()) entry["calibration"] = m.calibration;
     members.push_back(std::move(entry));
   }
@@ -334,7 +332,8 @@ ResolvedSet set_from_json(const std::string& name, const nlohmann::json& members
         std::size_t c = 0;
         while (c < info.channels.size() && info.channels[c].name != jn) ++c;
         if (c == info.channels.size())
-          throw InputError({{{origin, 0, 0}, path + ".joints",
+          throw InputError({{{origin, 0, 0},
+                             path + ".joints",
                              "joint '" + jn + "' does not exist in this plant"}});
         rc.channels.push_back(c);
       }
@@ -352,8 +351,8 @@ void write_trace_csv(const Trace& trace, const fs::path& file) {
   std::ofstream out(file);
   if (!out) throw RuntimeFailure("cannot write " + file.string());
   out << "time";
-  for (const auto& c : trace.channels) out << ',' << c << ".q," << c << ".q_ref," << c << ".qd,"
-                                           << c << ".effort";
+  for (const auto& c : trace.channels)
+    out << ',' << c << ".q," << c << ".q_ref," << c << ".qd," << c << ".effort";
   for (const auto& t : trace.telemetry_names) out << ',' << t;
   for (const auto& x : trace.extra_names) out << ',' << x;
   out << '\n';
@@ -457,12 +456,9 @@ nlohmann::json Study::run() {
                         {"position_max", c.position_max}});
   nlohmann::json events = nlohmann::json::array();
   for (const auto& e : info.events) events.push_back({{"time", e.time}, {"label", e.label}});
-  summary["plant"] = {{"plugin", spec_.plant.plugin},
-                      {"parameters", to_json(spec_.plant.params)},
-                      {"channels", channels},
-                      {"control_period", info.control_period},
-                      {"duration", info.duration},
-                      {"events", events}};
+  summary["plant"] = {{"plugin", spec_.plant.plugin}, {"parameters", to_json(spec_.plant.params)},
+                      {"channels", channels},         {"control_period", info.control_period},
+                      {"duration", info.duration},    {"events", events}};
   summary["objective"] = {{"plugin", spec_.objective.plugin},
                           {"parameters", to_json(spec_.objective.params)}};
   summary["stages"] = nlohmann::json::array();
@@ -471,10 +467,16 @@ nlohmann::json Study::run() {
     const auto& st = spec_.study[i];
     nlohmann::json result;
     switch (st.kind) {
-      case StageKind::kCalibrate: result = run_calibrate(i, st); break;
+      case StageKind::kCalibrate:
+        result = run_calibrate(i, st);
+        break;
       case StageKind::kTune:
-      case StageKind::kTuneSequential: result = run_tune(i, st); break;
-      case StageKind::kCompare: result = run_compare(i, st); break;
+      case StageKind::kTuneSequential:
+        result = run_tune(i, st);
+        break;
+      case StageKind::kCompare:
+        result = run_compare(i, st);
+        break;
     }
     result["index"] = i;
     result["stage"] = to_string(st.kind);
@@ -513,16 +515,15 @@ nlohmann::json Study::run_calibrate(std::size_t index, const StageSpec& stage) {
                                                   static_cast<std::int64_t>(m))) {
         result = *saved;
         progress("[" + std::to_string(index + 1) + "/" + std::to_string(spec_.study.size()) +
-                     " calibrate] " + name + "[" + std::to_string(m) + "] " +
-                     member.record->name + ": from the journal",
+                     " calibrate] " + name + "[" + std::to_string(m) + "] " + member.record->name +
+                     ": from the journal",
                  true);
       } else {
         progress("[" + std::to_string(index + 1) + "/" + std::to_string(spec_.study.size()) +
-                     " calibrate] " + name + "[" + std::to_string(m) + "] " +
-                     member.record->name + " ...",
+                     " calibrate] " + name + "[" + std::to_string(m) + "] " + member.record->name +
+                     " ...",
                  true);
-        StudyExperiment experiment(factory_,
-                                   derive_seed(spec_.seed, {index, hash_name(name), m}));
+        StudyExperiment experiment(factory_, derive_seed(spec_.seed, {index, hash_name(name), m}));
         Calibration cal;
         try {
           cal = controller->calibrate(experiment);
@@ -572,7 +573,8 @@ nlohmann::json Study::run_tune(std::size_t index, const StageSpec& stage) {
   // A tune stage tunes one candidate on all listed joints together; tune_sequential one joint
   // at a time, each starting from the previous best.
   std::vector<std::vector<std::string>> groups;
-  if (stage.kind == StageKind::kTune) groups.push_back(stage.joints);
+  if (stage.kind == StageKind::kTune)
+    groups.push_back(stage.joints);
   else
     for (const auto& j : stage.joints) groups.push_back({j});
 
@@ -604,7 +606,9 @@ nlohmann::json Study::run_tune(std::size_t index, const StageSpec& stage) {
           base_params.set("init.kp", g->kp);
           if (schema.find("init.ki")) base_params.set("init.ki", g->ki);
           if (schema.find("init.kd")) base_params.set("init.kd", g->kd);
-          seeded = {{"kp", g->kp}, {"ki", g->ki}, {"kd", g->kd},
+          seeded = {{"kp", g->kp},
+                    {"ki", g->ki},
+                    {"kd", g->kd},
                     {"from", current.members[owner].record->name}};
         }
       }
@@ -632,7 +636,8 @@ nlohmann::json Study::run_tune(std::size_t index, const StageSpec& stage) {
                          derive_seed(spec_.seed, {index, hash_name(label), 7}));
       });
     } catch (const ParameterError& e) {
-      throw InputError({{stage.optimizer.mark, stage.optimizer.key_path + "." + e.key(), e.what()}});
+      throw InputError(
+          {{stage.optimizer.mark, stage.optimizer.key_path + "." + e.key(), e.what()}});
     } catch (const InputError& e) {
       std::vector<Diagnostic> ds;
       for (auto d : e.diagnostics()) {
@@ -655,8 +660,8 @@ nlohmann::json Study::run_tune(std::size_t index, const StageSpec& stage) {
     std::int64_t failures = 0;
     std::int64_t t = 0;
     while (t < stage.evaluations) {
-      const auto q = static_cast<std::size_t>(
-          std::min<std::int64_t>(stage.batch, stage.evaluations - t));
+      const auto q =
+          static_cast<std::size_t>(std::min<std::int64_t>(stage.batch, stage.evaluations - t));
       std::vector<std::vector<double>> asks = call_optimizer(optimizer_name, "ask", [&] {
         return q == 1 ? std::vector<std::vector<double>>{optimizer->ask()}
                       : optimizer->ask_batch(q);
@@ -692,16 +697,16 @@ nlohmann::json Study::run_tune(std::size_t index, const StageSpec& stage) {
         nlohmann::json& params = batch_params[b];
         params = nlohmann::json::object();
         for (std::size_t d = 0; d < dims.size(); ++d) params[dims[d].name] = ev.physical[d];
-        if (auto saved = journal_->find(static_cast<std::int64_t>(index), label, trial, "",
-                                        stage.output)) {
+        if (auto saved =
+                journal_->find(static_cast<std::int64_t>(index), label, trial, "", stage.output)) {
           for (std::size_t d = 0; d < dims.size(); ++d) {
             const double was = saved->parameters.value(dims[d].name, std::nan(""));
             if (!(std::abs(was - ev.physical[d]) <= 1e-12 * std::max(1.0, std::abs(was))))
-              throw RuntimeFailure(
-                  "cannot resume: trial " + std::to_string(trial) + " of " + label +
-                  " in the journal has " + dims[d].name + " = " + fmt_cost(was) +
-                  " but the optimiser now proposes " + fmt_cost(ev.physical[d]) +
-                  " (was the journal written by another version?)");
+              throw RuntimeFailure("cannot resume: trial " + std::to_string(trial) + " of " +
+                                   label + " in the journal has " + dims[d].name + " = " +
+                                   fmt_cost(was) + " but the optimiser now proposes " +
+                                   fmt_cost(ev.physical[d]) +
+                                   " (was the journal written by another version?)");
           }
           ev.record = *saved;
           continue;
@@ -740,11 +745,11 @@ nlohmann::json Study::run_tune(std::size_t index, const StageSpec& stage) {
       for (std::size_t b = 0; b < batch.size(); ++b) {
         const TrialRecord& r = batch[b].record;
         journal_->record(r);
-        Outcome o = r.ok ? Outcome::success(r.cost)
-                         : Outcome::failure(
-                               failure_reason_from_string(r.reason).value_or(
-                                   FailureReason::kPlantError),
-                               r.message);
+        Outcome o =
+            r.ok ? Outcome::success(r.cost)
+                 : Outcome::failure(
+                       failure_reason_from_string(r.reason).value_or(FailureReason::kPlantError),
+                       r.message);
         call_optimizer(optimizer_name, "tell", [&] { optimizer->tell(batch[b].unit, o); });
         history.push_back(r.ok ? r.cost : std::nan(""));
         if (r.ok && r.cost < best) {
@@ -758,10 +763,12 @@ nlohmann::json Study::run_tune(std::size_t index, const StageSpec& stage) {
         const double eta = elapsed / static_cast<double>(done_trials) *
                            static_cast<double>(total_trials - done_trials);
         std::ostringstream line;
-        line << '[' << index + 1 << '/' << spec_.study.size() << ' ' << to_string(stage.kind)
-             << ' ' << label << "] trial " << r.trial + 1 << '/' << stage.evaluations;
-        if (r.ok) line << " J=" << fmt_cost(r.cost);
-        else line << " failed (" << r.reason << ')';
+        line << '[' << index + 1 << '/' << spec_.study.size() << ' ' << to_string(stage.kind) << ' '
+             << label << "] trial " << r.trial + 1 << '/' << stage.evaluations;
+        if (r.ok)
+          line << " J=" << fmt_cost(r.cost);
+        else
+          line << " failed (" << r.reason << ')';
         line << "  best " << (best_trial >= 0 ? fmt_cost(best) : std::string("-")) << "  ETA "
              << static_cast<long>(eta) << " s";
         progress(line.str(), r.trial + 1 == stage.evaluations);
@@ -850,7 +857,8 @@ nlohmann::json Study::run_compare(std::size_t index, const StageSpec& stage) {
     journal_->record(r);
     ++trial_count_;
     if (options_.write_traces)
-      write_trace_csv(traces[i], options_.out_dir / "traces" / ("compare_" + r.controller_set + ".csv"));
+      write_trace_csv(traces[i],
+                      options_.out_dir / "traces" / ("compare_" + r.controller_set + ".csv"));
     nlohmann::json entry = {{"ok", r.ok},
                             {"cost", r.ok ? nlohmann::json(r.cost) : nlohmann::json(nullptr)},
                             {"reason", r.reason},

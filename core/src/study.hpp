@@ -6,11 +6,10 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "episode.hpp"
 #include "journal.hpp"
@@ -47,8 +46,8 @@ using ExecutorFactory = std::function<std::unique_ptr<TrialExecutor>(
 struct RunOptions {
   std::filesystem::path out_dir;
   bool resume = false;
-  std::size_t jobs = 0;       // 0: all cores
-  bool progress = true;       // progress line on stderr
+  std::size_t jobs = 0;  // 0: all cores
+  bool progress = true;  // progress line on stderr
   bool write_traces = true;
   ExecutorFactory make_executor;  // empty: local threads
 };
@@ -64,8 +63,7 @@ class SIMTUNE_API TrialFactory {
   [[nodiscard]] ResolvedSet resolve(const ControllerSetSpec& set) const;
   // Runs one episode and scores it; never throws for trial-level faults.
   // `objective_joints` (if not empty) restricts an objective with a `joints` parameter.
-  [[nodiscard]] TrialResult evaluate(const ResolvedSet& set, std::uint64_t seed,
-                                     Trace* keep_trace,
+  [[nodiscard]] TrialResult evaluate(const ResolvedSet& set, std::uint64_t seed, Trace* keep_trace,
                                      const std::vector<std::string>& objective_joints = {}) const;
   [[nodiscard]] const Spec& spec() const { return spec_; }
   [[nodiscard]] const Registry& registry() const { return registry_; }

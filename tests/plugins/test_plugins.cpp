@@ -1,5 +1,6 @@
-// Test plugins. test.oscillator: a mass-spring-damper m x'' + c x' + k x = u, integrated with classical RK4 at
-// a fine internal step, so the episode loop can be checked against the closed-form solution.
+// Test plugins. test.oscillator: a mass-spring-damper m x'' + c x' + k x = u, integrated with
+// classical RK4 at a fine internal step, so the episode loop can be checked against the closed-form
+// solution.
 #include <cmath>
 #include <random>
 
@@ -86,7 +87,9 @@ class PdController final : public simtune::Controller {
     return s;
   }
   explicit PdController(const simtune::Parameters& p)
-      : params_(p), bias_(p.real("bias")), throw_(p.boolean("throw_on_update")),
+      : params_(p),
+        bias_(p.real("bias")),
+        throw_(p.boolean("throw_on_update")),
         nan_(p.boolean("nan_on_update")) {
     if (p.reals("kp").size() > 1 && p.reals("kd").size() != p.reals("kp").size())
       throw simtune::ParameterError("kd", "kd must have as many values as kp");

@@ -4,12 +4,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "simtune/parameters.hpp"
 #include "simtune/plant.hpp"
@@ -59,7 +58,8 @@ class Controller {
 
   // The equivalent linear gains for an owned channel (by name), if this controller has them. Used
   // to seed other controllers' search ranges (`init_from`).
-  [[nodiscard]] virtual std::optional<LinearGains> linear_gains(const std::string& /*channel*/) const {
+  [[nodiscard]] virtual std::optional<LinearGains> linear_gains(
+      const std::string& /*channel*/) const {
     return std::nullopt;
   }
 };

@@ -39,17 +39,17 @@ class SIMTUNE_API SearchSpace {
 // Why a trial failed. The list is fixed so that reports and tests can rely on it.
 enum class FailureReason : std::uint8_t {
   kNone = 0,
-  kDiverged,          // joint far outside limits or growing without bound
-  kNonFinite,         // NaN/inf in state, effort or cost
-  kSaturation,        // effort saturated longer than allowed
-  kCollision,         // contact seen by the collision monitor
-  kIntegrator,        // integrator failure
-  kTimeout,           // trial exceeded its wall-time budget
-  kControllerError,   // a controller threw or misbehaved
-  kPlantError,        // a plant threw or misbehaved
-  kObjectiveError,    // the objective threw or returned a non-finite cost
-  kInvalidParameters, // the proposed parameters were rejected by the plugin
-  kCalibration,       // calibration (e.g. Ziegler-Nichols) failed
+  kDiverged,           // joint far outside limits or growing without bound
+  kNonFinite,          // NaN/inf in state, effort or cost
+  kSaturation,         // effort saturated longer than allowed
+  kCollision,          // contact seen by the collision monitor
+  kIntegrator,         // integrator failure
+  kTimeout,            // trial exceeded its wall-time budget
+  kControllerError,    // a controller threw or misbehaved
+  kPlantError,         // a plant threw or misbehaved
+  kObjectiveError,     // the objective threw or returned a non-finite cost
+  kInvalidParameters,  // the proposed parameters were rejected by the plugin
+  kCalibration,        // calibration (e.g. Ziegler-Nichols) failed
 };
 SIMTUNE_API const char* to_string(FailureReason reason);
 SIMTUNE_API std::optional<FailureReason> failure_reason_from_string(const std::string& text);

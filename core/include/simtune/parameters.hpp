@@ -39,9 +39,9 @@ SIMTUNE_API std::string to_string(const Value& value);  // YAML-like rendering f
 struct ParamSpec {
   std::string name;
   ParamType type = ParamType::kReal;
-  Value default_value;  // monostate: required
-  std::string unit;     // SI unit ("N*m/rad", "s", ""), shown by `simtune describe`
-  std::string doc;      // one line
+  Value default_value;        // monostate: required
+  std::string unit;           // SI unit ("N*m/rad", "s", ""), shown by `simtune describe`
+  std::string doc;            // one line
   std::optional<double> min;  // inclusive bounds for numbers (each element for lists)
   std::optional<double> max;
   std::vector<std::string> allowed;  // for kEnum (and optional for kString)
@@ -52,15 +52,28 @@ struct ParamSpec {
   std::string relative_to;
 
   // Fluent setters so schemas read like tables.
-  ParamSpec& with_unit(std::string u) { unit = std::move(u); return *this; }
+  ParamSpec& with_unit(std::string u) {
+    unit = std::move(u);
+    return *this;
+  }
   ParamSpec& with_bounds(std::optional<double> lo, std::optional<double> hi) {
-    min = lo; max = hi; return *this;
+    min = lo;
+    max = hi;
+    return *this;
   }
   ParamSpec& with_allowed(std::vector<std::string> values) {
-    allowed = std::move(values); return *this;
+    allowed = std::move(values);
+    return *this;
   }
-  ParamSpec& make_tunable(Scale s = Scale::kLinear) { tunable = true; scale = s; return *this; }
-  ParamSpec& with_relative_to(std::string gain) { relative_to = std::move(gain); return *this; }
+  ParamSpec& make_tunable(Scale s = Scale::kLinear) {
+    tunable = true;
+    scale = s;
+    return *this;
+  }
+  ParamSpec& with_relative_to(std::string gain) {
+    relative_to = std::move(gain);
+    return *this;
+  }
   [[nodiscard]] bool required() const {
     return std::holds_alternative<std::monostate>(default_value);
   }
@@ -92,7 +105,7 @@ class SIMTUNE_API Parameters {
  public:
   struct Entry {
     Value value;
-    SourceMark mark;       // where the user wrote it (empty when it is a default)
+    SourceMark mark;  // where the user wrote it (empty when it is a default)
     bool defaulted = false;
   };
 

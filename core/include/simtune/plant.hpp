@@ -3,20 +3,19 @@
 // disturbances and the reference schedule its channels must follow).
 #include <cstdint>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <span>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 namespace simtune {
 
 struct ChannelInfo {
-  std::string name;                 // e.g. "shoulder_pan"
-  double effort_limit = 0;          // symmetric saturation [N*m or process units]; > 0
-  double position_min = -1e300;     // [rad]; divergence is declared well outside these
+  std::string name;              // e.g. "shoulder_pan"
+  double effort_limit = 0;       // symmetric saturation [N*m or process units]; > 0
+  double position_min = -1e300;  // [rad]; divergence is declared well outside these
   double position_max = 1e300;
-  double velocity_limit = 1e300;    // [rad/s]
+  double velocity_limit = 1e300;  // [rad/s]
 };
 
 // A time-stamped event of the scenario (e.g. "base_stop" at 9.0 s); metrics such as the peak error
@@ -27,10 +26,10 @@ struct PlantEvent {
 };
 
 struct PlantInfo {
-  std::string name;                  // plugin name
+  std::string name;  // plugin name
   std::vector<ChannelInfo> channels;
-  double control_period = 1e-3;      // [s]; step() advances exactly this much
-  double duration = 0;               // [s] of the scenario
+  double control_period = 1e-3;          // [s]; step() advances exactly this much
+  double duration = 0;                   // [s] of the scenario
   std::vector<std::string> extra_names;  // plant-specific signals, e.g. "base_x", "clearance"
   std::vector<PlantEvent> events;
 };
@@ -46,18 +45,21 @@ struct Observation {
   std::vector<double> extras;  // values for PlantInfo::extra_names
   void resize(const PlantInfo& info) {
     const auto n = info.channels.size();
-    q.assign(n, 0.0); qd.assign(n, 0.0); q_ref.assign(n, 0.0); qd_ref.assign(n, 0.0);
+    q.assign(n, 0.0);
+    qd.assign(n, 0.0);
+    q_ref.assign(n, 0.0);
+    qd_ref.assign(n, 0.0);
     extras.assign(info.extra_names.size(), 0.0);
   }
 };
 
 enum class StepCode : std::uint8_t {
   kOk = 0,
-  kNonFinite,     // a state or effort became NaN/inf
-  kJointLimit,    // a joint went far outside its position limits
-  kCollision,     // the collision monitor saw contact and the plant is set to stop on it
-  kIntegrator,    // the integrator failed (step size underflow, too many steps)
-  kPlantError,    // anything else the plant detected
+  kNonFinite,   // a state or effort became NaN/inf
+  kJointLimit,  // a joint went far outside its position limits
+  kCollision,   // the collision monitor saw contact and the plant is set to stop on it
+  kIntegrator,  // the integrator failed (step size underflow, too many steps)
+  kPlantError,  // anything else the plant detected
 };
 
 // Result of one step. `detail` points at a string literal or plant-owned text (no allocation).

@@ -76,11 +76,26 @@ SIMTUNE_HIDDEN inline std::vector<simtune_entry_v1>& entries() {
 
 template <class Base>
 constexpr std::uint32_t kind_of();
-template <> constexpr std::uint32_t kind_of<Plant>() { return SIMTUNE_KIND_PLANT; }
-template <> constexpr std::uint32_t kind_of<Controller>() { return SIMTUNE_KIND_CONTROLLER; }
-template <> constexpr std::uint32_t kind_of<Objective>() { return SIMTUNE_KIND_OBJECTIVE; }
-template <> constexpr std::uint32_t kind_of<Optimizer>() { return SIMTUNE_KIND_OPTIMIZER; }
-template <> constexpr std::uint32_t kind_of<Problem>() { return SIMTUNE_KIND_PROBLEM; }
+template <>
+constexpr std::uint32_t kind_of<Plant>() {
+  return SIMTUNE_KIND_PLANT;
+}
+template <>
+constexpr std::uint32_t kind_of<Controller>() {
+  return SIMTUNE_KIND_CONTROLLER;
+}
+template <>
+constexpr std::uint32_t kind_of<Objective>() {
+  return SIMTUNE_KIND_OBJECTIVE;
+}
+template <>
+constexpr std::uint32_t kind_of<Optimizer>() {
+  return SIMTUNE_KIND_OPTIMIZER;
+}
+template <>
+constexpr std::uint32_t kind_of<Problem>() {
+  return SIMTUNE_KIND_PROBLEM;
+}
 
 template <class Base, class Impl>
 struct Registrar {
@@ -104,10 +119,10 @@ struct Registrar {
 
 #define SIMTUNE_DETAIL_CAT2(a, b) a##b
 #define SIMTUNE_DETAIL_CAT(a, b) SIMTUNE_DETAIL_CAT2(a, b)
-#define SIMTUNE_DETAIL_REGISTER(Base, Impl, name, version, summary)                         \
-  namespace {                                                                               \
-  const ::simtune::plugin_detail::Registrar<::simtune::Base, Impl> SIMTUNE_DETAIL_CAT(      \
-      simtune_registrar_, __COUNTER__){name, version, summary};                             \
+#define SIMTUNE_DETAIL_REGISTER(Base, Impl, name, version, summary)                    \
+  namespace {                                                                          \
+  const ::simtune::plugin_detail::Registrar<::simtune::Base, Impl> SIMTUNE_DETAIL_CAT( \
+      simtune_registrar_, __COUNTER__){name, version, summary};                        \
   }
 
 #define SIMTUNE_REGISTER_PLANT(Impl, name, version, summary) \
@@ -122,17 +137,17 @@ struct Registrar {
   SIMTUNE_DETAIL_REGISTER(Problem, Impl, name, version, summary)
 
 // Defines the library's manifest function. Use exactly once per plugin library.
-#define SIMTUNE_PLUGIN_LIBRARY(library_name_literal)                                        \
-  extern "C" SIMTUNE_PLUGIN_EXPORT const simtune_manifest_v1* simtune_plugin_manifest() {   \
-    static simtune_manifest_v1 manifest{};                                                  \
-    auto& list = ::simtune::plugin_detail::entries();                                       \
-    manifest.abi_version = SIMTUNE_ABI_VERSION;                                             \
-    manifest.manifest_size = sizeof(simtune_manifest_v1);                                   \
-    manifest.manifest_align = alignof(simtune_manifest_v1);                                 \
-    manifest.entry_size = sizeof(simtune_entry_v1);                                         \
-    manifest.simtune_version = SIMTUNE_VERSION_STRING;                                      \
-    manifest.library_name = library_name_literal;                                           \
-    manifest.entry_count = static_cast<std::uint32_t>(list.size());                         \
-    manifest.entries = list.data();                                                         \
-    return &manifest;                                                                       \
+#define SIMTUNE_PLUGIN_LIBRARY(library_name_literal)                                      \
+  extern "C" SIMTUNE_PLUGIN_EXPORT const simtune_manifest_v1* simtune_plugin_manifest() { \
+    static simtune_manifest_v1 manifest{};                                                \
+    auto& list = ::simtune::plugin_detail::entries();                                     \
+    manifest.abi_version = SIMTUNE_ABI_VERSION;                                           \
+    manifest.manifest_size = sizeof(simtune_manifest_v1);                                 \
+    manifest.manifest_align = alignof(simtune_manifest_v1);                               \
+    manifest.entry_size = sizeof(simtune_entry_v1);                                       \
+    manifest.simtune_version = SIMTUNE_VERSION_STRING;                                    \
+    manifest.library_name = library_name_literal;                                         \
+    manifest.entry_count = static_cast<std::uint32_t>(list.size());                       \
+    manifest.entries = list.data();                                                       \
+    return &manifest;                                                                     \
   }

@@ -119,7 +119,8 @@ StateSpace build_model(const Parameters& p, std::string& formula, double& preset
     }
   }
   if (p.reals("den").empty())
-    throw ParameterError("preset.name", "preset 'none' needs a model: num and den, or A, B, C (, D)");
+    throw ParameterError("preset.name",
+                         "preset 'none' needs a model: num and den, or A, B, C (, D)");
   try {
     formula = "num(s)/den(s)";
     return from_transfer_function(p.reals("num"), p.reals("den"));

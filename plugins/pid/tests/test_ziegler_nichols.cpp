@@ -103,16 +103,18 @@ std::vector<PresetCase> preset_cases() {
                     {"duration", 250.0}},
                    {1.0 / std::pow(std::cos(kPi / 8), 8), 2 * kPi / std::tan(kPi / 8)}});
   // 1/(s(s+1)^2): -pi/2 - 2 atan(w) = -pi at w = 1, |G| = 1/2.
-  cases.push_back(
-      {"integrating",
-       {{"preset.name", std::string("integrating")}, {"control_period", 0.002}, {"duration", 100.0}},
-       {2.0, 2 * kPi}});
+  cases.push_back({"integrating",
+                   {{"preset.name", std::string("integrating")},
+                    {"control_period", 0.002},
+                    {"duration", 100.0}},
+                   {2.0, 2 * kPi}});
   // e^{-s}/(1+s)^2: -w - 2 atan(w) = -pi.
-  cases.push_back(
-      {"lag2_dead_time",
-       {{"preset.name", std::string("lag2_dead_time")}, {"control_period", 0.002}, {"duration", 100.0}},
-       analytic_ultimate([](double w) { return -w - 2 * std::atan(w); },
-                         [](double w) { return 1.0 / (1 + w * w); }, 0.1, 3.0)});
+  cases.push_back({"lag2_dead_time",
+                   {{"preset.name", std::string("lag2_dead_time")},
+                    {"control_period", 0.002},
+                    {"duration", 100.0}},
+                   analytic_ultimate([](double w) { return -w - 2 * std::atan(w); },
+                                     [](double w) { return 1.0 / (1 + w * w); }, 0.1, 3.0)});
   // (1 - 0.5 s)/(1+s)^3: -atan(0.5 w) - 3 atan(w) = -pi.
   cases.push_back(
       {"nonminimum_phase",
@@ -134,7 +136,9 @@ std::vector<PresetCase> preset_cases() {
   // e^{-s}/(1+s): -w - atan(w) = -pi.
   cases.push_back(
       {"lag_dead_time",
-       {{"preset.name", std::string("lag_dead_time")}, {"control_period", 0.002}, {"duration", 60.0}},
+       {{"preset.name", std::string("lag_dead_time")},
+        {"control_period", 0.002},
+        {"duration", 60.0}},
        analytic_ultimate([](double w) { return -w - std::atan(w); },
                          [](double w) { return 1.0 / std::sqrt(1 + w * w); }, 0.1, 3.0)});
   // 1/((1+s)(1+s/2)(1+s/4)(1+s/8)).

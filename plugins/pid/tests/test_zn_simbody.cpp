@@ -77,11 +77,11 @@ TEST(ZieglerNicholsSimbody, ZnTunedPidWithClampingTracksGrabAndGo) {
       [plant_params] { return std::make_unique<MobileManipulatorPlant>(plant_params); }, 7);
   MobileManipulatorPlant plant(plant_params);
   const auto& info = plant.info();
-  PidController zn(make_parameters(PidController::schema(),
-                                   {{"tuning.method", std::string("ziegler_nichols")},
-                                    {"tuning.rule", std::string("classic")},
-                                    {"antiwindup.method", std::string("clamping")},
-                                    {"tuning.max_duration", 1.5}}));
+  PidController zn(
+      make_parameters(PidController::schema(), {{"tuning.method", std::string("ziegler_nichols")},
+                                                {"tuning.rule", std::string("classic")},
+                                                {"antiwindup.method", std::string("clamping")},
+                                                {"tuning.max_duration", 1.5}}));
   std::vector<std::size_t> all{0, 1, 2, 3, 4, 5};
   zn.bind(info, all);
   const Calibration calibration = zn.calibrate(experiment);

@@ -73,8 +73,9 @@ void check_inertial(const std::string& path, const std::string& text, const std:
   }
   if (in.mass == 0) {
     if (!in.inertia_about_com.isZero(0)) {
-      throw ParameterError("model", where + " has an inertia but no mass; give <mass value> > 0 "
-                                            "or remove the <inertia>");
+      throw ParameterError("model", where +
+                                        " has an inertia but no mass; give <mass value> > 0 "
+                                        "or remove the <inertia>");
     }
     return;
   }
@@ -83,12 +84,11 @@ void check_inertial(const std::string& path, const std::string& text, const std:
   const double slop = 1e-9 * std::max(moments.cwiseAbs().sum(), 1e-300);
   if (solver.info() != Eigen::Success || moments[0] < -slop ||
       moments[0] + moments[1] < moments[2] - slop) {
-    throw ParameterError("model", where + " has an inertia with principal moments " +
-                                      std::to_string(moments[0]) + ", " +
-                                      std::to_string(moments[1]) + ", " +
-                                      std::to_string(moments[2]) +
-                                      " kg*m^2; a rigid body's are >= 0 and each at most the "
-                                      "sum of the other two");
+    throw ParameterError(
+        "model", where + " has an inertia with principal moments " + std::to_string(moments[0]) +
+                     ", " + std::to_string(moments[1]) + ", " + std::to_string(moments[2]) +
+                     " kg*m^2; a rigid body's are >= 0 and each at most the "
+                     "sum of the other two");
   }
 }
 

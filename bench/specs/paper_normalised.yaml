@@ -1,0 +1,63 @@
+# Sensitivity of the study to the scaling of its cost (docs/reproduction.md, section 4): the same
+# procedure as paper.yaml, but J is computed on normalised terms, error / 0.01 rad and effort /
+# effort limit, so that a 0.01 rad error costs as much as twice a full-torque sample (q = 0.5). In
+# paper.yaml's raw form, efforts of 10-150 N*m outweigh errors of milliradians by about eight
+# decades and the optimiser mostly trades tracking for lower effort.
+# The study of arXiv:2207.04866 (Hajieghrary, Deisenroth, Bekiroglu), end to end:
+# 1. Ziegler-Nichols (ultimate-gain experiment, classic rule) tunes one PID per joint of the UR5 on
+#    the MiR100 base, holding the 3.5 kg drill in the BH282 hand;
+# 2. joint by joint (shoulder pan, shoulder lift, elbow), a nonlinear adaptive PID
+#    Kp(e) = kp_max - (kp_max - kp_min) sech(tau_p e), Kd(e) = kd_max exp(-tau_d e^2), Ki from ZN,
+#    replaces that joint's PID; its five parameters are chosen by GP-EI Bayesian optimisation in
+#    20 evaluations on J = sum_{k=0}^{N} p (theta_k - theta_ref)^2 + q u_k^2, p = 1, q = 0.5,
+#    N = 246, of the joint being tuned, over the 25 s grab-and-go manoeuvre; each joint starts
+#    from the previous joint's best;
+# 3. the ZN baseline and the tuned set are compared on the same episode.
+spec_version: 1
+name: paper-grab-and-go-normalised
+description: The study of paper.yaml with a normalised cost (tracking and effort weighed comparably)
+seed: 7
+plant:
+  plugin: simbody.mobile_manipulator
+  model: ../../models/robots/mir100_ur5_bh282.urdf
+  scenario: ../../models/scenarios/grab_and_go.yaml
+  payload: {mass: 3.5}
+  control_rate: 1000
+  integrator: {method: rk3, accuracy: 1.0e-5}
+  actuator: {effort_limit: [150, 150, 150, 28, 28, 28], lag: 0.003}
+  sensor: {delay_ticks: 1}
+controllers:
+  baseline:
+    - plugin: pid
+      joints: all
+      # P-only trials of 1.5 s each, bracketing + regula falsi on Kp until the oscillation
+      # neither grows nor decays (docs/controllers.md, section 4).
+      tuning: {method: ziegler_nichols, experiment: ultimate_gain, rule: classic, max_duration: 1.5}
+      # ZN's Ki (1e5..1e6 N*m/(rad*s) here) winds up while a joint sits at its torque limit and
+      # spins the wrist off its range within 1.3 s; conditional integration prevents that.
+      antiwindup: {method: clamping}
+objective: {plugin: quadratic_cost, p: 1.0, q: 0.5, samples: 246, normalise: true, angle_scale: [0.01]}
+episode: {max_saturation_time: 2.0, trial_timeout: 300}
+study:
+  - {stage: calibrate, controllers: [baseline]}
+  - stage: tune_sequential
+    from: baseline
+    as: tuned
+    joints: [shoulder_pan, shoulder_lift, elbow]
+    cost_on: tuned_joints
+    candidate:
+      plugin: nonlinear_pid
+      relative: true          # kp_min, kp_max, kd_max are multiples of the joint's ZN kp, kd
+      antiwindup: {method: clamping}
+      kp_min: 1.0
+      kp_max: 1.0
+      kd_max: 1.0
+      search:
+        kp_min: [0.2, 1.0]
+        kp_max: [1.0, 3.0]
+        tau_p: [0.5, 50.0, log]
+        kd_max: [0.5, 3.0]
+        tau_d: [0.5, 50.0, log]
+    # The study: GP with a squared-exponential kernel (ARD), expected improvement, 20 evaluations.
+    optimizer: {plugin: gp_ei, kernel: se_ard, evaluations: 20}
+  - {stage: compare, controllers: [baseline, tuned]}
