@@ -8,9 +8,11 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
+#include <vector>
 
 #include "test_support.hpp"
 
@@ -52,6 +54,42 @@ objective: {plugin: test.iae}
   EXPECT_NE(out.find(spec.string() + ":2:"), std::string::npos) << out;
   EXPECT_NE(out.find("plant.stiffness"), std::string::npos) << out;
   EXPECT_NE(out.find("'soft'"), std::string::npos) << out;
+}
+
+// Every spec and suite the project ships validates against the first-party plugins (found by the
+// binary's own discovery, no flag): a renamed parameter or a moved model file breaks this test.
+TEST(Cli, EveryShippedSpecAndSuiteChecksOk) {
+  const std::filesystem::path root(SIMTUNE_SOURCE_ROOT);
+  std::vector<std::filesystem::path> files;
+  for (const char* dir : {"bench/specs", "models/suites"})
+    for (const auto& entry : std::filesystem::directory_iterator(root / dir))
+      if (entry.path().extension() == ".yaml") files.push_back(entry.path());
+  ASSERT_GE(files.size(), 5u);
+  for (const auto& file : files) {
+    std::string out;
+    EXPECT_EQ(testing::run_command(std::string(SIMTUNE_BINARY) + " check " + file.string(), &out),
+              0)
+        << out;
+    EXPECT_NE(out.find(": ok ("), std::string::npos) << out;
+    if (file.parent_path().filename() == "suites") {
+      EXPECT_NE(out.find("suite, "), std::string::npos) << out;
+    }
+  }
+}
+
+TEST(Cli, CheckSuiteWithABadCaseExitsTwoNamingTheCase) {
+  testing::TempDir tmp;
+  const std::string lti = "{plugin: lti.process, duration: 5.0, control_period: 0.01}";
+  const auto suite =
+      tmp.write("suite.yaml", "suite_version: 1\nname: s\nseed: 1\nplant: " + lti +
+                                  "\nobjective: {plugin: iae_cost}\ncases:\n"
+                                  "  - {name: fine}\n"
+                                  "  - {name: broken, plant: {preset: {order: 0}}}\n");
+  std::string out;
+  EXPECT_EQ(testing::run_command(std::string(SIMTUNE_BINARY) + " check " + suite.string(), &out),
+            2);
+  EXPECT_NE(out.find("preset.order"), std::string::npos) << out;
+  EXPECT_NE(out.find("broken"), std::string::npos) << out;
 }
 
 TEST(Cli, DescribeShowsUnitsAndBounds) {

@@ -201,9 +201,37 @@ void print_compare_table(const nlohmann::json& compare) {
 }
 }  // namespace
 
+namespace {
+// A suite file is told from a spec by its `suite_version` key; anything unreadable goes down the
+// spec path, whose loader reports the problem with its location.
+bool is_suite_file(const std::string& file) {
+  try {
+    const YAML::Node root = YAML::LoadFile(file);
+    return root.IsMap() && root["suite_version"];
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+// Validates a suite: every case's plant parameters (load_suite), then builds every case's plant
+// and the objective as a benchmark would.
+int check_suite(const std::string& suite_file, Registry& registry) {
+  try {
+    const Suite suite = load_suite(suite_file, registry);
+    for (const Spec& spec : suite_case_specs(suite)) TrialFactory factory(spec, registry);
+    std::cout << suite_file << ": ok (suite, " << suite.cases.size() << " cases)\n";
+    return kExitOk;
+  } catch (const InputError& e) {
+    print_diagnostics(e);
+    return kExitBadInput;
+  }
+}
+}  // namespace
+
 int cmd_check(const GlobalOptions& g, const std::string& spec_file) {
   auto registry_ptr = load_registry(g);
   Registry& registry = *registry_ptr;
+  if (is_suite_file(spec_file)) return check_suite(spec_file, registry);
   Spec spec;
   if (!prepare(g, spec_file, registry, spec)) return kExitBadInput;
   try {

@@ -34,8 +34,9 @@ int main(int argc, char** argv) {
   describe->add_flag("--json", g.json, "Machine-readable schema");
 
   std::string spec;
-  auto* check = app.add_subcommand("check", "Validate a spec; exit 2 listing every error");
-  check->add_option("SPEC", spec, "Spec file (YAML)")->required();
+  auto* check =
+      app.add_subcommand("check", "Validate a spec or a suite; exit 2 listing every error");
+  check->add_option("SPEC", spec, "Spec or suite file (YAML)")->required();
 
   std::string out_dir;
   bool resume = false;

@@ -39,7 +39,7 @@ SIMTUNE_API Suite load_suite(const std::filesystem::path& file, const Registry& 
 // One spec per case (that case's plant, the suite's objective and episode settings), from which a
 // TrialFactory builds the case's trials. run_bench and the MPI workers both build their factories
 // from it, so that factory i is the same case on every rank.
-std::vector<Spec> suite_case_specs(const Suite& suite);
+SIMTUNE_API std::vector<Spec> suite_case_specs(const Suite& suite);
 
 struct BenchOptions {
   std::filesystem::path out_dir;
