@@ -1,5 +1,6 @@
 #include "zn_tuning.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -34,6 +35,9 @@ void add_tuning_parameters(Schema& s) {
   s.real("tuning.max_duration", 0.0, "longest trial; 0 = the plant's scenario duration")
       .with_unit("s")
       .with_bounds(0.0, std::nullopt);
+  s.string_list("tuning.end_before_events", std::vector<std::string>{},
+                "plant events (by label, e.g. load_step) that end every trial before they happen, "
+                "so that a scheduled disturbance does not enter the measured oscillation");
   s.integer("tuning.skip_extrema", 4, "extrema ignored at the start of a trial (transients)")
       .with_bounds(0, 1000);
   s.integer("tuning.fit_extrema", 12, "extrema fitted for growth and period").with_bounds(3, 1000);
@@ -100,6 +104,23 @@ ExperimentConfig ZieglerNicholsTuner::config_for(std::size_t j, const PlantInfo&
   if (!(cfg.max_duration > 0))
     throw ParameterError("tuning.max_duration",
                          "the plant has no scenario duration; give tuning.max_duration");
+  for (const auto& label : params_.strings("tuning.end_before_events")) {
+    bool known = false;
+    for (const auto& event : info.events) {
+      if (event.label != label) continue;
+      known = true;
+      if (event.time > 0) cfg.max_duration = std::min(cfg.max_duration, event.time);
+    }
+    if (!known) {
+      std::string labels;
+      for (const auto& event : info.events)
+        if (labels.find("'" + event.label + "'") == std::string::npos)
+          labels += (labels.empty() ? "'" : ", '") + event.label + "'";
+      throw ParameterError("tuning.end_before_events",
+                           "the plant has no event '" + label +
+                               "'; its events: " + (labels.empty() ? std::string("none") : labels));
+    }
+  }
   cfg.skip_extrema = static_cast<std::size_t>(params_.integer("tuning.skip_extrema"));
   cfg.fit_extrema = static_cast<std::size_t>(params_.integer("tuning.fit_extrema"));
   cfg.noise_band = params_.reals_for("tuning.noise_band", n)[j];

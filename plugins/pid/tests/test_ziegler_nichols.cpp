@@ -237,6 +237,39 @@ TEST(ZieglerNichols, RelayOnThirdOrderLagIsWithinItsDescribingFunctionError) {
   EXPECT_EQ(c.report.at("joints").at(0).at("experiment"), "relay");
 }
 
+// A load step inside the experiment's window disturbs the measured oscillation (Ku on 1/(s+1)^3
+// comes out about 1 % low with a 0.5 step at 25 s). tuning.end_before_events ends every trial at
+// the event, so the result is exactly that of an undisturbed plant with trials of that length.
+TEST(ZieglerNichols, EndBeforeEventsKeepsALoadStepOutOfTheExperiment) {
+  for (const char* experiment : {"ultimate_gain", "relay"}) {
+    const Settings base{
+        {"preset.name", std::string("lag")}, {"control_period", 0.002}, {"duration", 60.0}};
+    Settings loaded = base;
+    loaded.push_back({"load.time", 25.0});
+    loaded.push_back({"load.size", std::vector<double>{0.5}});
+    const auto ended =
+        tune(loaded, {{"tuning.experiment", std::string(experiment)},
+                      {"tuning.end_before_events", std::vector<std::string>{"load_step"}}});
+    const auto undisturbed =
+        tune(base, {{"tuning.experiment", std::string(experiment)}, {"tuning.max_duration", 25.0}});
+    EXPECT_EQ(reported(ended, "Ku"), reported(undisturbed, "Ku")) << experiment;
+    EXPECT_EQ(reported(ended, "Tu"), reported(undisturbed, "Tu")) << experiment;
+    EXPECT_NEAR(reported(ended, "Ku"), 8.0, 0.05 * 8.0) << experiment;
+  }
+}
+
+TEST(ZieglerNichols, EndBeforeAnUnknownEventIsAClearError) {
+  try {
+    tune({{"preset.name", std::string("lag")}, {"duration", 30.0}},
+         {{"tuning.end_before_events", std::vector<std::string>{"base_stop"}}});
+    ADD_FAILURE() << "expected ParameterError";
+  } catch (const ParameterError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'base_stop'"), std::string::npos) << what;
+    EXPECT_NE(what.find("'setpoint_step'"), std::string::npos) << what;
+  }
+}
+
 TEST(ZieglerNichols, FirstOrderLagHasNoUltimateGainAndTheErrorSaysWhatToEnable) {
   // 1/(s+1) only reaches -180 degrees through the sample-and-hold at the Nyquist frequency: the
   // "oscillation" is 2 control periods long and says nothing about the process.
