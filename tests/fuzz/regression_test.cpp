@@ -41,7 +41,9 @@ void replay(const std::vector<fs::path>& files, Check check,
     bool accepted = false;
     EXPECT_NO_THROW(accepted =
                         check(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()));
-    if (expect == Expect::kAccepted) EXPECT_TRUE(accepted) << "a shipped file was rejected";
+    if (expect == Expect::kAccepted) {
+      EXPECT_TRUE(accepted) << "a shipped file was rejected";
+    }
   }
 }
 

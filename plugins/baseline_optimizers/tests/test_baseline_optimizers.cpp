@@ -21,7 +21,13 @@ std::unique_ptr<T> make(Parameters given = {}) {
 
 SearchSpace cube(std::size_t d) {
   std::vector<Dimension> dims;
-  for (std::size_t i = 0; i < d; ++i) dims.push_back({"x" + std::to_string(i), -1.0, 1.0});
+  for (std::size_t i = 0; i < d; ++i) {
+    // Appended rather than "x" + to_string(i): GCC 12 warns falsely on that (-Wrestrict, GCC bug
+    // 105329).
+    std::string name = "x";
+    name += std::to_string(i);
+    dims.push_back({name, -1.0, 1.0});
+  }
   return SearchSpace(dims);
 }
 
