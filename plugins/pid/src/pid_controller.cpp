@@ -44,7 +44,14 @@ void PidController::bind(const PlantInfo& info, std::span<const std::size_t> cha
   const auto kd = params_.reals_for("kd", n);
   gains_.resize(n);
   for (std::size_t j = 0; j < n; ++j) gains_[j] = {kp[j], ki[j], kd[j]};
-  const auto settings = read_law_settings(params_, info, channels_, gains_);
+  // A controller that tunes itself gets its gains from calibrate(), which builds a new controller
+  // with them; until then the law is set up with unit placeholder gains, so that settings that
+  // depend on the gains (derivative.n: Tf = kd / (kp N)) are checked without refusing kp = 0.
+  std::vector<LinearGains> law_gains = gains_;
+  if (needs_calibration())
+    for (auto& g : law_gains)
+      if (!(g.kp > 0)) g = {1.0, 0.0, 1.0};
+  const auto settings = read_law_settings(params_, info, channels_, law_gains);
   laws_.clear();
   for (const auto& s : settings) laws_.emplace_back(s);
   terms_.assign(n, LawTerms{});

@@ -258,6 +258,22 @@ TEST(ZieglerNichols, EndBeforeEventsKeepsALoadStepOutOfTheExperiment) {
   }
 }
 
+// derivative.n sets Tf = kd / (kp N) from the gains, which a tuning controller has only after
+// calibration: binding it with kp = 0 must not be refused, and the tuned controller keeps N.
+TEST(ZieglerNichols, DerivativeFilterByNWorksWithTunedGains) {
+  const auto c =
+      tune({{"preset.name", std::string("lag")}, {"control_period", 0.002}, {"duration", 60.0}},
+           {{"derivative.n", std::vector<double>{10.0}}});
+  EXPECT_NEAR(reported(c, "Ku"), 8.0, 0.01 * 8.0);
+  EXPECT_EQ(c.parameters.reals("derivative.n").at(0), 10.0);
+  PidController tuned(c.parameters);
+  lti::LtiProcess plant(make_parameters(
+      lti::LtiProcess::schema(),
+      {{"preset.name", std::string("lag")}, {"control_period", 0.002}, {"duration", 60.0}}));
+  const std::size_t channel = 0;
+  EXPECT_NO_THROW(tuned.bind(plant.info(), std::span<const std::size_t>(&channel, 1)));
+}
+
 TEST(ZieglerNichols, EndBeforeAnUnknownEventIsAClearError) {
   try {
     tune({{"preset.name", std::string("lag")}, {"duration", 30.0}},
