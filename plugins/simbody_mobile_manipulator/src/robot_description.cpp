@@ -62,8 +62,13 @@ int line_of_link(const std::string& text, const std::string& link_name) {
 void check_inertial(const std::string& path, const std::string& text, const std::string& link,
                     const Inertial& in) {
   const int line = line_of_link(text, link);
-  const std::string where =
-      path + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": link '" + link + "'";
+  // Built by appending: ":" + to_string(line) trips GCC 12's false -Wrestrict (GCC bug 105329).
+  std::string where = path;
+  if (line > 0) {
+    where += ':';
+    where += std::to_string(line);
+  }
+  where += ": link '" + link + "'";
   if (!std::isfinite(in.mass) || in.mass < 0) {
     throw ParameterError("model", where + " has mass " + std::to_string(in.mass) +
                                       "; a mass is a finite number >= 0 kg");
