@@ -34,7 +34,7 @@ if [[ "${QUICK:-0}" == 1 ]]; then
   sed -i -e "s#evaluations: 20#evaluations: $evaluations#" "$out/specs/paper-q1.yaml"
   sed -i -e "s#payload.mass: \[.*\]#payload.mass: [0.0, 3.5]#" "$out/specs/robustness.yaml"
 fi
-sed -e "s#\(optimizer: {plugin: gp_ei, evaluations: [0-9]*\)}#\1, batch: 2}#" \
+sed -e "s#\(optimizer: {plugin: gp_ei[^}]*\)}#\1, batch: 2}#" \
   "$out/specs/paper-q1.yaml" > "$out/specs/paper-q2.yaml"
 grep -q "batch: 2" "$out/specs/paper-q2.yaml" || { echo "error: could not set batch: 2" >&2; exit 1; }
 
