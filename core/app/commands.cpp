@@ -387,12 +387,9 @@ int cmd_bench(const GlobalOptions& g, const std::string& suite_file,
   std::vector<BenchEntry> entries;
   try {
     suite = load_suite(suite_file, registry);
-    Spec probe;
-    probe.file = suite.file;
-    probe.dir = suite.dir;
-    probe.plant = suite.cases.front().plant;
-    probe.objective = suite.objective;
-    TrialFactory factory(probe, registry);
+    // The first case's plant tells the controller sets which channels exist.
+    const std::vector<Spec> case_specs = suite_case_specs(suite);
+    TrialFactory factory(case_specs.front(), registry);
     entries = load_bench_controllers(controllers, registry, factory.plant_info());
   } catch (const InputError& e) {
     print_diagnostics(e);
