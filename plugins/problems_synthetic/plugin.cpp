@@ -3,6 +3,7 @@
 
 #include "synthetic_problem.hpp"
 
-SIMTUNE_REGISTER_PROBLEM(simtune::synthetic::SyntheticProblem, "synthetic", "1.0.0",
-                         "Branin, Hartmann-3/6, Rosenbrock-5, Ackley-5 with known minima");
+SIMTUNE_REGISTER_PROBLEM(
+    simtune::synthetic::SyntheticProblem, "synthetic", "1.0.0",
+    "18 standard test functions (2-10 dimensions, three on log-scaled boxes) with known minima");
 SIMTUNE_PLUGIN_LIBRARY("problems.synthetic")

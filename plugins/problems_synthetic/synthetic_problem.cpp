@@ -10,8 +10,8 @@ namespace simtune::synthetic {
 Schema SyntheticProblem::schema() {
   Schema s;
   s.choice("function", "branin", function_names(),
-           "test function: branin (2-D), hartmann3, hartmann6, rosenbrock5 on [-5,10]^5, "
-           "ackley5 on the shifted box [-3,7]^5");
+           "test function (the digit is the dimension; _log: log-scaled gain box); boxes, "
+           "minima and sources in docs/optimizers.md");
   return s;
 }
 
