@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "gp_ei_optimizer.hpp"
+#include "gp_hybrid_optimizer.hpp"
 #include "nlopt_search.hpp"
 #include "random_search.hpp"
 #include "simtune/error.hpp"
@@ -50,7 +51,7 @@ std::pair<std::string, simtune::Value> parse_gp_override(const std::string& text
   const auto eq = text.find('=');
   if (eq == std::string::npos) throw std::invalid_argument("--gp expects KEY=VALUE, got " + text);
   const std::string key = text.substr(0, eq), value = text.substr(eq + 1);
-  const Schema schema = simtune::gp::GpEiOptimizer::schema();
+  const Schema schema = simtune::gp::GpHybridOptimizer::schema();
   const auto* spec = schema.find(key);
   if (!spec) throw std::invalid_argument("gp_ei has no parameter '" + key + "'");
   switch (spec->type) {
@@ -72,6 +73,7 @@ std::vector<OptimizerConfig> all_optimizers(const std::map<std::string, simtune:
   using simtune::optim::SobolSearch;
   std::vector<OptimizerConfig> list;
   list.push_back({"gp_ei", [gp] { return build<GpEiOptimizer>(gp); }});
+  list.push_back({"gp_hybrid", [gp] { return build<simtune::gp::GpHybridOptimizer>(gp); }});
   list.push_back({"random_search", [] { return build<RandomSearch>({}); }});
   list.push_back({"sobol", [] { return build<SobolSearch>({}); }});
   for (const char* method : {"bobyqa", "neldermead", "cobyla"}) {

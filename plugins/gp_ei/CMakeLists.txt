@@ -14,7 +14,9 @@ add_library(simtune_gp_ei_impl STATIC
   acquisition.cpp
   acquisition_maximiser.cpp
   space_filling_design.cpp
-  gp_ei_optimizer.cpp)
+  gp_ei_optimizer.cpp
+  local_quadratic.cpp
+  gp_hybrid_optimizer.cpp)
 set_target_properties(simtune_gp_ei_impl PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(simtune_gp_ei_impl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(simtune_gp_ei_impl
@@ -28,7 +30,8 @@ if(SIMTUNE_BUILD_TESTS)
   add_executable(test_gp_ei
     tests/test_log_ei.cpp
     tests/test_gaussian_process.cpp
-    tests/test_gp_ei_optimizer.cpp)
+    tests/test_gp_ei_optimizer.cpp
+    tests/test_gp_hybrid.cpp)
   target_link_libraries(test_gp_ei PRIVATE simtune_gp_ei_impl simtune_baseline_optimizers_impl
                         simtune_problems_synthetic_impl simtune::build_options GTest::gtest_main)
   gtest_discover_tests(test_gp_ei PROPERTIES LABELS "unit")
