@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Draw the figures and write report.md for a simtune run or bench directory.
 
-Usage: /usr/bin/python3 simtune_report.py DIR [--formats png,svg] [--quiet]
+Usage: /usr/bin/python3 simtune_report.py [--formats png,svg] [--quiet] [--] DIR
 
 DIR is what `simtune run` or `simtune bench` wrote:
   summary.json         kind ("run" | "bench"), name, seed, stages, compare, table, ...
@@ -14,8 +14,9 @@ DIR is what `simtune run` or `simtune bench` wrote:
 Figures go to DIR/figures/ (PNG and SVG), the report to DIR/report.md. Every piece but
 summary.json is optional: what is missing is skipped and the report says so.
 
-Exit codes: 0 written; 1 written, but some figure failed (the report says which); 2 DIR missing or
-invalid; 3 matplotlib missing.
+Exit codes: 0 written; 1 written, but some figure failed (the report says which); 2 DIR missing,
+not writable, or its summary.json invalid (a key of the wrong type is named with its path);
+3 matplotlib missing.
 """
 
 import argparse
@@ -69,7 +70,47 @@ def load_summary(run_dir):
     kind = summary.get("kind", "run")
     if kind not in ("run", "bench"):
         raise BadInput(f"{path}: key 'kind' is '{kind}'; allowed: 'run', 'bench'")
+    check_summary_types(path, summary)
     return summary
+
+
+# The JSON type of every summary key the report reads (None = null is also accepted). A summary
+# that breaks one is refused naming the file and the key path, before anything is drawn.
+NUMBER = (int, float)
+SUMMARY_TYPES = {"name": str, "seed": int, "spec_hash": str, "simtune_version": str,
+                 "wall_seconds": NUMBER, "trials": int, "baseline": str, "plant": dict,
+                 "stages": list, "compare": dict, "table": list}
+JSON_TYPE_NAMES = {dict: "an object", list: "a list", str: "a string", int: "an integer",
+                   float: "a number", bool: "true/false", type(None): "null"}
+
+
+def check_summary_types(path, summary):
+    def expect(key_path, value, expected):
+        expected = expected if isinstance(expected, tuple) else (expected,)
+        is_bool = isinstance(value, bool) and bool not in expected
+        if value is not None and (is_bool or not isinstance(value, expected)):
+            allowed = " or ".join(JSON_TYPE_NAMES[t] for t in expected)
+            raise BadInput(f"{path}: key '{key_path}' is {JSON_TYPE_NAMES.get(type(value), '?')}; "
+                           f"expected {allowed}")
+        return value
+
+    for key, expected in SUMMARY_TYPES.items():
+        expect(key, summary.get(key), expected)
+    plant = summary.get("plant") or {}
+    for i, channel in enumerate(expect("plant.channels", plant.get("channels"), list) or []):
+        expect(f"plant.channels[{i}]", channel, dict)
+    for i, event in enumerate(expect("plant.events", plant.get("events"), list) or []):
+        expect(f"plant.events[{i}]", event, dict)
+    for i, stage in enumerate(summary.get("stages") or []):
+        expect(f"stages[{i}]", stage, dict)
+        for j, joint in enumerate(expect(f"stages[{i}].joints", stage.get("joints"), list) or []):
+            expect(f"stages[{i}].joints[{j}]", joint, dict)
+            expect(f"stages[{i}].joints[{j}].best_parameters", joint.get("best_parameters"), dict)
+    for name, entry in (summary.get("compare") or {}).items():
+        expect(f"compare.{name}", entry, dict)
+        expect(f"compare.{name}.metrics", entry.get("metrics"), dict)
+    for i, row in enumerate(summary.get("table") or []):
+        expect(f"table[{i}]", row, dict)
 
 
 def load_trials(run_dir):
@@ -205,7 +246,22 @@ def fmt(value, digits=4):
         return "[" + ", ".join(fmt(v, digits) for v in value) + "]"
     if isinstance(value, dict):
         return ", ".join(f"{k}={fmt(v, digits)}" for k, v in value.items())
-    return str(value).replace("|", "\\|").replace("\n", " ")
+    return str(value)
+
+
+def md_text(text):
+    """Text from the run (names, messages) made safe for one Markdown table cell or line: control
+    characters (terminal escapes, newlines) are written as visible escapes, pipes are escaped."""
+    out = []
+    for ch in str(text):
+        code = ord(ch)
+        if code < 0x20 or code == 0x7f or 0x80 <= code < 0xa0:
+            out.append(f"\\x{code:02x}")
+        elif ch in "|\\`<>":
+            out.append("\\" + ch)
+        else:
+            out.append(ch)
+    return "".join(out)
 
 
 def relative_change(value, reference):
@@ -216,9 +272,8 @@ def relative_change(value, reference):
 
 
 def md_table(header, rows):
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    lines += ["| " + " | ".join(fmt(c) if not isinstance(c, str) else c for c in row) + " |"
-              for row in rows]
+    lines = ["| " + " | ".join(md_text(h) for h in header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(md_text(fmt(c)) for c in row) + " |" for row in rows]
     return "\n".join(lines)
 
 
@@ -611,7 +666,9 @@ def stage_section(stage):
     nested = {k: v for k, v in stage.items()
               if k not in ("index", "stage", "joints") and isinstance(v, (dict, list))}
     if nested:
-        text = json.dumps(nested, indent=1, sort_keys=True)
+        # A backtick (only possible inside a JSON string) is written as its JSON escape, so no name
+        # can close the code fence.
+        text = json.dumps(nested, indent=1, sort_keys=True).replace("`", "\\u0060")
         if len(text) > 4000:
             text = text[:4000] + "\n... (truncated; see summary.json)"
         lines += ["<details><summary>stage details</summary>", "", "```json", text, "```", "",
@@ -729,7 +786,8 @@ def figure_lines(figures, name):
 def write_report(run_dir, summary, trials, traces, trace_problems, figures, notes):
     kind = summary.get("kind", "run")
     joints = plotted_joints(traces) if traces else STUDY_JOINTS
-    lines = [f"# simtune {kind} report: {summary.get('name', os.path.basename(run_dir))}", ""]
+    title = md_text(summary.get("name", os.path.basename(run_dir)))
+    lines = [f"# simtune {md_text(kind)} report: {title}", ""]
     info = [["kind", kind], ["name", summary.get("name")], ["seed", summary.get("seed")],
             ["spec hash", summary.get("spec_hash")],
             ["simtune version", summary.get("simtune_version")],
@@ -738,7 +796,7 @@ def write_report(run_dir, summary, trials, traces, trace_problems, figures, note
 
     plant = summary.get("plant") or {}
     if plant:
-        lines += ["## Plant", "", f"Plugin: `{plant.get('plugin', '?')}`", ""]
+        lines += ["## Plant", "", f"Plugin: {md_text(plant.get('plugin', '?'))}", ""]
         channels = [c for c in plant.get("channels") or [] if isinstance(c, dict)]
         if channels:
             lines += [md_table(["channel", "effort limit"],
@@ -774,7 +832,7 @@ def write_report(run_dir, summary, trials, traces, trace_problems, figures, note
             lines += figure_lines(figures, name)
 
     if notes or trace_problems:
-        lines += ["## Skipped", ""] + [f"- {n}" for n in notes + trace_problems] + [""]
+        lines += ["## Skipped", ""] + [f"- {md_text(n)}" for n in notes + trace_problems] + [""]
     path = os.path.join(run_dir, "report.md")
     with open(path, "w", encoding="utf-8") as f:
         f.write("\n".join(lines).rstrip() + "\n")
@@ -821,7 +879,12 @@ def main(argv=None):
     run_dir = args.dir
     kind = summary.get("kind", "run")
     trials = load_trials(run_dir)
-    figures = Figures(run_dir, formats, plt)
+    try:
+        figures = Figures(run_dir, formats, plt)
+    except OSError as e:
+        print(f"simtune report: cannot create '{os.path.join(run_dir, 'figures')}': "
+              f"{e.strerror}; give a directory you can write to", file=sys.stderr)
+        return EXIT_BAD_INPUT
     notes, failures = [], []
 
     def draw(what, function, *fargs):
@@ -868,7 +931,12 @@ def main(argv=None):
     for f in failures:
         notes.append("figure failed: " + f)
         log("figure failed: " + f)
-    report = write_report(run_dir, summary, trials, traces, trace_problems, figures, notes)
+    try:
+        report = write_report(run_dir, summary, trials, traces, trace_problems, figures, notes)
+    except OSError as e:
+        print(f"simtune report: cannot write '{os.path.join(run_dir, 'report.md')}': "
+              f"{e.strerror}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     if not args.quiet:
         for name, _ in figures.written:
             for ext in formats:

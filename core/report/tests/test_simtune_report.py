@@ -9,6 +9,7 @@ import importlib.util
 import json
 import math
 import os
+import re
 import sqlite3
 import struct
 import subprocess
@@ -175,9 +176,14 @@ def make_bench_dir(root):
         json.dump(summary, f)
 
 
-def run_report(run_dir, env=None):
-    return subprocess.run([sys.executable, SCRIPT, run_dir], capture_output=True, text=True,
-                          env=env, timeout=300)
+def run_report(run_dir, env=None, options=()):
+    return subprocess.run([sys.executable, SCRIPT, *options, "--", run_dir], capture_output=True,
+                          text=True, env=env, timeout=300)
+
+
+def write_summary(root, summary):
+    with open(os.path.join(root, "summary.json"), "w", encoding="utf-8") as f:
+        json.dump(summary, f)
 
 
 def png_size(path):
@@ -325,6 +331,85 @@ class ReportOnIncompleteDirectories(unittest.TestCase):
             result = run_report(run_dir, env)
             self.assertEqual(result.returncode, 3)
             self.assertIn("install python3-matplotlib (scripts/setup.sh)", result.stderr)
+
+
+class ReportOnHostileDirectories(unittest.TestCase):
+    """Probes of issue 16: wrong types, a read-only folder, a folder named like an option, names
+    with terminal escapes and newlines. Each must end in exit 2 with the file and key, or in a
+    report whose tables stay intact; never in a Python traceback."""
+
+    def assert_refused(self, result, *needles):
+        self.assertEqual(result.returncode, 2, result.stderr)
+        self.assertNotIn("Traceback", result.stderr)
+        for needle in needles:
+            self.assertIn(needle, result.stderr)
+
+    def test_wrongly_typed_keys_are_exit_2_naming_file_and_key(self):
+        cases = {"stages": ({"kind": "run", "stages": "tune"}, "key 'stages' is a string"),
+                 "stage": ({"kind": "run", "stages": [{"index": 0}, 7]}, "key 'stages[1]'"),
+                 "compare": ({"kind": "run", "compare": {"tuned": [1, 2]}}, "key 'compare.tuned'"),
+                 "metrics": ({"kind": "run", "compare": {"tuned": {"metrics": 3}}},
+                             "key 'compare.tuned.metrics'"),
+                 "table": ({"kind": "bench", "table": [{"controller_set": "a"}, "b"]},
+                           "key 'table[1]'"),
+                 "plant": ({"kind": "run", "plant": {"channels": {"a": 1}}},
+                           "key 'plant.channels'"),
+                 "trials": ({"kind": "run", "trials": "many"}, "key 'trials'"),
+                 "joints": ({"kind": "run", "stages": [{"stage": "tune_sequential",
+                                                        "joints": [{"best_parameters": [1]}]}]},
+                            "key 'stages[0].joints[0].best_parameters'")}
+        for what, (summary, needle) in cases.items():
+            with self.subTest(what=what), tempfile.TemporaryDirectory() as tmp:
+                write_summary(tmp, summary)
+                self.assert_refused(run_report(tmp), "summary.json", needle)
+
+    def test_unwritable_outputs_are_exit_2_naming_the_path(self):
+        # Works as root too, which writes into read-only folders.
+        for blocked, needle in (("figures", "cannot create"), ("report.md", "cannot write")):
+            with self.subTest(blocked=blocked), tempfile.TemporaryDirectory() as tmp:
+                make_run_dir(tmp, with_traces=False, with_journal=False)
+                path = os.path.join(tmp, blocked)
+                if blocked == "figures":
+                    open(path, "w", encoding="utf-8").close()
+                else:
+                    os.mkdir(path)
+                self.assert_refused(run_report(tmp), needle, path)
+
+    def test_read_only_directory_is_exit_2_naming_the_folder(self):
+        if os.geteuid() == 0:
+            self.skipTest("root writes into read-only folders")
+        with tempfile.TemporaryDirectory() as tmp:
+            make_run_dir(tmp, with_traces=False, with_journal=False)
+            os.chmod(tmp, 0o555)
+            try:
+                self.assert_refused(run_report(tmp), tmp, "Permission denied")
+            finally:
+                os.chmod(tmp, 0o755)
+
+    def test_directory_named_like_an_option_is_a_directory(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            make_run_dir(os.path.join(tmp, "-q"), with_traces=False, with_journal=False)
+            result = subprocess.run([sys.executable, SCRIPT, "--", "-q"], cwd=tmp,
+                                    capture_output=True, text=True, timeout=300)
+            self.assertEqual(result.returncode, 0, result.stderr)
+            self.assertTrue(os.path.isfile(os.path.join(tmp, "-q", "report.md")))
+
+    def test_names_with_escapes_and_newlines_keep_the_tables_intact(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            hostile = "evil\x1b[31m|red\nnext"
+            write_summary(tmp, {"kind": "run", "name": hostile, "stages": [],
+                                "compare": {hostile: {"cost": 1.0, "metrics": {"iae": 2.0}},
+                                            "baseline": {"cost": 2.0, "metrics": {"iae": 3.0}}}})
+            result = run_report(tmp)
+            self.assertEqual(result.returncode, 0, result.stderr)
+            with open(os.path.join(tmp, "report.md"), encoding="utf-8") as f:
+                report = f.read()
+            self.assertNotIn("\x1b", report)
+            self.assertIn("evil\\x1b[31m\\|red\\x0anext", report)
+            table = [l for l in report.splitlines() if l.startswith("| metric |")]
+            self.assertEqual(len(table), 1, report)
+            # metric, two sets, one change: five unescaped pipes
+            self.assertEqual(len(re.findall(r"(?<!\\)\|", table[0])), 5, table[0])
 
 
 class Decimation(unittest.TestCase):
