@@ -1,4 +1,4 @@
-# The MPI trial executor (core/src/mpi_executor.cpp): built into libsimtune when SIMTUNE_MPI is ON
+# The MPI trial executor (core/src/exec/mpi_executor.cpp): built into libsimtune when SIMTUNE_MPI is ON
 # and Boost.MPI with an MPI implementation is found (Debian: libboost-mpi-dev, libopenmpi-dev,
 # openmpi-bin). Without them simtune builds as before and runs trials on threads only.
 # Included at the end of core/CMakeLists.txt.

@@ -1,6 +1,6 @@
 # libsimtune: interfaces, parameters, plugin ABI and registry, spec, episode loop, studies,
 # journal. Never includes Simbody or SUNDIALS (plugins do).
-file(GLOB SIMTUNE_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+file(GLOB_RECURSE SIMTUNE_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(simtune_core SHARED ${SIMTUNE_CORE_SOURCES})
 add_library(simtune::core ALIAS simtune_core)
 set_target_properties(simtune_core PROPERTIES

@@ -1,6 +1,6 @@
 // The episode loop on a damped oscillator against its closed-form solution, and every way an
 // episode can fail, each as a failed outcome with its reason.
-#include "episode.hpp"
+#include "episode/episode.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // Plugin loading: a good plugin, a wrong ABI, a library without a manifest, a missing file and a
 // duplicate name each give a clear, structured result.
-#include "registry.hpp"
+#include "plugin/registry.hpp"
 
 #include <sys/stat.h>
 

@@ -1,8 +1,8 @@
 // A table of bad specs: each must be rejected with the exact key path and line in the message.
 #include <gtest/gtest.h>
 
-#include "spec.hpp"
-#include "study.hpp"
+#include "spec/spec.hpp"
+#include "study/study.hpp"
 #include "test_support.hpp"
 
 namespace simtune {

@@ -1,14 +1,14 @@
 // Studies end to end on the test oscillator: summary contents, journal, determinism whatever the
 // thread count or batch size, and resume after a lost tail of the journal.
-#include "study.hpp"
+#include "study/study.hpp"
 
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
 #include <fstream>
 
-#include "journal.hpp"
-#include "spec.hpp"
+#include "spec/spec.hpp"
+#include "store/journal.hpp"
 #include "test_support.hpp"
 
 namespace simtune {

@@ -8,7 +8,7 @@
 #include <random>
 #include <string>
 
-#include "registry.hpp"
+#include "plugin/registry.hpp"
 
 namespace simtune::testing {
 

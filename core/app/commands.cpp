@@ -9,14 +9,14 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "bench.hpp"
+#include "bench/bench.hpp"
 #ifdef SIMTUNE_HAVE_MPI
-#include "mpi_executor.hpp"
+#include "exec/mpi_executor.hpp"
 #endif
-#include "isolated_executor.hpp"
-#include "params_json.hpp"
-#include "spec.hpp"
-#include "study.hpp"
+#include "exec/isolated_executor.hpp"
+#include "params/params_json.hpp"
+#include "spec/spec.hpp"
+#include "study/study.hpp"
 #include "tables.hpp"
 
 namespace simtune::cli {

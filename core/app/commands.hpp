@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "registry.hpp"
+#include "plugin/registry.hpp"
 
 namespace simtune::cli {
 

@@ -4,7 +4,7 @@
 
 #include "commands.hpp"
 #ifdef SIMTUNE_HAVE_MPI
-#include "mpi_executor.hpp"
+#include "exec/mpi_executor.hpp"
 #endif
 #include "simtune/log.hpp"
 #include "simtune/version.hpp"

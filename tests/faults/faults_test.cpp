@@ -11,9 +11,9 @@
 #include <string>
 
 #include "journal_check.hpp"
-#include "registry.hpp"
-#include "spec.hpp"
-#include "study.hpp"
+#include "plugin/registry.hpp"
+#include "spec/spec.hpp"
+#include "study/study.hpp"
 #include "test_support.hpp"
 
 namespace simtune {

@@ -7,15 +7,15 @@
 #include <vector>
 
 #include "base_trajectory.hpp"
-#include "bench.hpp"
+#include "bench/bench.hpp"
 #include "collision_monitor.hpp"
-#include "registry.hpp"
+#include "plugin/registry.hpp"
 #include "robot_description.hpp"
 #include "scenario.hpp"
 #include "simbody_simulation.hpp"
 #include "simtune/error.hpp"
-#include "spec.hpp"
-#include "study.hpp"
+#include "spec/spec.hpp"
+#include "study/study.hpp"
 
 namespace simtune::fuzz {
 namespace fs = std::filesystem;

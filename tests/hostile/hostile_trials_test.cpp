@@ -14,9 +14,9 @@
 #include <random>
 #include <string>
 
-#include "registry.hpp"
-#include "spec.hpp"
-#include "study.hpp"
+#include "plugin/registry.hpp"
+#include "spec/spec.hpp"
+#include "study/study.hpp"
 
 namespace simtune {
 namespace {

@@ -1,4 +1,4 @@
-#include "spec.hpp"
+#include "spec/spec.hpp"
 
 #include <fstream>
 #include <set>

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "instance.hpp"
+#include "plugin/instance.hpp"
 #include "simtune/parameters.hpp"
 #include "simtune/plugin.hpp"
 

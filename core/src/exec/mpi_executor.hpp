@@ -23,9 +23,9 @@
 #include <memory>
 #include <string>
 
-#include "registry.hpp"
+#include "exec/executor.hpp"
+#include "plugin/registry.hpp"
 #include "simtune/export.hpp"
-#include "study.hpp"
 
 namespace simtune::mpi {
 

@@ -1,4 +1,4 @@
-#include "bench.hpp"
+#include "bench/bench.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -9,11 +9,13 @@
 #include <map>
 #include <sstream>
 
-#include "executor.hpp"
-#include "parallel.hpp"
-#include "params_json.hpp"
-#include "seeds.hpp"
+#include "exec/executor.hpp"
+#include "exec/parallel.hpp"
+#include "params/params_json.hpp"
 #include "simtune/version.hpp"
+#include "store/journal.hpp"
+#include "study/seeds.hpp"
+#include "trial/set_json.hpp"
 
 namespace simtune {
 

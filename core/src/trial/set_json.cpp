@@ -1,24 +1,56 @@
-#include "executor.hpp"
+#include "trial/set_json.hpp"
 
-#include "parallel.hpp"
+#include <cmath>
+
+#include "params/params_json.hpp"
 
 namespace simtune {
 
-TrialExecutor::~TrialExecutor() = default;
-
-LocalExecutor::LocalExecutor(std::vector<const TrialFactory*> factories, std::size_t jobs)
-    : factories_(std::move(factories)), jobs_(jobs == 0 ? default_jobs() : jobs) {}
-
-void LocalExecutor::evaluate(std::span<TrialTask> tasks) {
-  parallel_for(tasks.size(), jobs_, [&](std::size_t i) {
-    TrialTask& t = tasks[i];
-    t.result = factories_.at(t.factory)->evaluate(t.set, t.seed, nullptr, t.objective_joints);
-  });
+nlohmann::json describe_set(const ResolvedSet& set, const PlantInfo& info) {
+  nlohmann::json members = nlohmann::json::array();
+  for (const auto& m : set.members) {
+    nlohmann::json joints = nlohmann::json::array();
+    for (std::size_t c : m.channels) joints.push_back(info.channels[c].name);
+    nlohmann::json entry = {
+        {"plugin", m.record->name}, {"joints", joints}, {"parameters", to_json(m.params)}};
+    if (!m.calibration.is_null()) entry["calibration"] = m.calibration;
+    members.push_back(std::move(entry));
+  }
+  return members;
 }
 
-std::unique_ptr<TrialExecutor> make_local_executor(std::vector<const TrialFactory*> factories,
-                                                   std::size_t jobs) {
-  return std::make_unique<LocalExecutor>(std::move(factories), jobs);
+ResolvedSet set_from_json(const std::string& name, const nlohmann::json& members,
+                          const Registry& registry, const PlantInfo& info,
+                          const std::string& origin) {
+  ResolvedSet set;
+  set.name = name;
+  if (!members.is_array())
+    throw InputError({{{origin, 0, 0}, "sets." + name, "expected a list of controllers"}});
+  for (std::size_t i = 0; i < members.size(); ++i) {
+    const auto& m = members[i];
+    const std::string path = "sets." + name + "[" + std::to_string(i) + "]";
+    ResolvedController rc;
+    try {
+      rc.record = &registry.find(SIMTUNE_KIND_CONTROLLER, m.at("plugin").get<std::string>());
+      rc.params = parameters_from_json(m.at("parameters"), rc.record->schema, origin);
+      for (const auto& j : m.at("joints")) {
+        const auto jn = j.get<std::string>();
+        std::size_t c = 0;
+        while (c < info.channels.size() && info.channels[c].name != jn) ++c;
+        if (c == info.channels.size())
+          throw InputError({{{origin, 0, 0},
+                             path + ".joints",
+                             "joint '" + jn + "' does not exist in this plant"}});
+        rc.channels.push_back(c);
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError({{{origin, 0, 0}, path, std::string("malformed controller: ") + e.what()}});
+    } catch (const PluginLoadError& e) {
+      throw InputError({{{origin, 0, 0}, path + ".plugin", e.what()}});
+    }
+    set.members.push_back(std::move(rc));
+  }
+  return set;
 }
 
 nlohmann::json task_to_json(const TrialTask& task, const PlantInfo& info) {

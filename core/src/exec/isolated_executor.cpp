@@ -1,4 +1,4 @@
-#include "isolated_executor.hpp"
+#include "exec/isolated_executor.hpp"
 
 #include <poll.h>
 #include <signal.h>
@@ -11,8 +11,9 @@
 #include <cstring>
 #include <string>
 
-#include "parallel.hpp"
+#include "exec/parallel.hpp"
 #include "simtune/error.hpp"
+#include "trial/set_json.hpp"
 
 namespace simtune {
 namespace {

@@ -7,8 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "spec.hpp"
-#include "study.hpp"
+#include "exec/executor.hpp"
+#include "spec/spec.hpp"
+#include "trial/trial.hpp"
 
 namespace simtune {
 

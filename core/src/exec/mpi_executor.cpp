@@ -1,7 +1,7 @@
 // MPI trial executor, worker loop and session (see mpi_executor.hpp for the design).
 #ifdef SIMTUNE_HAVE_MPI
 
-#include "mpi_executor.hpp"
+#include "exec/mpi_executor.hpp"
 
 #include <mpi.h>
 
@@ -26,11 +26,12 @@
 #include <span>
 #include <thread>
 
-#include "bench.hpp"
-#include "executor.hpp"
-#include "params_json.hpp"
+#include "bench/bench.hpp"
+#include "exec/executor.hpp"
+#include "params/params_json.hpp"
 #include "simtune/log.hpp"
-#include "spec.hpp"
+#include "spec/spec.hpp"
+#include "trial/set_json.hpp"
 
 namespace simtune::mpi {
 

@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "registry.hpp"
+#include "plugin/registry.hpp"
 #include "simtune/error.hpp"
 #include "simtune/parameters.hpp"
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "instance.hpp"
+#include "plugin/instance.hpp"
 #include "simtune/controller.hpp"
 #include "simtune/optimizer.hpp"
 #include "simtune/plant.hpp"

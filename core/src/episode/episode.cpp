@@ -1,4 +1,4 @@
-#include "episode.hpp"
+#include "episode/episode.hpp"
 
 #include <cmath>
 #include <exception>

@@ -1,4 +1,4 @@
-#include "journal.hpp"
+#include "store/journal.hpp"
 
 #include <sqlite3.h>
 

@@ -12,7 +12,7 @@
 #include <memory>
 #include <vector>
 
-#include "executor.hpp"
+#include "exec/executor.hpp"
 
 namespace simtune {
 

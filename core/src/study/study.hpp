@@ -1,0 +1,62 @@
+#pragma once
+// Studies: the stages of a spec (calibrate, tune, tune_sequential, compare) run in order, every
+// trial journaled, results in DIR/summary.json and DIR/traces/.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "exec/executor.hpp"
+#include "plugin/registry.hpp"
+#include "spec/spec.hpp"
+#include "store/journal.hpp"
+#include "trial/trial.hpp"
+
+namespace simtune {
+
+struct RunOptions {
+  std::filesystem::path out_dir;
+  bool resume = false;
+  std::size_t jobs = 0;  // 0: all cores
+  bool progress = true;  // progress line on stderr
+  bool write_traces = true;
+  ExecutorFactory make_executor;  // empty: local threads
+};
+
+class SIMTUNE_API Study {
+ public:
+  Study(const Spec& spec, const Registry& registry, RunOptions options);
+  ~Study();
+  // Runs every stage; returns the summary (also written to DIR/summary.json). Throws InputError
+  // for bad input discovered late (e.g. an unknown joint) and RuntimeFailure for failures that
+  // stop the study (e.g. calibration found no oscillation).
+  nlohmann::json run();
+  // True when something failed (a compare set failed, a tuning stage found no feasible point).
+  [[nodiscard]] bool had_failures() const { return had_failures_; }
+
+ private:
+  nlohmann::json run_calibrate(std::size_t index, const StageSpec& stage);
+  nlohmann::json run_tune(std::size_t index, const StageSpec& stage);
+  nlohmann::json run_compare(std::size_t index, const StageSpec& stage);
+  void progress(const std::string& line, bool final_line = false) const;
+  void write_summary(const nlohmann::json& summary) const;
+
+  const Spec& spec_;
+  const Registry& registry_;
+  RunOptions options_;
+  TrialFactory factory_;
+  std::unique_ptr<Journal> journal_;
+  std::unique_ptr<TrialExecutor> executor_;
+  std::map<std::string, ResolvedSet> sets_;
+  std::vector<std::string> set_order_;
+  bool had_failures_ = false;
+  std::int64_t trial_count_ = 0;
+  nlohmann::json compare_ = nlohmann::json::object();
+};
+
+}  // namespace simtune

@@ -1,0 +1,71 @@
+#pragma once
+// A trial: a fresh plant, fresh controllers, one episode and a fresh objective. The factory builds
+// them from a validated spec; trials share no mutable state, so executors may run them anywhere.
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "episode/episode.hpp"
+#include "plugin/registry.hpp"
+#include "spec/spec.hpp"
+
+namespace simtune {
+
+// One controller of a resolved set: a plugin, validated parameters and the channels it drives.
+struct ResolvedController {
+  const PluginRecord* record = nullptr;
+  Parameters params;
+  std::vector<std::size_t> channels;
+  nlohmann::json calibration;  // report from calibration, if any
+};
+struct ResolvedSet {
+  std::string name;
+  std::vector<ResolvedController> members;
+};
+
+// What one trial produced.
+struct TrialResult {
+  Outcome outcome;
+  std::map<std::string, double> metrics;
+  EpisodeResult episode;
+};
+
+// One trial handed to an executor.
+struct TrialTask {
+  std::size_t factory = 0;  // index into the executor's factories (a bench case; 0 in studies)
+  ResolvedSet set;
+  std::uint64_t seed = 0;
+  // When not empty, the objective scores only these joints (a tune stage's tuned joints);
+  // applies to objectives whose schema has a `joints` parameter.
+  std::vector<std::string> objective_joints;
+  TrialResult result;  // filled by the executor
+};
+
+// Builds plants, controller sets and objectives from a validated spec, and evaluates trials.
+class SIMTUNE_API TrialFactory {
+ public:
+  TrialFactory(const Spec& spec, const Registry& registry);
+  [[nodiscard]] Instance<Plant> make_plant() const;
+  [[nodiscard]] const PlantInfo& plant_info() const { return info_; }
+  [[nodiscard]] ControllerSet make_controllers(const ResolvedSet& set) const;
+  // Resolves a spec's controller set: joint names to channels (throws InputError).
+  [[nodiscard]] ResolvedSet resolve(const ControllerSetSpec& set) const;
+  // Runs one episode and scores it; never throws for trial-level faults.
+  // `objective_joints` (if not empty) restricts an objective with a `joints` parameter.
+  [[nodiscard]] TrialResult evaluate(const ResolvedSet& set, std::uint64_t seed, Trace* keep_trace,
+                                     const std::vector<std::string>& objective_joints = {}) const;
+  [[nodiscard]] const Spec& spec() const { return spec_; }
+  [[nodiscard]] const Registry& registry() const { return registry_; }
+  [[nodiscard]] EpisodeOptions episode_options() const;
+  [[nodiscard]] std::size_t channel_index(const std::string& joint) const;
+
+ private:
+  const Spec& spec_;
+  const Registry& registry_;
+  PlantInfo info_;
+};
+
+}  // namespace simtune
