@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/bench.hpp"
+#include "bench_traces.hpp"
 #ifdef SIMTUNE_HAVE_MPI
 #include "exec/mpi_executor.hpp"
 #endif
@@ -380,13 +381,16 @@ namespace simtune::cli {
 
 int cmd_bench(const GlobalOptions& g, const std::string& suite_file,
               const std::vector<std::string>& controllers, const std::string& baseline,
-              const std::string& out_dir, std::size_t jobs, bool resume) {
+              const std::string& out_dir, std::size_t jobs, bool resume,
+              const std::vector<std::string>& trace_cases) {
   auto registry_ptr = load_registry(g);
   Registry& registry = *registry_ptr;
   Suite suite;
   std::vector<BenchEntry> entries;
+  std::vector<std::size_t> traced;
   try {
     suite = load_suite(suite_file, registry);
+    traced = select_trace_cases(suite, trace_cases);
     // The first case's plant tells the controller sets which channels exist.
     const std::vector<Spec> case_specs = suite_case_specs(suite);
     TrialFactory factory(case_specs.front(), registry);
@@ -407,8 +411,15 @@ int cmd_bench(const GlobalOptions& g, const std::string& suite_file,
             << suite.seeds << " seeds x " << entries.size() << " controller sets into "
             << options.out_dir.string() << '\n';
   nlohmann::json summary;
+  std::size_t trace_mismatches = 0;
   try {
     summary = run_bench(suite, entries, registry, options);
+    if (!traced.empty())
+      std::cerr << "simtune: recording the traces of " << traced.size() << " case"
+                << (traced.size() == 1 ? "" : "s") << " into "
+                << (options.out_dir / "traces").string() << '\n';
+    trace_mismatches =
+        record_bench_traces(suite, entries, registry, traced, options.out_dir, summary, jobs);
   } catch (const InputError& e) {
     print_diagnostics(e);
     return kExitBadInput;
@@ -418,7 +429,7 @@ int cmd_bench(const GlobalOptions& g, const std::string& suite_file,
   }
   if (g.json) {
     std::cout << summary["table"].dump(2) << '\n';
-    return kExitOk;
+    return trace_mismatches ? kExitFailed : kExitOk;
   }
   Table t;
   t.header = {"controller set",
@@ -458,7 +469,7 @@ int cmd_bench(const GlobalOptions& g, const std::string& suite_file,
   bool any_failed = false;
   for (const auto& row : summary["table"])
     any_failed = any_failed || row["failures"].get<int>() > 0;
-  return any_failed ? kExitFailed : kExitOk;
+  return any_failed || trace_mismatches ? kExitFailed : kExitOk;
 }
 
 }  // namespace simtune::cli

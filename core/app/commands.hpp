@@ -27,7 +27,8 @@ int cmd_run(const GlobalOptions& g, const std::string& spec_file, const std::str
             bool resume, std::size_t jobs, bool traces);
 int cmd_bench(const GlobalOptions& g, const std::string& suite_file,
               const std::vector<std::string>& controllers, const std::string& baseline,
-              const std::string& out_dir, std::size_t jobs, bool resume);
+              const std::string& out_dir, std::size_t jobs, bool resume,
+              const std::vector<std::string>& trace_cases);
 int cmd_report(const GlobalOptions& g, const std::string& dir);
 
 }  // namespace simtune::cli

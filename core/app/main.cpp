@@ -66,9 +66,18 @@ int main(int argc, char** argv) {
   bench->add_option("--jobs", jobs, "Parallel trials (default: number of cores)");
   bench->add_flag("--resume", resume, "Continue the bench in --out from its journal");
   bench->add_flag("--json", g.json, "Print the table as JSON");
+  std::vector<std::string> trace_cases = {"0"};
+  bench
+      ->add_option("--traces", trace_cases,
+                   "Record the traces of a case (every set, its first seed) for the 3D replay of "
+                   "`simtune report`: a case index (0-based, as in summary.json \"cases\"), an "
+                   "exact case name, 'all' or 'none'; repeatable (default: 0, the first case)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 
   std::string dir;
-  auto* report = app.add_subcommand("report", "Draw figures and report.md for a run directory");
+  auto* report = app.add_subcommand(
+      "report", "Draw figures, report.md and report.html (with a 3D replay) for a run directory");
   report->add_option("DIR", dir, "Run or bench directory")->required();
 
   try {
@@ -95,7 +104,8 @@ int main(int argc, char** argv) {
     if (*describe) return cmd_describe(g, name);
     if (*check) return cmd_check(g, spec);
     if (*run) return cmd_run(g, spec, out_dir, resume, jobs, !no_traces);
-    if (*bench) return cmd_bench(g, suite, controllers, baseline, out_dir, jobs, resume);
+    if (*bench)
+      return cmd_bench(g, suite, controllers, baseline, out_dir, jobs, resume, trace_cases);
     if (*report) return cmd_report(g, dir);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << '\n';

@@ -2,6 +2,9 @@
 # python3-matplotlib (a pyenv `python3` earlier on PATH may not).
 set(SIMTUNE_REPORT_PYTHON /usr/bin/python3)
 install(PROGRAMS simtune_report.py DESTINATION ${CMAKE_INSTALL_DATADIR}/simtune)
+# report.html: its Python module, the replay script and the page template, next to the script.
+install(FILES html_report.py replay.js report_template.html
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/simtune)
 
 if(SIMTUNE_BUILD_TESTS)
   if(EXISTS ${SIMTUNE_REPORT_PYTHON})
@@ -12,8 +15,28 @@ if(SIMTUNE_BUILD_TESTS)
                      ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_simtune_report.py)
     set_tests_properties(report.figures PROPERTIES LABELS integration TIMEOUT 300
                          ENVIRONMENT "MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
+    # report.html without a browser: the URDF reader, the resampling, the inlined page.
+    add_test(NAME report.html
+             COMMAND ${SIMTUNE_REPORT_PYTHON}
+                     ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_html_report.py)
+    set_tests_properties(report.html PROPERTIES LABELS unit TIMEOUT 300
+                         ENVIRONMENT "MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
+    # report.html in headless Chromium (software WebGL), opened from file:// with the network
+    # off, on a short study and a two-case bench run here with the real plant.
+    find_program(SIMTUNE_CHROMIUM NAMES chromium chromium-browser)
+    if(SIMTUNE_CHROMIUM AND EXISTS /usr/share/javascript/three/build/three.min.js)
+      add_test(NAME report.html_browser
+               COMMAND ${SIMTUNE_REPORT_PYTHON}
+                       ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_report_html_browser.py
+                       $<TARGET_FILE:simtune> ${PROJECT_SOURCE_DIR})
+      set_tests_properties(report.html_browser PROPERTIES LABELS integration TIMEOUT 900
+                           ENVIRONMENT "MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1;SIMTUNE_CHROMIUM=${SIMTUNE_CHROMIUM}")
+    else()
+      message(WARNING "chromium or libjs-three not found: the report.html browser test is not "
+                      "registered (scripts/setup.sh installs chromium and libjs-three)")
+    endif()
   else()
-    message(WARNING "${SIMTUNE_REPORT_PYTHON} not found: the report test is not registered "
+    message(WARNING "${SIMTUNE_REPORT_PYTHON} not found: the report tests are not registered "
                     "(scripts/setup.sh installs python3-matplotlib)")
   endif()
 endif()

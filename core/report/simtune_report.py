@@ -11,12 +11,13 @@ DIR is what `simtune run` or `simtune bench` wrote:
                        controller telemetry (<ch>.kp, <ch>.kd for nonlinear_pid) and plant extras;
                        compare stages write traces/compare_<set>.csv
 
-Figures go to DIR/figures/ (PNG and SVG), the report to DIR/report.md. Every piece but
-summary.json is optional: what is missing is skipped and the report says so.
+Figures go to DIR/figures/ (PNG and SVG), the report to DIR/report.md, and the same report with a
+3D replay of the recorded episodes to DIR/report.html (one self-contained file; html_report.py).
+Every piece but summary.json is optional: what is missing is skipped and the report says so.
 
-Exit codes: 0 written; 1 written, but some figure failed (the report says which); 2 DIR missing,
-not writable, or its summary.json invalid (a key of the wrong type is named with its path);
-3 matplotlib missing.
+Exit codes: 0 written; 1 written, but some figure or the 3D replay failed (the report says which);
+2 DIR missing, not writable, or its summary.json invalid (a key of the wrong type is named with
+its path); 3 matplotlib missing.
 """
 
 import argparse
@@ -101,8 +102,10 @@ def check_summary_types(path, summary):
         expect(f"plant.channels[{i}]", channel, dict)
     for i, event in enumerate(expect("plant.events", plant.get("events"), list) or []):
         expect(f"plant.events[{i}]", event, dict)
+    expect("plant.parameters", plant.get("parameters"), dict)  # the 3D replay's URDF
     for i, stage in enumerate(summary.get("stages") or []):
         expect(f"stages[{i}]", stage, dict)
+        expect(f"stages[{i}].controllers", stage.get("controllers"), list)
         for j, joint in enumerate(expect(f"stages[{i}].joints", stage.get("joints"), list) or []):
             expect(f"stages[{i}].joints[{j}]", joint, dict)
             expect(f"stages[{i}].joints[{j}].best_parameters", joint.get("best_parameters"), dict)
@@ -175,9 +178,16 @@ def trace_channels(trace):
 
 
 def load_compare_traces(run_dir, summary):
-    """{set name: trace} for the compare stage, baseline first, plus problems found."""
+    """{set name: trace} for the compare stage in the stage's order, baseline first, plus problems
+    found."""
     traces_dir = os.path.join(run_dir, "traces")
-    names = list((summary.get("compare") or {}).keys())
+    # The order of the spec's compare stage (summary.json's "compare" object is sorted by name).
+    names = []
+    for stage in summary.get("stages") or []:
+        if isinstance(stage, dict) and stage.get("stage") == "compare":
+            names += [n for n in stage.get("controllers") or [] if isinstance(n, str)
+                      and n not in names]
+    names += [n for n in (summary.get("compare") or {}) if n not in names]
     if os.path.isdir(traces_dir):
         for file in sorted(os.listdir(traces_dir)):
             if file.startswith("compare_") and file.endswith(".csv"):
@@ -385,9 +395,13 @@ def plot_cost_vs_iteration(figures, runs):
                  "failed trials are marked with red crosses on the upper edge.")
 
 
+# Controller-set colours in set order (matplotlib's tab:blue, orange, green, purple, brown, pink),
+# shared by the figures and the 3D replay.
+SET_COLOURS = ["#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b", "#e377c2"]
+
+
 def set_style(index):
-    colors = ["tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink"]
-    return {"color": colors[index % len(colors)], "linewidth": 1.2}
+    return {"color": SET_COLOURS[index % len(SET_COLOURS)], "linewidth": 1.2}
 
 
 def scenario_events(summary):
@@ -937,12 +951,44 @@ def main(argv=None):
         print(f"simtune report: cannot write '{os.path.join(run_dir, 'report.md')}': "
               f"{e.strerror}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    try:
+        page, page_problems = write_html_report(run_dir, summary, traces, report)
+    except OSError as e:
+        print(f"simtune report: cannot write '{os.path.join(run_dir, 'report.html')}': "
+              f"{e.strerror}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    for p in page_problems:
+        log(p)
     if not args.quiet:
         for name, _ in figures.written:
             for ext in formats:
                 print(os.path.join(figures.dir, f"{name}.{ext}"))
         print(report)
-    return EXIT_PARTIAL if failures else EXIT_OK
+        print(page)
+    return EXIT_PARTIAL if failures or page_problems else EXIT_OK
+
+
+def write_html_report(run_dir, summary, traces, report_md):
+    """report.html: report.md's content and the 3D replay of the recorded episodes
+    (html_report.py); returns its path and the problems met."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    if here not in sys.path:
+        sys.path.insert(0, here)
+    sys.dont_write_bytecode = True  # no __pycache__ in the source or install tree
+    import html_report  # next to this script, installed with it
+
+    notes, problems = [], []
+    if summary.get("kind") == "bench":
+        episodes = html_report.bench_episodes(run_dir, load_trace, SET_COLOURS, notes, problems)
+    else:
+        episodes = html_report.run_episodes(summary, traces, SET_COLOURS, notes, problems)
+    with open(report_md, encoding="utf-8") as f:
+        markdown = f.read()
+    title = f"simtune {summary.get('kind', 'run')} report: " \
+            f"{summary.get('name', os.path.basename(os.path.abspath(run_dir)))}"
+    path, page_problems = html_report.write_html(run_dir, title, markdown, episodes,
+                                                 notes + problems)
+    return path, problems + page_problems
 
 
 if __name__ == "__main__":

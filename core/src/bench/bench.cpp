@@ -358,6 +358,12 @@ std::vector<Spec> suite_case_specs(const Suite& suite) {
   return specs;
 }
 
+std::uint64_t bench_episode_seed(const Suite& suite, std::size_t case_index,
+                                 std::int64_t seed_index) {
+  return derive_seed(suite.seed, {hash_name(suite.cases.at(case_index).name),
+                                  static_cast<std::uint64_t>(seed_index)});
+}
+
 nlohmann::json run_bench(const Suite& suite, const std::vector<BenchEntry>& entries,
                          const Registry& registry, const BenchOptions& options_in) {
   using Clock = std::chrono::steady_clock;
@@ -412,7 +418,7 @@ nlohmann::json run_bench(const Suite& suite, const std::vector<BenchEntry>& entr
       TrialTask& task = tasks.emplace_back();
       task.factory = j.c;
       task.set = set;
-      task.seed = derive_seed(suite.seed, {hash_name(sc.name), j.k});
+      task.seed = bench_episode_seed(suite, j.c, static_cast<std::int64_t>(j.k));
       index_of.push_back(i);
     }
     executor->evaluate(tasks);

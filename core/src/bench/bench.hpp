@@ -42,6 +42,12 @@ SIMTUNE_API Suite load_suite(const std::filesystem::path& file, const Registry& 
 // from it, so that factory i is the same case on every rank.
 SIMTUNE_API std::vector<Spec> suite_case_specs(const Suite& suite);
 
+// The episode seed of repetition `seed_index` of a case: the same for every controller set, so
+// that the sets meet the same noise. run_bench uses it; `simtune bench --traces` re-runs an
+// episode with it to record the trace.
+SIMTUNE_API std::uint64_t bench_episode_seed(const Suite& suite, std::size_t case_index,
+                                             std::int64_t seed_index);
+
 struct BenchOptions {
   std::filesystem::path out_dir;
   std::size_t jobs = 0;

@@ -1,0 +1,137 @@
+#include "bench_traces.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "exec/parallel.hpp"
+#include "params/params_json.hpp"
+#include "store/trace_csv.hpp"
+#include "trial/trial.hpp"
+
+namespace simtune::cli {
+
+namespace fs = std::filesystem;
+
+std::vector<std::size_t> select_trace_cases(const Suite& suite,
+                                            const std::vector<std::string>& values) {
+  std::vector<std::size_t> cases;
+  auto add = [&](std::size_t c) {
+    if (std::find(cases.begin(), cases.end(), c) == cases.end()) cases.push_back(c);
+  };
+  for (const auto& v : values) {
+    if (v == "none") continue;
+    if (v == "all") {
+      for (std::size_t c = 0; c < suite.cases.size(); ++c) add(c);
+      continue;
+    }
+    const auto by_name = std::find_if(suite.cases.begin(), suite.cases.end(),
+                                      [&](const SuiteCase& c) { return c.name == v; });
+    if (by_name != suite.cases.end()) {
+      add(static_cast<std::size_t>(by_name - suite.cases.begin()));
+      continue;
+    }
+    const bool is_index = !v.empty() && v.find_first_not_of("0123456789") == std::string::npos;
+    if (is_index && v.size() < 10 && std::stoul(v) < suite.cases.size()) {
+      add(std::stoul(v));
+      continue;
+    }
+    throw InputError(
+        {{{suite.file.string(), 0, 0},
+          "--traces",
+          "'" + v + "' is not a case of suite '" + suite.name +
+              "'; allowed: all, none, a case index 0.." + std::to_string(suite.cases.size() - 1) +
+              " or a case name as in summary.json \"cases\""}});
+  }
+  std::sort(cases.begin(), cases.end());
+  return cases;
+}
+
+namespace {
+
+std::string file_safe(const std::string& name) {
+  std::string out;
+  for (char ch : name) out += std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' ? ch : '_';
+  return out;
+}
+
+// The bench's own result of (case, set, seed index 0), from its summary.
+const nlohmann::json* bench_result(const nlohmann::json& summary, const std::string& case_name,
+                                   const std::string& set) {
+  for (const auto& r : summary["results"])
+    if (r["case"] == case_name && r["controller_set"] == set && r["seed_index"] == 0) return &r;
+  return nullptr;
+}
+
+}  // namespace
+
+std::size_t record_bench_traces(const Suite& suite, const std::vector<BenchEntry>& entries,
+                                const Registry& registry, const std::vector<std::size_t>& cases,
+                                const fs::path& out_dir, const nlohmann::json& summary,
+                                std::size_t jobs) {
+  if (cases.empty()) return 0;
+  const std::vector<Spec> specs = suite_case_specs(suite);
+  std::vector<std::unique_ptr<TrialFactory>> factories;  // one per selected case
+  for (std::size_t c : cases)
+    factories.push_back(std::make_unique<TrialFactory>(specs[c], registry));
+  const std::size_t n = cases.size() * entries.size();
+  std::vector<Trace> traces(n);
+  std::vector<TrialResult> results(n);
+  parallel_for(n, jobs == 0 ? default_jobs() : jobs, [&](std::size_t i) {
+    const std::size_t k = i / entries.size(), s = i % entries.size();
+    results[i] =
+        factories[k]->evaluate(entries[s].set, bench_episode_seed(suite, cases[k], 0), &traces[i]);
+  });
+
+  const fs::path dir = out_dir / "traces";
+  fs::create_directories(dir);
+  std::size_t mismatches = 0;
+  nlohmann::json episodes = nlohmann::json::array();
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const SuiteCase& sc = suite.cases[cases[k]];
+    const PlantInfo& info = factories[k]->plant_info();
+    nlohmann::json files = nlohmann::json::object(), outcomes = nlohmann::json::object();
+    for (std::size_t s = 0; s < entries.size(); ++s) {
+      const std::size_t i = k * entries.size() + s;
+      const std::string& set = entries[s].set.name;
+      const std::string file =
+          "bench_case" + std::to_string(cases[k]) + "_" + file_safe(set) + ".csv";
+      write_trace_csv(traces[i], dir / file);
+      files[set] = file;
+      const Outcome& o = results[i].outcome;
+      outcomes[set] = {{"ok", o.ok},
+                       {"cost", o.ok ? nlohmann::json(o.cost) : nlohmann::json(nullptr)},
+                       {"reason", to_string(o.reason)},
+                       {"message", o.message}};
+      if (const nlohmann::json* r = bench_result(summary, sc.name, set)) {
+        const bool same =
+            (*r)["ok"] == o.ok &&
+            (!o.ok || ((*r)["cost"].is_number() && (*r)["cost"].get<double>() == o.cost));
+        if (!same) {
+          ++mismatches;
+          std::cerr << "warning: the traced episode of case " << cases[k] << " (" << sc.name
+                    << "), set " << set << " gave " << outcomes[set].dump() << ", the bench gave "
+                    << r->dump() << " (not deterministic)\n";
+        }
+      }
+    }
+    nlohmann::json events = nlohmann::json::array();
+    for (const auto& e : info.events) events.push_back({{"time", e.time}, {"label", e.label}});
+    episodes.push_back({{"case", sc.name},
+                        {"case_index", cases[k]},
+                        {"seed_index", 0},
+                        {"plant_plugin", sc.plant.plugin},
+                        {"plant_parameters", to_json(sc.plant.params)},
+                        {"duration", info.duration},
+                        {"events", events},
+                        {"traces", files},
+                        {"results", outcomes}});
+  }
+  std::ofstream out(dir / "index.json");
+  out << nlohmann::json({{"suite", suite.name}, {"episodes", episodes}}).dump(2) << '\n';
+  if (!out) throw RuntimeFailure("cannot write " + (dir / "index.json").string());
+  return mismatches;
+}
+
+}  // namespace simtune::cli
