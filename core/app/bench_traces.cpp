@@ -66,11 +66,10 @@ const nlohmann::json* bench_result(const nlohmann::json& summary, const std::str
 
 }  // namespace
 
-std::size_t record_bench_traces(const Suite& suite, const std::vector<BenchEntry>& entries,
-                                const Registry& registry, const std::vector<std::size_t>& cases,
-                                const fs::path& out_dir, const nlohmann::json& summary,
-                                std::size_t jobs) {
-  if (cases.empty()) return 0;
+void record_bench_traces(const Suite& suite, const std::vector<BenchEntry>& entries,
+                         const Registry& registry, const std::vector<std::size_t>& cases,
+                         const fs::path& out_dir, const nlohmann::json& summary, std::size_t jobs) {
+  if (cases.empty()) return;
   const std::vector<Spec> specs = suite_case_specs(suite);
   std::vector<std::unique_ptr<TrialFactory>> factories;  // one per selected case
   for (std::size_t c : cases)
@@ -86,7 +85,6 @@ std::size_t record_bench_traces(const Suite& suite, const std::vector<BenchEntry
 
   const fs::path dir = out_dir / "traces";
   fs::create_directories(dir);
-  std::size_t mismatches = 0;
   nlohmann::json episodes = nlohmann::json::array();
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const SuiteCase& sc = suite.cases[cases[k]];
@@ -108,12 +106,11 @@ std::size_t record_bench_traces(const Suite& suite, const std::vector<BenchEntry
         const bool same =
             (*r)["ok"] == o.ok &&
             (!o.ok || ((*r)["cost"].is_number() && (*r)["cost"].get<double>() == o.cost));
-        if (!same) {
-          ++mismatches;
+        if (!same)
           std::cerr << "warning: the traced episode of case " << cases[k] << " (" << sc.name
                     << "), set " << set << " gave " << outcomes[set].dump() << ", the bench gave "
-                    << r->dump() << " (not deterministic)\n";
-        }
+                    << r->dump()
+                    << ": a plugin is not deterministic, or the bench lost that trial\n";
       }
     }
     nlohmann::json events = nlohmann::json::array();
@@ -131,7 +128,6 @@ std::size_t record_bench_traces(const Suite& suite, const std::vector<BenchEntry
   std::ofstream out(dir / "index.json");
   out << nlohmann::json({{"suite", suite.name}, {"episodes", episodes}}).dump(2) << '\n';
   if (!out) throw RuntimeFailure("cannot write " + (dir / "index.json").string());
-  return mismatches;
 }
 
 }  // namespace simtune::cli

@@ -17,11 +17,11 @@ std::vector<std::size_t> select_trace_cases(const Suite& suite,
 // Re-runs the first repetition (seed index 0) of each selected case for every controller set, with
 // the seed the bench used, and writes DIR/traces/bench_case<i>_<set>.csv plus DIR/traces/
 // index.json (per case: name, plant parameters, scenario events, trace file and result per set).
-// Returns the number of episodes whose re-run result differs from the bench's (a determinism
-// bug: each is reported on stderr).
-std::size_t record_bench_traces(const Suite& suite, const std::vector<BenchEntry>& entries,
-                                const Registry& registry, const std::vector<std::size_t>& cases,
-                                const std::filesystem::path& out_dir, const nlohmann::json& summary,
-                                std::size_t jobs);
+// A re-run whose result differs from the bench's is reported on stderr: the episode is
+// deterministic, so either a plugin is not, or the bench's trial was lost (a crashed MPI worker).
+void record_bench_traces(const Suite& suite, const std::vector<BenchEntry>& entries,
+                         const Registry& registry, const std::vector<std::size_t>& cases,
+                         const std::filesystem::path& out_dir, const nlohmann::json& summary,
+                         std::size_t jobs);
 
 }  // namespace simtune::cli

@@ -375,19 +375,23 @@ def bench_episodes(run_dir, load_trace, colours, notes, problems):
 
 
 def _inline(text):
-    """Inline Markdown: `code`, **bold**, *italic*, [text](link); everything else escaped."""
+    """Inline Markdown: backslash escapes, `code`, **bold**, *italic*, [text](link); everything
+    else escaped for HTML."""
     out, pos = [], 0
-    pattern = re.compile(r"`([^`]+)`|\*\*(.+?)\*\*|\*(.+?)\*|\[([^\]]+)\]\(([^)\s]+)\)")
+    pattern = re.compile(r"\\([!-/:-@\[-`{-~])|`([^`]+)`|\*\*(.+?)\*\*|\*(.+?)\*|"
+                         r"\[([^\]]+)\]\(([^)\s]+)\)")
     for m in pattern.finditer(text):
         out.append(html.escape(text[pos:m.start()]))
         if m.group(1) is not None:
-            out.append(f"<code>{html.escape(m.group(1))}</code>")
+            out.append(html.escape(m.group(1)))
         elif m.group(2) is not None:
-            out.append(f"<strong>{_inline(m.group(2))}</strong>")
+            out.append(f"<code>{html.escape(m.group(2))}</code>")
         elif m.group(3) is not None:
-            out.append(f"<em>{_inline(m.group(3))}</em>")
+            out.append(f"<strong>{_inline(m.group(3))}</strong>")
+        elif m.group(4) is not None:
+            out.append(f"<em>{_inline(m.group(4))}</em>")
         else:
-            out.append(f"<a href=\"{html.escape(m.group(5))}\">{_inline(m.group(4))}</a>")
+            out.append(f"<a href=\"{html.escape(m.group(6))}\">{_inline(m.group(5))}</a>")
         pos = m.end()
     out.append(html.escape(text[pos:]))
     return "".join(out)
@@ -395,7 +399,7 @@ def _inline(text):
 
 def _table_cells(line):
     cells = re.split(r"(?<!\\)\|", line.strip().strip("|"))
-    return [c.strip().replace("\\|", "|") for c in cells]
+    return [c.strip() for c in cells]  # "\\|" stays escaped for _inline
 
 
 def inline_figure(run_dir, target):

@@ -105,7 +105,6 @@ def check_summary_types(path, summary):
     expect("plant.parameters", plant.get("parameters"), dict)  # the 3D replay's URDF
     for i, stage in enumerate(summary.get("stages") or []):
         expect(f"stages[{i}]", stage, dict)
-        expect(f"stages[{i}].controllers", stage.get("controllers"), list)
         for j, joint in enumerate(expect(f"stages[{i}].joints", stage.get("joints"), list) or []):
             expect(f"stages[{i}].joints[{j}]", joint, dict)
             expect(f"stages[{i}].joints[{j}].best_parameters", joint.get("best_parameters"), dict)
@@ -184,9 +183,9 @@ def load_compare_traces(run_dir, summary):
     # The order of the spec's compare stage (summary.json's "compare" object is sorted by name).
     names = []
     for stage in summary.get("stages") or []:
-        if isinstance(stage, dict) and stage.get("stage") == "compare":
-            names += [n for n in stage.get("controllers") or [] if isinstance(n, str)
-                      and n not in names]
+        listed = stage.get("controllers") if isinstance(stage, dict) else None
+        if isinstance(listed, list) and stage.get("stage") == "compare":
+            names += [n for n in listed if isinstance(n, str) and n not in names]
     names += [n for n in (summary.get("compare") or {}) if n not in names]
     if os.path.isdir(traces_dir):
         for file in sorted(os.listdir(traces_dir)):

@@ -202,7 +202,7 @@ class Markdown(unittest.TestCase):
             "## Comparison", "", "| metric | a | b |", "|---|---|---|", "| cost | 1 | 2 \\| 3 |",
             "", "<details><summary>all metrics</summary>", "", "```json", "{\"a\": \"<x>\"}",
             "```", "", "</details>", "", "Plugin: `pid` and *italic* [link](figures/x.png)",
-            "continued", "", "- one", "- two"])
+            "continued", "", "- one", "- two", "", "## set \\<b\\> \\`x\\` a\\\\b \\*"])
         out = html_report.markdown_to_html(text, "/nonexistent")
         self.assertIn("<h2>Comparison</h2>", out)
         self.assertIn("<tr><td>cost</td><td>1</td><td>2 | 3</td></tr>", out)
@@ -212,6 +212,8 @@ class Markdown(unittest.TestCase):
         self.assertIn("<p>Plugin: <code>pid</code> and <em>italic</em> "
                       "<a href=\"figures/x.png\">link</a> continued</p>", out)
         self.assertIn("<ul><li>one</li><li>two</li></ul>", out)
+        # report.md's backslash escapes of names (md_text) are literal characters.
+        self.assertIn("<h2>set &lt;b&gt; `x` a\\b *</h2>", out)
 
     def test_figures_are_inlined(self):
         tmp = tempfile.mkdtemp(prefix="simtune-html-")
