@@ -18,8 +18,9 @@ The replay is built from the run's own model, not from numbers of the study's ro
   box: `payload.size` edges centred on `payload.com`.
 
 Traces are resampled for the page at REPLAY_RATE_HZ (the recorded sample nearest each 20 ms
-instant; the page interpolates linearly between them) and rounded to 1e-5 (rad, m), which keeps a
-25 s episode of two controller sets near 0.5 MB of page data.
+instant; the page interpolates linearly between them; the tracking error keeps each 20 ms bin's
+minimum and maximum) and rounded to 1e-5 (rad, m), which keeps a 25 s episode of two controller
+sets near 0.5 MB of page data.
 """
 
 import base64
@@ -259,7 +260,12 @@ def episode_set(name, colour, trace, channels, result):
     angle_source = "q_true" if all(f"q_true.{ch}" in trace for ch in channels) else "q"
     entry = {"name": name, "colour": colour, "angles": angle_source,
              "t0": trace["time"][0] if trace["time"] else 0.0,
-             "frames": len(rows), "base": {}, "q": {}, "q_ref": {}, "error": {}}
+             "frames": len(rows), "base": {}, "q": {}, "q_ref": {}, "error_min": {},
+             "error_max": {}}
+    # Each frame's error band: the extremes of the recorded samples nearest to that frame, so
+    # that chatter faster than the page's rate shows as a band instead of an aliased wave.
+    bounds = [0] + [(a + b + 1) // 2 for a, b in zip(rows, rows[1:])] + \
+        [rows[-1] + 1 if rows else 0]
     for key, column_name in (("x", "base_x"), ("y", "base_y"), ("yaw", "base_yaw")):
         values = column(column_name)
         if values is not None:
@@ -268,8 +274,13 @@ def episode_set(name, colour, trace, channels, result):
         entry["q"][ch] = column(f"q_true.{ch}" if angle_source == "q_true" else f"{ch}.q")
         entry["q_ref"][ch] = column(f"{ch}.q_ref")
         # As in the tracking-error figure: q_ref - q, q as the controller measured it.
-        entry["error"][ch] = _rounded([trace[f"{ch}.q_ref"][i] - trace[f"{ch}.q"][i]
-                                       for i in rows])
+        ref, q = trace[f"{ch}.q_ref"], trace[f"{ch}.q"]
+        lows, highs = [], []
+        for lo, hi in zip(bounds, bounds[1:]):
+            errors = [ref[i] - q[i] for i in range(lo, hi) if math.isfinite(ref[i] - q[i])]
+            lows.append(min(errors) if errors else math.nan)
+            highs.append(max(errors) if errors else math.nan)
+        entry["error_min"][ch], entry["error_max"][ch] = _rounded(lows), _rounded(highs)
     if isinstance(result, dict):
         entry["ok"] = bool(result.get("ok", True))
         entry["cost"] = result.get("cost")

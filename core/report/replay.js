@@ -278,7 +278,8 @@
 
       this.slider.max = String(ep.duration);
       this.slider.step = String(1 / ep.rate);
-      this.titleLine.textContent = ep.title + " \u2014 " + ep.model.name + " (" + ep.model.file + "), drawn on " +
+      this.titleLine.title = ep.model.file;
+      this.titleLine.textContent = ep.title + " \u2014 " + ep.model.name + " (" + ep.model.file.split("/").pop() + "), drawn on " +
         ep.sets.map((s) => s.name).join(", ") + "; the end effector is " + ep.flange + ".";
       this.buildMarks();
       this.buildLegend();
@@ -286,22 +287,39 @@
       this.resize();
       this.update();
       const b = this.basePose(0, 0);
-      this.camera.position.set(b.x - 1.5, b.y - 1.9, 1.6);
+      this.camera.position.set(b.x - 1.3, b.y - 1.7, 1.5);
       this.controls.target.set(b.x, b.y, CAMERA_TARGET_HEIGHT);
       this.controls.update();
       this.dirty = true;
     }
 
+    // The scenario's events above the slider; labels go to the first row where they do not
+    // overlap the previous label.
     buildMarks() {
       this.marks.textContent = "";
       const d = this.episode.duration || 1;
-      this.episode.events.forEach((e, i) => {
+      const width = this.marks.clientWidth || 1000;
+      const rowEnds = [];
+      const events = [...this.episode.events].sort((a, b) => a.time - b.time);
+      for (const e of events) {
         const m = element("div", { class: "replay-mark", title: e.label + " at " + formatTime(e.time) }, this.marks);
         m.style.left = (100 * e.time) / d + "%";
-        m.style.top = (i % 2) * 14 + "px";
         element("span", {}, m, e.label);
         m.addEventListener("click", () => this.seek(e.time));
-      });
+        const left = (width * e.time) / d;
+        let row = rowEnds.findIndex((end) => end < left);
+        if (row < 0) row = rowEnds.push(0) - 1;
+        rowEnds[row] = left + m.offsetWidth + 6;
+        m.dataset.row = String(row);
+      }
+      const rows = Math.max(1, rowEnds.length);
+      for (const m of this.marks.children) {
+        const row = Number(m.dataset.row);
+        m.style.top = row * 14 + "px";
+        m.style.height = (rows - row) * 14 + 4 + "px";
+      }
+      this.marks.style.height = rows * 14 + 4 + "px";
+      this.marks.parentElement.style.paddingTop = rows * 14 + 6 + "px";
     }
 
     buildLegend() {
@@ -427,7 +445,9 @@
         const top = row * rowHeight + 4;
         const mid = top + (rowHeight - 8) / 2;
         let peak = 1e-6;
-        for (const s of ep.sets) for (const v of s.error[ch] || []) if (v !== null) peak = Math.max(peak, Math.abs(v));
+        for (const s of ep.sets)
+          for (const key of ["error_min", "error_max"])
+            for (const v of s[key][ch] || []) if (v !== null) peak = Math.max(peak, Math.abs(v));
         const yOf = (v) => mid - ((rowHeight - 10) / 2) * (v / peak);
         c.strokeStyle = "#d0d4da";
         c.strokeRect(left, top, width - left - 8, rowHeight - 8);
@@ -439,20 +459,23 @@
         c.fillText(ch, 4, mid - 2);
         c.fillStyle = "#777";
         c.fillText("\u00b1" + peak.toPrecision(2) + " rad", 4, mid + 12);
+        // Each set's error band (per frame the extremes of the recorded samples), translucent so
+        // that overlapping bands stay visible.
         for (const s of ep.sets) {
-          const e = s.error[ch];
-          if (!e) continue;
+          const lo = s.error_min[ch], hi = s.error_max[ch];
+          if (!lo || !hi) continue;
           c.strokeStyle = s.colour;
-          c.lineWidth = 1.2;
+          c.globalAlpha = 0.75;
+          c.lineWidth = 1;
           c.beginPath();
-          let pen = false;
-          e.forEach((v, k) => {
-            if (v === null) { pen = false; return; }
-            const x = xOf(k / ep.rate), y = yOf(v);
-            if (pen) c.lineTo(x, y); else c.moveTo(x, y);
-            pen = true;
+          lo.forEach((v, k) => {
+            if (v === null || hi[k] === null) return;
+            const x = xOf((k / ep.rate) + s.t0);
+            c.moveTo(x, yOf(v) + 0.5);
+            c.lineTo(x, yOf(hi[k]) - 0.5);
           });
           c.stroke();
+          c.globalAlpha = 1;
         }
       });
       c.setLineDash([4, 3]);
@@ -466,9 +489,13 @@
       }
       c.setLineDash([]);
       c.fillStyle = "#555";
-      for (let t = 0; t <= ep.duration + 1e-9; t += ep.duration > 30 ? 10 : 5)
-        c.fillText(t.toFixed(0) + " s", xOf(t) - 6, height - 6);
       c.fillText("error q_ref \u2212 q", 4, height - 6);
+      c.textAlign = "center";
+      for (let t = 0; t <= ep.duration + 1e-9; t += ep.duration > 30 ? 10 : 5) {
+        const label = t.toFixed(0) + " s";
+        const half = c.measureText(label).width / 2;
+        c.fillText(label, Math.min(xOf(t), width - 2 - half), height - 6);
+      }
       this.stripBackground = g;
     }
 

@@ -175,9 +175,12 @@ class Episodes(unittest.TestCase):
         # t = 12.34 s is frame 617, recorded sample 12340, rounded to 1e-5.
         self.assertAlmostEqual(tuned["q"]["elbow"][617], traces["tuned"]["q_true.elbow"][12340],
                                delta=5e-6)
-        self.assertAlmostEqual(tuned["error"]["elbow"][617],
-                               traces["tuned"]["elbow.q_ref"][12340] -
-                               traces["tuned"]["elbow.q"][12340], delta=5e-6)
+        # Frame 617's error band spans the samples 12330..12349 (the ones nearest to it).
+        error = [traces["tuned"]["elbow.q_ref"][i] - traces["tuned"]["elbow.q"][i]
+                 for i in range(12330, 12350)]
+        self.assertAlmostEqual(tuned["error_min"]["elbow"][617], min(error), delta=5e-6)
+        self.assertAlmostEqual(tuned["error_max"]["elbow"][617], max(error), delta=5e-6)
+        self.assertLess(tuned["error_min"]["elbow"][617], tuned["error_max"]["elbow"][617])
         self.assertEqual(tuned["base"]["x"][617], round(0.4 * 12.34, 5))
         size = len(json.dumps({"episodes": [episode]}, separators=(",", ":")))
         self.assertLess(size, 1_500_000, "the page data of a 25 s two-set episode")

@@ -38,6 +38,8 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from browser import Browser  # noqa: E402
 
 SIMTUNE, ROOT = None, None
+REPORT_SCRIPT = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                             "simtune_report.py")
 URDF = "models/robots/mir100_ur5_bh282.urdf"
 ARM = ["shoulder_pan", "shoulder_lift", "elbow", "wrist_1", "wrist_2", "wrist_3"]
 
@@ -120,6 +122,66 @@ plant:
 grid:
   payload.mass: [1.0, 3.0]
 """
+
+
+# A robot that is not the study's: skewed, unnormalised axes, rotated joint origins, a fixed joint
+# in the middle of the chain, channels not in file order. The page must draw it from the file.
+OTHER_URDF = """<?xml version="1.0"?>
+<robot name="skewed_arm">
+  <link name="cart"><visual><origin xyz="0 0 0.1"/><geometry><box size="0.6 0.4 0.2"/></geometry>
+  </visual></link>
+  <link name="l1"><visual><geometry><cylinder radius="0.04" length="0.3"/></geometry></visual>
+  </link>
+  <link name="l2"><collision><origin xyz="0.2 0 0" rpy="0 1.5708 0"/>
+    <geometry><cylinder radius="0.03" length="0.4"/></geometry></collision></link>
+  <link name="bracket"><visual><geometry><sphere radius="0.05"/></geometry></visual></link>
+  <link name="l3"><visual><geometry><box size="0.05 0.05 0.3"/></geometry></visual></link>
+  <joint name="bend" type="revolute">
+    <parent link="l1"/><child link="l2"/><origin xyz="0.05 0 0.3" rpy="0.3 -0.2 0.4"/>
+    <axis xyz="0 2 0"/><limit lower="-3" upper="3" effort="50" velocity="2"/>
+  </joint>
+  <joint name="turn" type="revolute">
+    <parent link="cart"/><child link="l1"/><origin xyz="0.1 -0.05 0.2" rpy="0 0 0.7"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="50" velocity="2"/>
+  </joint>
+  <joint name="mount" type="fixed">
+    <parent link="l2"/><child link="bracket"/><origin xyz="0.4 0 0" rpy="1.0 0 -0.5"/>
+  </joint>
+  <joint name="twist" type="continuous">
+    <parent link="bracket"/><child link="l3"/><origin xyz="0 0.02 0.05" rpy="0 0.6 0"/>
+    <axis xyz="1 1 1"/>
+  </joint>
+</robot>
+"""
+OTHER_JOINTS = ["turn", "bend", "twist"]
+
+
+def write_other_robot_run(directory):
+    """A run directory, as `simtune run` writes it, of a robot the plant never simulated here:
+    summary.json naming its URDF and one compare trace (the page reads nothing else)."""
+    os.makedirs(os.path.join(directory, "traces"))
+    model = os.path.join(directory, "skewed_arm.urdf")
+    with open(model, "w", encoding="utf-8") as f:
+        f.write(OTHER_URDF)
+    header = ["time"] + [f"{j}.{s}" for j in OTHER_JOINTS for s in ("q", "q_ref", "qd", "effort")]
+    header += ["base_x", "base_y", "base_yaw"] + [f"q_true.{j}" for j in OTHER_JOINTS]
+    with open(os.path.join(directory, "traces", "compare_only.csv"), "w", encoding="utf-8") as f:
+        f.write(",".join(header) + "\n")
+        for k in range(4001):
+            t = k * 0.001
+            row = [t]
+            for i, j in enumerate(OTHER_JOINTS):
+                row += [math.sin(0.9 * t + i), math.sin(0.9 * t + i) + 0.1, 0.0, 0.0]
+            row += [0.3 * t, -0.2 * t * t, 0.4 * t]
+            row += [1.1 * math.sin(0.9 * t + i) + 0.2 for i in range(3)]
+            f.write(",".join(f"{v:.10g}" for v in row) + "\n")
+    with open(os.path.join(directory, "summary.json"), "w", encoding="utf-8") as f:
+        json.dump({"kind": "run", "name": "skewed", "plant": {
+            "plugin": "simbody.mobile_manipulator", "parameters": {"model": model},
+            "events": [{"time": 1.5, "label": "halfway"}]},
+            "stages": [{"index": 0, "stage": "compare", "controllers": ["only"]}],
+            "compare": {"only": {"ok": True, "cost": 1.0, "metrics": {}}}}, f)
+    return model
 
 
 # ----------------------------------------------------------------------------------------------
@@ -239,6 +301,13 @@ class ReportHtmlInBrowser(unittest.TestCase):
                                      f"{result.stdout}\n{result.stderr}")
         with open(os.path.join(cls.run_dir, "summary.json"), encoding="utf-8") as f:
             cls.summary = json.load(f)
+        cls.other_dir = os.path.join(cls.tmp, "other")
+        cls.other_model = write_other_robot_run(cls.other_dir)
+        result = subprocess.run([sys.executable, REPORT_SCRIPT, cls.other_dir, "--formats", "svg"],
+                                capture_output=True, text=True, timeout=600)
+        if result.returncode != 0:
+            raise AssertionError(f"report of the skewed arm: exit {result.returncode}\n"
+                                 f"{result.stderr}")
         cls.browser = Browser()
 
     @classmethod
@@ -306,11 +375,28 @@ class ReportHtmlInBrowser(unittest.TestCase):
         self.assertGreater(np.linalg.norm(positions[0] - positions[-1]), 0.5)
         self.assert_clean(page)
 
+    def test_any_urdf_is_drawn_from_its_own_kinematics(self):
+        page = self.open(self.other_dir)
+        chain = urdf_chain(self.other_model, "l3")
+        self.assertEqual([c[0] for c in chain], ["turn", "bend", "mount", "twist"])
+        for t in (0.0, 1.5, 3.98):
+            state = self.browser.evaluate(f"simtuneReplay.seek({t})")
+            self.assertEqual(state["flange_link"], "l3")
+            row = trace_row(os.path.join(self.other_dir, "traces", "compare_only.csv"), t)
+            expected = flange_position(chain, (row["base_x"], row["base_y"], row["base_yaw"]),
+                                       {j: row[f"q_true.{j}"] for j in OTHER_JOINTS})
+            drawn = np.array(state["sets"][0]["flange"])
+            self.assertLess(np.linalg.norm(drawn - expected), 1e-3,
+                            f"t = {t}: drawn {drawn.tolist()}, expected {expected.tolist()}")
+        self.assertGreater(canvas_pixels(self.browser).std(), 10.0)
+        self.assert_clean(page)
+
     def test_event_marks_come_from_the_scenario(self):
         page = self.open(self.run_dir)
         labels = self.browser.evaluate(
             "[...document.querySelectorAll('.replay-mark')].map(m => m.textContent)")
-        expected = [e["label"] for e in self.summary["plant"]["events"]]
+        expected = [e["label"] for e in sorted(self.summary["plant"]["events"],
+                                               key=lambda e: e["time"])]
         self.assertIn("arm_pull_in", expected)
         self.assertEqual(labels, expected)
         self.assert_clean(page)
