@@ -92,6 +92,60 @@ TEST(Cli, CheckSuiteWithABadCaseExitsTwoNamingTheCase) {
   EXPECT_NE(out.find("broken"), std::string::npos) << out;
 }
 
+// `simtune bench --traces`: the named case's episodes are re-run with the bench's seed, so the
+// traced result equals the bench's own; a value that names no case is bad input.
+TEST(Cli, BenchTracesRecordTheNamedCaseWithTheBenchResult) {
+  testing::TempDir tmp;
+  const auto suite = tmp.write("suite.yaml", R"(suite_version: 1
+name: traced
+seed: 5
+plant: {plugin: test.oscillator, duration: 2.0}
+objective: {plugin: test.iae, effort_weight: 0.01}
+grid:
+  x0: [0.5, 1.5]
+)");
+  const auto sets = tmp.write("sets.yaml", R"(spec_version: 1
+plant: {plugin: test.oscillator, duration: 2.0}
+controllers:
+  stiff: [{plugin: test.pd, joints: all, kp: 3.0, kd: 0.8}]
+  soft: [{plugin: test.pd, joints: all, kp: 1.0, kd: 0.3}]
+objective: {plugin: test.iae}
+study:
+  - {stage: compare, controllers: [stiff, soft]}
+)");
+  const std::string bench =
+      simtune_cmd() + " bench " + suite.string() + " --controllers " + sets.string();
+  std::string out;
+  EXPECT_EQ(
+      testing::run_command(bench + " --traces 2 --out " + (tmp.path() / "bad").string(), &out), 2);
+  EXPECT_NE(out.find("--traces: '2' is not a case of suite 'traced'"), std::string::npos) << out;
+  EXPECT_NE(out.find("a case index 0..1"), std::string::npos) << out;
+  EXPECT_FALSE(std::filesystem::exists(tmp.path() / "bad" / "journal.sqlite"));
+
+  const auto dir = tmp.path() / "b";
+  ASSERT_EQ(testing::run_command(bench + " --traces 1 --out " + dir.string(), &out), 0) << out;
+  std::ifstream index_file(dir / "traces" / "index.json");
+  const auto index = nlohmann::json::parse(index_file);
+  std::ifstream summary_file(dir / "summary.json");
+  const auto summary = nlohmann::json::parse(summary_file);
+  ASSERT_EQ(index["episodes"].size(), 1u);
+  const auto& episode = index["episodes"][0];
+  EXPECT_EQ(episode["case_index"], 1);
+  EXPECT_EQ(episode["case"], summary["cases"][1]["name"]);
+  int compared = 0;
+  for (const char* set : {"stiff", "soft"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / "traces" / episode["traces"][set].get<std::string>()))
+        << set;
+    for (const auto& r : summary["results"])
+      if (r["case"] == episode["case"] && r["controller_set"] == set && r["seed_index"] == 0) {
+        EXPECT_EQ(r["cost"].get<double>(), episode["results"][set]["cost"].get<double>()) << set;
+        ++compared;
+      }
+  }
+  EXPECT_EQ(compared, 2);
+  EXPECT_EQ(out.find("warning"), std::string::npos) << out;
+}
+
 TEST(Cli, DescribeShowsUnitsAndBounds) {
   std::string out;
   ASSERT_EQ(testing::run_command(simtune_cmd() + " describe test.oscillator --json", &out), 0);

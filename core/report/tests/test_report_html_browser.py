@@ -121,6 +121,7 @@ plant:
 {plant}objective: {{plugin: quadratic_cost, p: 1.0, q: 0.5}}
 grid:
   payload.mass: [1.0, 3.0]
+  sensor.noise_std: [2.0e-4]   # seeded noise: a traced re-run must use the bench seed
 """
 
 
@@ -422,6 +423,14 @@ class ReportHtmlInBrowser(unittest.TestCase):
         with open(os.path.join(self.bench_dir, "traces", "index.json"), encoding="utf-8") as f:
             index = json.load(f)
         self.assertEqual([e["case_index"] for e in index["episodes"]], [0, 1])
+        with open(os.path.join(self.bench_dir, "summary.json"), encoding="utf-8") as f:
+            results = json.load(f)["results"]
+        for episode in index["episodes"]:  # re-run with the bench's seed: the bench's result
+            for set_name, traced in episode["results"].items():
+                bench = [r for r in results if r["case"] == episode["case"] and
+                         r["controller_set"] == set_name and r["seed_index"] == 0]
+                self.assertEqual(len(bench), 1)
+                self.assertEqual(traced["cost"], bench[0]["cost"], set_name)
         page = self.open(self.bench_dir)
         options = self.browser.evaluate(
             "[...document.querySelectorAll('#replay-episode option')].map(o => o.textContent)")
