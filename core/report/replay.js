@@ -342,13 +342,26 @@
       this.labels.textContent = "";
       const sets = this.episode.sets;
       const n = this.mode === "side" ? sets.length : 1;
+      this.viewLabels = [];
       for (let v = 0; v < n; ++v) {
-        const l = element("div", { class: "replay-label" }, this.labels,
-          this.mode === "side" ? sets[v].name : sets.map((s) => s.name).join(" + "));
+        const l = element("div", { class: "replay-label" }, this.labels);
         l.style.left = (100 * v) / n + "%";
         l.style.width = 100 / n + "%";
         if (this.mode === "side") l.style.color = sets[v].colour;
+        this.viewLabels.push(l);
       }
+      this.updateLabelText();
+    }
+
+    // A set whose episode ended early (a failed trial) holds its last pose; its label says so.
+    updateLabelText() {
+      const sets = this.episode.sets;
+      const text = (s) => {
+        const end = s.t0 + (s.frames - 1) / this.episode.rate;
+        return s.failure && this.time > end + 1e-9 ? s.name + " \u2014 ended at " + formatTime(end) + " (" + s.failure + ")" : s.name;
+      };
+      if (this.mode === "side") this.viewLabels.forEach((l, v) => { l.textContent = text(sets[v]); });
+      else this.viewLabels[0].textContent = sets.map(text).join(" + ");
     }
 
     resize() {
@@ -391,6 +404,7 @@
         this.controls.target.copy(target);
         this.controls.update();
       }
+      this.updateLabelText();
       this.slider.value = String(this.time);
       this.timeLabel.textContent = " " + formatTime(this.time) + " / " + formatTime(ep.duration) + " ";
       this.render();
@@ -410,12 +424,23 @@
         this.renderer.setScissor(x0, 0, x1 - x0, size.y);
         this.camera.aspect = (x1 - x0) / size.y;
         this.camera.updateProjectionMatrix();
+        // Side by side, each view follows its own set's base (they part when a set's episode
+        // ended early): the shared camera is shifted by that base's offset from the first.
+        const shift = new THREE.Vector3();
+        if (this.follow && this.mode === "side" && v > 0) {
+          const a = this.basePose(0, this.time), b = this.basePose(v, this.time);
+          shift.set(b.x - a.x, b.y - a.y, 0);
+        }
+        this.camera.position.add(shift);
+        this.camera.updateMatrixWorld();
         sets.forEach((s, i) => {
           this.robots[i].root.visible = this.mode === "overlay" || i === v;
           // Overlaid, one ghost: the sets share the scenario's reference.
           this.ghosts[i].root.visible = this.showGhost && (this.mode === "overlay" ? i === 0 : i === v);
         });
         this.renderer.render(this.scene, this.camera);
+        this.camera.position.sub(shift);
+        this.camera.updateMatrixWorld();
       }
       this.renderer.setScissorTest(false);
     }

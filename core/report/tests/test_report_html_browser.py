@@ -166,9 +166,25 @@ def write_other_robot_run(directory):
         f.write(OTHER_URDF)
     header = ["time"] + [f"{j}.{s}" for j in OTHER_JOINTS for s in ("q", "q_ref", "qd", "effort")]
     header += ["base_x", "base_y", "base_yaw"] + [f"q_true.{j}" for j in OTHER_JOINTS]
-    with open(os.path.join(directory, "traces", "compare_only.csv"), "w", encoding="utf-8") as f:
+    for name, samples in (("only", 4001), ("failed", 2001)):
+        write_other_trace(os.path.join(directory, "traces", f"compare_{name}.csv"), header,
+                          samples)
+    with open(os.path.join(directory, "summary.json"), "w", encoding="utf-8") as f:
+        json.dump({"kind": "run", "name": "skewed", "plant": {
+            "plugin": "simbody.mobile_manipulator", "parameters": {"model": model},
+            "events": [{"time": 1.5, "label": "halfway"}]},
+            "stages": [{"index": 0, "stage": "compare", "controllers": ["only", "failed"]}],
+            "compare": {"only": {"ok": True, "cost": 1.0, "metrics": {}},
+                        "failed": {"ok": False, "cost": None, "reason": "joint_limit",
+                                   "message": "bend far outside its range", "metrics": {}}}},
+                  f)
+    return model
+
+
+def write_other_trace(path, header, samples):
+    with open(path, "w", encoding="utf-8") as f:
         f.write(",".join(header) + "\n")
-        for k in range(4001):
+        for k in range(samples):
             t = k * 0.001
             row = [t]
             for i, j in enumerate(OTHER_JOINTS):
@@ -176,13 +192,6 @@ def write_other_robot_run(directory):
             row += [0.3 * t, -0.2 * t * t, 0.4 * t]
             row += [1.1 * math.sin(0.9 * t + i) + 0.2 for i in range(3)]
             f.write(",".join(f"{v:.10g}" for v in row) + "\n")
-    with open(os.path.join(directory, "summary.json"), "w", encoding="utf-8") as f:
-        json.dump({"kind": "run", "name": "skewed", "plant": {
-            "plugin": "simbody.mobile_manipulator", "parameters": {"model": model},
-            "events": [{"time": 1.5, "label": "halfway"}]},
-            "stages": [{"index": 0, "stage": "compare", "controllers": ["only"]}],
-            "compare": {"only": {"ok": True, "cost": 1.0, "metrics": {}}}}, f)
-    return model
 
 
 # ----------------------------------------------------------------------------------------------
@@ -383,12 +392,22 @@ class ReportHtmlInBrowser(unittest.TestCase):
         for t in (0.0, 1.5, 3.98):
             state = self.browser.evaluate(f"simtuneReplay.seek({t})")
             self.assertEqual(state["flange_link"], "l3")
-            row = trace_row(os.path.join(self.other_dir, "traces", "compare_only.csv"), t)
-            expected = flange_position(chain, (row["base_x"], row["base_y"], row["base_yaw"]),
-                                       {j: row[f"q_true.{j}"] for j in OTHER_JOINTS})
-            drawn = np.array(state["sets"][0]["flange"])
-            self.assertLess(np.linalg.norm(drawn - expected), 1e-3,
-                            f"t = {t}: drawn {drawn.tolist()}, expected {expected.tolist()}")
+            self.assertEqual([s["name"] for s in state["sets"]], ["only", "failed"])
+            # The failed set's trace ends at 2 s: after that it holds its last recorded pose.
+            for s, name, at in zip(state["sets"], ("only", "failed"), (t, min(t, 2.0))):
+                row = trace_row(os.path.join(self.other_dir, "traces", f"compare_{name}.csv"),
+                                at)
+                expected = flange_position(chain, (row["base_x"], row["base_y"],
+                                                   row["base_yaw"]),
+                                           {j: row[f"q_true.{j}"] for j in OTHER_JOINTS})
+                drawn = np.array(s["flange"])
+                self.assertLess(np.linalg.norm(drawn - expected), 1e-3,
+                                f"{name}, t = {t}: drawn {drawn.tolist()}, expected "
+                                f"{expected.tolist()}")
+        labels = self.browser.evaluate(
+            "[...document.querySelectorAll('.replay-label')].map(l => l.textContent)")
+        self.assertEqual(labels, ["only", "failed \u2014 ended at 2.00 s (joint_limit: bend far "
+                                          "outside its range)"])
         self.assertGreater(canvas_pixels(self.browser).std(), 10.0)
         self.assert_clean(page)
 
