@@ -24,7 +24,10 @@ if(SIMTUNE_BUILD_TESTS)
     # report.html in headless Chromium (software WebGL), opened from file:// with the network
     # off, on a short study and a two-case bench run here with the real plant.
     find_program(SIMTUNE_CHROMIUM NAMES chromium chromium-browser)
-    if(SIMTUNE_CHROMIUM AND EXISTS /usr/share/javascript/three/build/three.min.js)
+    execute_process(COMMAND ${SIMTUNE_REPORT_PYTHON} -c "import websocket, numpy, PIL"
+                    RESULT_VARIABLE simtune_browser_test_modules OUTPUT_QUIET ERROR_QUIET)
+    if(SIMTUNE_CHROMIUM AND EXISTS /usr/share/javascript/three/build/three.min.js
+       AND simtune_browser_test_modules EQUAL 0)
       add_test(NAME report.html_browser
                COMMAND ${SIMTUNE_REPORT_PYTHON}
                        ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_report_html_browser.py
@@ -32,8 +35,9 @@ if(SIMTUNE_BUILD_TESTS)
       set_tests_properties(report.html_browser PROPERTIES LABELS integration TIMEOUT 900
                            ENVIRONMENT "MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1;SIMTUNE_CHROMIUM=${SIMTUNE_CHROMIUM}")
     else()
-      message(WARNING "chromium or libjs-three not found: the report.html browser test is not "
-                      "registered (scripts/setup.sh installs chromium and libjs-three)")
+      message(WARNING "chromium, libjs-three or python3-websocket not found: the report.html "
+                      "browser test is not registered (scripts/setup.sh installs chromium, "
+                      "libjs-three and python3-websocket)")
     endif()
   else()
     message(WARNING "${SIMTUNE_REPORT_PYTHON} not found: the report tests are not registered "
