@@ -21,6 +21,7 @@ target_include_directories(core_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 target_compile_definitions(core_tests PRIVATE
   TEST_PLUGIN_ROOT="${TEST_PLUGIN_ROOT}"
   SIMTUNE_BINARY="$<TARGET_FILE:simtune>"
+  SIMTUNE_FIRST_PARTY_PLUGIN_DIR="${SIMTUNE_PLUGIN_DIR}"
   SIMTUNE_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
 add_dependencies(core_tests simtune simtune_plugin_test_plugins simtune_plugin_wrong_abi
   simtune_plugin_duplicate simtune_not_a_plugin)

@@ -7,6 +7,7 @@
 
 #include <fstream>
 
+#include "comparable_summary.hpp"
 #include "spec/spec.hpp"
 #include "store/journal.hpp"
 #include "test_support.hpp"
@@ -14,7 +15,9 @@
 namespace simtune {
 namespace {
 
-std::string study_spec(int evaluations, int batch) {
+// `optimizer` is the rest of the optimizer's flow map after evaluations and batch.
+std::string study_spec(int evaluations, int batch,
+                       const std::string& optimizer = "plugin: test.random") {
   return R"(spec_version: 1
 name: oscillator-study
 seed: 11
@@ -32,43 +35,21 @@ study:
       kp: 2.0
       kd: 0.5
       search: {kp: [0.5, 40.0, log], kd: [0.05, 10.0, log]}
-    optimizer: {plugin: test.random, evaluations: )" +
-         std::to_string(evaluations) + ", batch: " + std::to_string(batch) + R"(}
+    optimizer: {)" +
+         optimizer + ", evaluations: " + std::to_string(evaluations) +
+         ", batch: " + std::to_string(batch) + R"(}
   - {stage: compare, controllers: [baseline, tuned]}
 )";
 }
 
-// The summary without wall times (which differ between runs).
-nlohmann::json comparable(nlohmann::json s) {
-  s.erase("wall_seconds");
-  s.erase("spec_file");
-  for (auto& st : s["stages"]) {
-    st.erase("wall_seconds");
-  }
-  std::function<void(nlohmann::json&)> strip = [&](nlohmann::json& j) {
-    if (j.is_object()) {
-      for (auto it = j.begin(); it != j.end();) {
-        if (it.key() == "episode.wall_seconds" || it.key() == "plant.wall_seconds") {
-          it = j.erase(it);
-        } else {
-          strip(it.value());
-          ++it;
-        }
-      }
-    } else if (j.is_array()) {
-      for (auto& e : j) strip(e);
-    }
-  };
-  strip(s);
-  return s;
-}
+nlohmann::json comparable(const nlohmann::json& s) { return testing::comparable_summary(s); }
 
 nlohmann::json run_study(const std::string& text, const std::filesystem::path& dir,
                          std::size_t jobs, bool resume = false) {
   testing::TempDir spec_dir;
   // The spec hash is of the file's bytes, so the same text gives the same hash wherever it is.
   const auto file = spec_dir.write("study.yaml", text);
-  auto registry = testing::test_registry();
+  auto registry = testing::test_and_first_party_registry();
   Spec spec = load_spec(file);
   validate_spec(spec, *registry);
   RunOptions o;
@@ -104,15 +85,30 @@ TEST(Study, TuneAndCompareWritesSummaryJournalAndTraces) {
   EXPECT_EQ(members[0]["plugin"], "test.pd");
 }
 
-TEST(Study, SameResultsWhateverTheThreadCountOrBatchSize) {
+// gp_ei's asks after its initial design depend on every cost told before, in the order told: a
+// result that came back to the wrong trial, or was told out of order, changes every later point.
+TEST(Study, SameResultsWhateverTheThreadCount) {
   testing::TempDir out;
-  const auto a = run_study(study_spec(8, 1), out.path() / "a", 1);
-  const auto b = run_study(study_spec(8, 4), out.path() / "b", 2);
-  auto ca = comparable(a), cb = comparable(b);
-  ca.erase("spec_hash");
-  cb.erase("spec_hash");
-  EXPECT_EQ(ca["compare"], cb["compare"]);
-  EXPECT_EQ(ca["stages"][0]["joints"], cb["stages"][0]["joints"]);
+  const std::string spec = study_spec(10, 3, "plugin: gp_ei, initial_design: 4");
+  const auto one = comparable(run_study(spec, out.path() / "one", 1));
+  const auto two = comparable(run_study(spec, out.path() / "two", 2));
+  const auto four = comparable(run_study(spec, out.path() / "four", 4));
+  EXPECT_EQ(one, two);
+  EXPECT_EQ(one, four);
+  // Equal because every trial ran and was scored, not because all of them failed alike.
+  const auto& history = one["stages"][0]["joints"][0]["history"];
+  ASSERT_EQ(history.size(), 10u);
+  for (const auto& cost : history) EXPECT_TRUE(cost.is_number()) << history;
+}
+
+// Batching changes when the optimiser hears of a result, not which trials a search whose asks
+// ignore the tells proposes: test.random gives the same trials in batches of one and of four.
+TEST(Study, BatchSizeDoesNotChangeASearchThatIgnoresTells) {
+  testing::TempDir out;
+  auto a = comparable(run_study(study_spec(8, 1), out.path() / "a", 1));
+  auto b = comparable(run_study(study_spec(8, 4), out.path() / "b", 2));
+  EXPECT_EQ(a["compare"], b["compare"]);
+  EXPECT_EQ(a["stages"][0]["joints"], b["stages"][0]["joints"]);
 }
 
 TEST(Study, ResumeAfterLosingTheJournalTailGivesTheSameSummary) {

@@ -31,6 +31,16 @@ inline std::unique_ptr<Registry> test_registry() {
   return r;
 }
 
+#ifdef SIMTUNE_FIRST_PARTY_PLUGIN_DIR
+// The test plugins and the project's own (for tests that need a real optimiser, e.g. gp_ei).
+inline std::unique_ptr<Registry> test_and_first_party_registry() {
+  auto r = std::make_unique<Registry>(
+      isolated_options({plugin_dir("good").string(), SIMTUNE_FIRST_PARTY_PLUGIN_DIR}));
+  r->discover();
+  return r;
+}
+#endif
+
 // A fresh temporary directory, removed at the end of the test.
 class TempDir {
  public:

@@ -13,10 +13,12 @@ simtune_add_plugin(NAME test_mpi_fragile SOURCES fragile_controller.cpp
 add_executable(mpi_tests mpi_test.cpp)
 target_link_libraries(mpi_tests PRIVATE simtune::build_options GTest::gtest_main
   nlohmann_json::nlohmann_json)
+target_include_directories(mpi_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(mpi_tests PRIVATE
   SIMTUNE_BINARY="$<TARGET_FILE:simtune>"
   SIMTUNE_MPIEXEC="${SIMTUNE_MPIEXEC}"
   TEST_PLUGIN_DIR="${PROJECT_BINARY_DIR}/tests/plugins/good"
+  SIMTUNE_SOURCE_ROOT="${PROJECT_SOURCE_DIR}"
   MPI_TEST_PLUGIN_DIR="${MPI_TEST_PLUGIN_DIR}")
 add_dependencies(mpi_tests simtune simtune_plugin_test_plugins simtune_plugin_test_mpi_fragile)
 

@@ -9,10 +9,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <string>
+
+#include "comparable_summary.hpp"
 
 namespace {
 
@@ -75,25 +76,8 @@ nlohmann::json summary(const fs::path& dir) {
   return nlohmann::json::parse(in);
 }
 
-// A summary without what differs between two runs of the same work: wall times, the job count.
-nlohmann::json comparable(nlohmann::json s) {
-  std::function<void(nlohmann::json&)> strip = [&](nlohmann::json& j) {
-    if (j.is_object()) {
-      for (auto it = j.begin(); it != j.end();) {
-        const std::string& k = it.key();
-        if (k == "wall_seconds" || k == "jobs" || k.find("wall_seconds") != std::string::npos) {
-          it = j.erase(it);
-        } else {
-          strip(it.value());
-          ++it;
-        }
-      }
-    } else if (j.is_array()) {
-      for (auto& e : j) strip(e);
-    }
-  };
-  strip(s);
-  return s;
+nlohmann::json comparable(const nlohmann::json& s) {
+  return simtune::testing::comparable_summary(s);
 }
 
 // Trials per rank from rank 0's closing line "trials evaluated by rank 0: N, rank 1: M ...".
@@ -165,6 +149,26 @@ TEST_F(MpiTest, StudyOnTwoRanksEqualsOneProcess) {
   EXPECT_EQ(comparable(a), comparable(b));
   EXPECT_EQ(trials_per_rank(two.output), (std::vector<int>{0, 12})) << two.output;
   ASSERT_TRUE(a["stages"][0]["joints"][0]["best_cost"].is_number());
+}
+
+// The study every executor runs (tests/executors_test.cpp: threads and --isolate): gp_ei's asks
+// depend on every cost told, and only the tuned loop is scored.
+TEST_F(MpiTest, GpEiTuningOnTwoRanksEqualsThreadsAndIsolatedChildren) {
+  const fs::path spec = fs::path(SIMTUNE_SOURCE_ROOT) / "tests/specs/two_loops_gp_ei.yaml";
+  const std::string args = " run " + spec.string() + " --no-traces --out ";
+  const Outcome threads = run(simtune() + args + (dir.path() / "threads").string() + " --jobs 2");
+  ASSERT_EQ(threads.code, 0) << threads.output;
+  const Outcome isolated =
+      run(simtune() + args + (dir.path() / "isolated").string() + " --jobs 2 --isolate");
+  ASSERT_EQ(isolated.code, 0) << isolated.output;
+  const Outcome ranks = run(mpirun(2, {"SIMTUNE_MPI_ROOT_TRIALS=0"}) + simtune() + args +
+                            (dir.path() / "ranks").string() + " --jobs 1");
+  ASSERT_EQ(ranks.code, 0) << ranks.output;
+  const auto a = comparable(summary(dir.path() / "threads"));
+  ASSERT_TRUE(a["stages"][0]["joints"][0]["best_cost"].is_number());
+  EXPECT_EQ(a, comparable(summary(dir.path() / "isolated")));
+  EXPECT_EQ(a, comparable(summary(dir.path() / "ranks")));
+  EXPECT_EQ(trials_per_rank(ranks.output), (std::vector<int>{0, 10})) << ranks.output;
 }
 
 const char* kSuite = R"(suite_version: 1

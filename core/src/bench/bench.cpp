@@ -14,6 +14,8 @@
 #include "params/params_json.hpp"
 #include "simtune/version.hpp"
 #include "store/journal.hpp"
+#include "store/summary_file.hpp"
+#include "store/trial_record.hpp"
 #include "study/seeds.hpp"
 #include "trial/set_json.hpp"
 
@@ -436,12 +438,7 @@ nlohmann::json run_bench(const Suite& suite, const std::vector<BenchEntry>& entr
       nlohmann::json overrides = nlohmann::json::object();
       for (const auto& [k, v] : sc.overrides) overrides[k] = render(v);
       r.parameters = overrides;
-      r.ok = res.outcome.ok;
-      r.cost = res.outcome.ok ? res.outcome.cost : std::nan("");
-      r.reason = to_string(res.outcome.reason);
-      r.message = res.outcome.message;
-      r.metrics = nlohmann::json(res.metrics);
-      r.wall_seconds = res.episode.wall_seconds;
+      fill_result(r, res);
     }
     for (std::size_t i = begin; i < end; ++i) journal.record(records[i]);
     if (options.progress) {
@@ -560,12 +557,7 @@ nlohmann::json run_bench(const Suite& suite, const std::vector<BenchEntry>& entr
       {"trials", journal.count()},
       {"jobs", options.jobs},
       {"wall_seconds", std::chrono::duration<double>(Clock::now() - t0).count()}};
-  const fs::path tmp = options.out_dir / "summary.json.tmp";
-  {
-    std::ofstream out(tmp);
-    out << summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
-  }
-  fs::rename(tmp, options.out_dir / "summary.json");
+  write_summary_file(options.out_dir, summary);
   return summary;
 }
 

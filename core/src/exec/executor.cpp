@@ -10,10 +10,8 @@ LocalExecutor::LocalExecutor(std::vector<const TrialFactory*> factories, std::si
     : factories_(std::move(factories)), jobs_(jobs == 0 ? default_jobs() : jobs) {}
 
 void LocalExecutor::evaluate(std::span<TrialTask> tasks) {
-  parallel_for(tasks.size(), jobs_, [&](std::size_t i) {
-    TrialTask& t = tasks[i];
-    t.result = factories_.at(t.factory)->evaluate(t.set, t.seed, nullptr, t.objective_joints);
-  });
+  parallel_for(tasks.size(), jobs_,
+               [&](std::size_t i) { tasks[i].result = evaluate_task(factories_, tasks[i]); });
 }
 
 std::unique_ptr<TrialExecutor> make_local_executor(std::vector<const TrialFactory*> factories,

@@ -42,29 +42,12 @@ void write_all(int fd, const std::string& text) {
 
 // In the child: one trial, its result to the pipe, and out without running any destructor or
 // atexit handler of the parent's objects (the journal, buffered output).
-[[noreturn]] void run_child(const TrialFactory& factory, const TrialTask& task, int fd) {
-  TrialResult r;
-  try {
-    r = factory.evaluate(task.set, task.seed, nullptr);
-  } catch (const std::exception& e) {
-    r.outcome =
-        Outcome::failure(FailureReason::kPlantError, std::string("trial threw: ") + e.what());
-  } catch (...) {
-    r.outcome = Outcome::failure(FailureReason::kPlantError,
-                                 "trial threw an exception not derived from std::exception");
-  }
+[[noreturn]] void run_child(std::span<const TrialFactory* const> factories, const TrialTask& task,
+                            int fd) {
+  const TrialResult r = evaluate_task(factories, task);
   write_all(fd, result_to_json(r).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   ::close(fd);
   ::_exit(0);
-}
-
-TrialResult failed(FailureReason why, std::string message) {
-  TrialResult r;
-  r.outcome = Outcome::failure(why, std::move(message));
-  r.episode.ok = false;
-  r.episode.reason = why;
-  r.episode.message = r.outcome.message;
-  return r;
 }
 
 // What the parent makes of a child that has ended. The reason list is fixed and has no "crashed":
@@ -79,19 +62,21 @@ TrialResult collect(const Child& c, int status) {
       } catch (const std::exception&) {
       }
     }
-    return failed(FailureReason::kPlantError,
-                  "the trial's process ended without a readable result");
+    return TrialResult::failed(FailureReason::kPlantError,
+                               "the trial's process ended without a readable result");
   }
   if (WIFSIGNALED(status)) {
     const int sig = WTERMSIG(status);
-    return failed(FailureReason::kPlantError,
-                  "the trial's process was killed by signal " + std::to_string(sig) + " (" +
-                      ::strsignal(sig) + "): a plugin crashed; --isolate kept the study running");
+    return TrialResult::failed(FailureReason::kPlantError,
+                               "the trial's process was killed by signal " + std::to_string(sig) +
+                                   " (" + ::strsignal(sig) +
+                                   "): a plugin crashed; --isolate kept the study running");
   }
-  return failed(FailureReason::kPlantError,
-                "the trial's process exited with status " +
-                    std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
-                    " (a plugin or a sanitizer ended it); --isolate kept the study running");
+  return TrialResult::failed(
+      FailureReason::kPlantError,
+      "the trial's process exited with status " +
+          std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
+          " (a plugin or a sanitizer ended it); --isolate kept the study running");
 }
 
 class IsolatedExecutor final : public TrialExecutor {
@@ -131,11 +116,12 @@ class IsolatedExecutor final : public TrialExecutor {
         while (::waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
         }
         tasks[c.task].result =
-            overdue ? failed(FailureReason::kTimeout,
-                             "the trial's process was still running after " +
-                                 std::to_string(kill_after_) +
-                                 " s (a plugin call that never returns); --isolate killed it")
-                    : collect(c, status);
+            overdue
+                ? TrialResult::failed(
+                      FailureReason::kTimeout,
+                      "the trial's process was still running after " + std::to_string(kill_after_) +
+                          " s (a plugin call that never returns); --isolate killed it")
+                : collect(c, status);
         running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
       }
     }
@@ -157,7 +143,7 @@ class IsolatedExecutor final : public TrialExecutor {
     if (pid == 0) {
       ::close(pipe_fds[0]);
       for (const auto& c : running) ::close(c.fd);
-      run_child(*factories_.at(tasks[index].factory), tasks[index], pipe_fds[1]);
+      run_child(factories_, tasks[index], pipe_fds[1]);
     }
     ::close(pipe_fds[1]);
     Child c;

@@ -72,15 +72,6 @@ std::string describe(const InputError& e) {
   return out.empty() ? std::string(e.what()) : out;
 }
 
-TrialResult failed_trial(FailureReason why, std::string message) {
-  TrialResult r;
-  r.outcome = Outcome::failure(why, message);
-  r.episode.ok = false;
-  r.episode.reason = why;
-  r.episode.message = std::move(message);
-  return r;
-}
-
 // What the factories evaluate: plant, objective and episode settings per factory. Rank 0 and the
 // workers compute it the same way, so a worker that read a different file is not used.
 std::string fingerprint(const std::vector<const TrialFactory*>& factories) {
@@ -291,7 +282,7 @@ struct Session::State {
     w.status = Worker::Status::kLost;
     w.note = message;
     SIMTUNE_LOG_WARN("MPI: {}", message);
-    if (batch && w.batch == batch_serial) batch->finish(w.slot, failed_trial(why, message));
+    if (batch && w.batch == batch_serial) batch->finish(w.slot, TrialResult::failed(why, message));
   }
 
   // Handles one message on rank 0.
@@ -330,9 +321,9 @@ struct Session::State {
         try {
           batch->finish(w.slot, result_from_json(m.body.at("result")));
         } catch (const std::exception& e) {
-          batch->finish(w.slot, failed_trial(FailureReason::kPlantError,
-                                             "MPI rank " + std::to_string(w.rank) +
-                                                 " sent an unreadable result: " + e.what()));
+          batch->finish(w.slot, TrialResult::failed(FailureReason::kPlantError,
+                                                    "MPI rank " + std::to_string(w.rank) +
+                                                        " sent an unreadable result: " + e.what()));
         }
         break;
       case kBye:
@@ -422,7 +413,7 @@ class MpiExecutor final : public TrialExecutor {
       if (!local.joinable() && !any_worker_usable()) {
         // No evaluator left but this thread: run what is left here.
         while (auto i = batch.take()) {
-          batch.finish(*i, evaluate_here(tasks[*i]));
+          batch.finish(*i, evaluate_task(factories_, tasks[*i]));
           ++state_.root_trials;
         }
       }
@@ -434,14 +425,6 @@ class MpiExecutor final : public TrialExecutor {
   }
 
  private:
-  TrialResult evaluate_here(const TrialTask& t) const {
-    try {
-      return factories_.at(t.factory)->evaluate(t.set, t.seed, nullptr, t.objective_joints);
-    } catch (const std::exception& e) {
-      return failed_trial(FailureReason::kPlantError, std::string("trial threw: ") + e.what());
-    }
-  }
-
   void run_local(Batch& batch) {
     for (;;) {
       std::size_t i = 0;
@@ -454,7 +437,7 @@ class MpiExecutor final : public TrialExecutor {
         i = batch.pending.front();
         batch.pending.pop_front();
       }
-      TrialResult r = evaluate_here(batch.tasks[i]);
+      TrialResult r = evaluate_task(factories_, batch.tasks[i]);
       ++state_.root_trials;
       batch.finish(i, std::move(r));
     }
@@ -560,23 +543,24 @@ struct Loaded {
   }
 };
 
-TrialResult evaluate_task(const Loaded& loaded, int rank, const nlohmann::json& message) {
+// A task as received from rank 0: rebuilt against this rank's registry, then evaluated.
+TrialResult evaluate_wire_task(const Loaded& loaded, int rank, const nlohmann::json& message) {
   const std::string who = "MPI rank " + std::to_string(rank);
   try {
     const nlohmann::json& wire = message.at("task");
     const auto index = wire.at("factory").get<std::size_t>();
     if (index >= loaded.factories.size())
-      return failed_trial(FailureReason::kPlantError,
-                          who + " has " + std::to_string(loaded.factories.size()) +
-                              " trial factories, asked for #" + std::to_string(index));
+      return TrialResult::failed(FailureReason::kPlantError,
+                                 who + " has " + std::to_string(loaded.factories.size()) +
+                                     " trial factories, asked for #" + std::to_string(index));
     const TrialFactory& factory = *loaded.factories[index];
     const TrialTask task = task_from_json(wire, *loaded.registry, factory.plant_info());
-    return factory.evaluate(task.set, task.seed, nullptr, task.objective_joints);
+    return evaluate_task(loaded.pointers(), task);
   } catch (const InputError& e) {
-    return failed_trial(FailureReason::kControllerError,
-                        who + " could not rebuild the controller set: " + describe(e));
+    return TrialResult::failed(FailureReason::kControllerError,
+                               who + " could not rebuild the controller set: " + describe(e));
   } catch (const std::exception& e) {
-    return failed_trial(FailureReason::kPlantError, who + ": trial threw: " + e.what());
+    return TrialResult::failed(FailureReason::kPlantError, who + ": trial threw: " + e.what());
   }
 }
 
@@ -623,14 +607,14 @@ int serve(Session::State& state, const std::function<void(Loaded&)>& load) {
     const std::uint64_t ticket = m->body.value("ticket", std::uint64_t{0});
     TrialResult result;
     if (!usable) {
-      result = failed_trial(FailureReason::kPlantError,
-                            "MPI rank " + std::to_string(state.rank) +
-                                " could not load: " + hello.value("error", ""));
+      result = TrialResult::failed(FailureReason::kPlantError,
+                                   "MPI rank " + std::to_string(state.rank) +
+                                       " could not load: " + hello.value("error", ""));
     } else {
       // The trial runs on its own thread so that this one can send heartbeats; only this thread
       // calls MPI (MPI_THREAD_FUNNELED).
       auto future = std::async(std::launch::async,
-                               [&] { return evaluate_task(loaded, state.rank, m->body); });
+                               [&] { return evaluate_wire_task(loaded, state.rank, m->body); });
       const auto interval = std::chrono::duration<double>(settings.heartbeat_interval);
       while (future.wait_for(interval) != std::future_status::ready)
         send_now(world, kRoot, kHeartbeat, {{"ticket", ticket}});

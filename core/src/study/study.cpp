@@ -14,7 +14,9 @@
 #include "exec/parallel.hpp"
 #include "params/params_json.hpp"
 #include "simtune/version.hpp"
+#include "store/summary_file.hpp"
 #include "store/trace_csv.hpp"
+#include "store/trial_record.hpp"
 #include "study/seeds.hpp"
 #include "trial/set_json.hpp"
 
@@ -150,13 +152,7 @@ void Study::progress(const std::string& line, bool final_line) const {
 }
 
 void Study::write_summary(const nlohmann::json& summary) const {
-  const fs::path tmp = options_.out_dir / "summary.json.tmp";
-  {
-    std::ofstream out(tmp);
-    out << summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
-    if (!out) throw RuntimeFailure("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, options_.out_dir / "summary.json");
+  write_summary_file(options_.out_dir, summary);
 }
 
 nlohmann::json Study::run() {
@@ -417,12 +413,7 @@ nlohmann::json Study::run_tune(std::size_t index, const StageSpec& stage) {
         r.joint = label;
         r.controller_set = stage.output;
         r.parameters = params;
-        r.ok = res.outcome.ok;
-        r.cost = res.outcome.ok ? res.outcome.cost : std::nan("");
-        r.reason = to_string(res.outcome.reason);
-        r.message = res.outcome.message;
-        r.metrics = nlohmann::json(res.metrics);
-        r.wall_seconds = res.episode.wall_seconds;
+        fill_result(r, res);
       };
       std::vector<nlohmann::json> batch_params(batch.size());
       for (std::size_t b = 0; b < batch.size(); ++b) {
@@ -479,11 +470,7 @@ nlohmann::json Study::run_tune(std::size_t index, const StageSpec& stage) {
       for (std::size_t b = 0; b < batch.size(); ++b) {
         const TrialRecord& r = batch[b].record;
         journal_->record(r);
-        Outcome o =
-            r.ok ? Outcome::success(r.cost)
-                 : Outcome::failure(
-                       failure_reason_from_string(r.reason).value_or(FailureReason::kPlantError),
-                       r.message);
+        const Outcome o = outcome_of(r);
         call_optimizer(optimizer_name, "tell", [&] { optimizer->tell(batch[b].unit, o); });
         history.push_back(r.ok ? r.cost : std::nan(""));
         if (r.ok && r.cost < best) {
@@ -576,12 +563,7 @@ nlohmann::json Study::run_compare(std::size_t index, const StageSpec& stage) {
     r.trial = 0;
     r.controller_set = name;
     r.parameters = describe_set(sets_.at(name), factory_.plant_info());
-    r.ok = res.outcome.ok;
-    r.cost = res.outcome.ok ? res.outcome.cost : std::nan("");
-    r.reason = to_string(res.outcome.reason);
-    r.message = res.outcome.message;
-    r.metrics = nlohmann::json(res.metrics);
-    r.wall_seconds = res.episode.wall_seconds;
+    fill_result(r, res);
   });
   nlohmann::json out;
   out["controllers"] = stage.sets;

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,15 @@ struct TrialResult {
   Outcome outcome;
   std::map<std::string, double> metrics;
   EpisodeResult episode;
+  // A trial that ended before or outside its episode (a crashed child, a lost rank, a throw).
+  static TrialResult failed(FailureReason why, std::string message) {
+    TrialResult r;
+    r.outcome = Outcome::failure(why, message);
+    r.episode.ok = false;
+    r.episode.reason = why;
+    r.episode.message = std::move(message);
+    return r;
+  }
 };
 
 // One trial handed to an executor.
@@ -67,5 +77,12 @@ class SIMTUNE_API TrialFactory {
   const Registry& registry_;
   PlantInfo info_;
 };
+
+// Evaluates one task: factories[task.factory] runs the task's set on its seed, the objective on
+// the task's objective joints. Every executor evaluates trials through this function only, so
+// where a trial runs (a thread, an isolated child, an MPI rank) cannot change its result. Never
+// throws: a bad factory index or an exception out of the factory is a failed trial.
+SIMTUNE_API TrialResult evaluate_task(std::span<const TrialFactory* const> factories,
+                                      const TrialTask& task) noexcept;
 
 }  // namespace simtune

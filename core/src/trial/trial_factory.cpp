@@ -206,4 +206,20 @@ TrialResult TrialFactory::evaluate(const ResolvedSet& set, std::uint64_t seed, T
   return r;
 }
 
+TrialResult evaluate_task(std::span<const TrialFactory* const> factories,
+                          const TrialTask& task) noexcept {
+  try {
+    if (task.factory >= factories.size())
+      return TrialResult::failed(FailureReason::kPlantError,
+                                 "no trial factory #" + std::to_string(task.factory) +
+                                     " (there are " + std::to_string(factories.size()) + ")");
+    return factories[task.factory]->evaluate(task.set, task.seed, nullptr, task.objective_joints);
+  } catch (const std::exception& e) {
+    return TrialResult::failed(FailureReason::kPlantError, std::string("trial threw: ") + e.what());
+  } catch (...) {
+    return TrialResult::failed(FailureReason::kPlantError,
+                               "trial threw an exception not derived from std::exception");
+  }
+}
+
 }  // namespace simtune

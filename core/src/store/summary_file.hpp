@@ -1,0 +1,16 @@
+#pragma once
+// DIR/summary.json, written atomically: a reader (or a run killed mid-write) sees the previous
+// summary or the new one, never half of one.
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "simtune/export.hpp"
+
+namespace simtune {
+
+// Writes `summary` to dir/summary.json through dir/summary.json.tmp and a rename; throws
+// RuntimeFailure naming the file when it cannot be written completely.
+SIMTUNE_API void write_summary_file(const std::filesystem::path& dir,
+                                    const nlohmann::json& summary);
+
+}  // namespace simtune
