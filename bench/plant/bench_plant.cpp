@@ -1,10 +1,14 @@
 // bench_plant: runs the 25 s grab_and_go episode of simbody.mobile_manipulator with a fixed PD
-// controller for each Simbody integrator and reports the median wall time of several runs, the
-// real-time factor, the integrator steps and the largest joint-angle deviation from a reference
-// run (Runge-Kutta-Merson at accuracy 1e-12).
+// controller that stays out of saturation, for each integrator, and reports the median wall and
+// CPU time of several runs, the real-time factor, the integrator steps, the evaluations of the
+// equations of motion and the largest joint-angle deviation from a reference run
+// (Runge-Kutta-Fehlberg 7(8) at accuracy 1e-10). The accuracy of the study's cost J for the
+// study's own (saturating, chaotic) controllers is measured by bench/plant/j_accuracy.py.
 //
-//   bench_plant [--json] [--repeats N] [--accuracy A] [--integrators a,b:step,...] [--no-collision]
-//               [--model URDF] [--scenario YAML]
+//   bench_plant [--json] [--repeats N] [--integrators rk4:1,rk4:2,dopri5:1e-8,...]
+//               [--no-collision] [--model URDF] [--scenario YAML]
+// An entry is METHOD[:X]: X = steps per control tick for the fixed-step methods (rk4, rk3, rk2,
+// euler; default 1), X = accuracy for the error-controlled ones (dopri5, rkf78; default 1e-6).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -25,10 +29,10 @@ namespace {
 struct Options {
   bool json = false;
   int repeats = 5;
-  double accuracy = 1e-6;
   bool collision = true;
-  std::vector<std::string> integrators = {
-      "rk_merson", "rk3", "rk2", "rk_feldberg", "semi_explicit_euler2", "verlet", "explicit_euler"};
+  std::vector<std::string> integrators = {"rk4:1",       "rk4:2",     "rk3:1",    "rk3:2",
+                                          "rk2:1",       "rk2:4",     "euler:10", "dopri5:1e-6",
+                                          "dopri5:1e-8", "rkf78:1e-8"};
   std::string model = std::string(SIMTUNE_SOURCE_ROOT) + "/models/robots/mir100_ur5_bh282.urdf";
   std::string scenario = std::string(SIMTUNE_SOURCE_ROOT) + "/models/scenarios/grab_and_go.yaml";
 };
@@ -54,20 +58,43 @@ struct Run {
   double wall_s = 0;
   double cpu_s = 0;
   long steps = 0;
+  long evaluations = 0;
   double min_clearance = 0;
+  double peak_effort_ratio = 0;  // largest |commanded effort| / effort limit
   bool ok = true;
   std::string failure;
   std::vector<std::vector<double>> q;  // true joint angles after every tick
 };
 
-simtune::Parameters plant_parameters(const Options& o, const std::string& method, double accuracy,
-                                     double fixed_step) {
+struct IntegratorChoice {
+  std::string method;
+  int substeps = 1;
+  double accuracy = 1e-6;
+  [[nodiscard]] bool adaptive() const { return mm::simulation_integrator_is_adaptive(method); }
+};
+
+IntegratorChoice parse_integrator(const std::string& entry) {
+  IntegratorChoice c;
+  const auto colon = entry.find(':');
+  c.method = entry.substr(0, colon);
+  if (colon != std::string::npos) {
+    const std::string x = entry.substr(colon + 1);
+    if (c.adaptive()) {
+      c.accuracy = std::stod(x);
+    } else {
+      c.substeps = std::stoi(x);
+    }
+  }
+  return c;
+}
+
+simtune::Parameters plant_parameters(const Options& o, const IntegratorChoice& c) {
   simtune::Parameters given;
   given.set("model", o.model);
   given.set("scenario", o.scenario);
-  given.set("integrator.method", method);
-  given.set("integrator.accuracy", accuracy);
-  given.set("integrator.fixed_step", fixed_step);
+  given.set("integrator.method", c.method);
+  given.set("integrator.accuracy", c.accuracy);
+  given.set("integrator.substeps", static_cast<std::int64_t>(c.substeps));
   given.set("collision.rate", o.collision ? 100.0 : 0.0);
   return simtune::complete(mm::MobileManipulatorPlant::schema(), given);
 }
@@ -87,6 +114,10 @@ Run run_episode(mm::MobileManipulatorPlant& plant, bool record) {
   for (std::size_t k = 0; k < ticks; ++k) {
     plant.observe(obs);
     pd.update(obs, effort);
+    for (std::size_t j = 0; j < effort.size(); ++j) {
+      run.peak_effort_ratio =
+          std::max(run.peak_effort_ratio, std::abs(effort[j]) / info.channels[j].effort_limit);
+    }
     const auto status = plant.step(effort);
     if (!status.ok()) {
       run.ok = false;
@@ -99,6 +130,7 @@ Run run_episode(mm::MobileManipulatorPlant& plant, bool record) {
   run.cpu_s = thread_cpu_seconds() - cpu_start;
   const auto stats = plant.episode_stats();
   run.steps = stats.value("steps", 0L);
+  run.evaluations = stats.value("rhs_evaluations", 0L);
   run.min_clearance = stats.value("min_clearance_m", std::nan(""));
   return run;
 }
@@ -129,8 +161,6 @@ Options parse(int argc, char** argv) {
       o.json = true;
     } else if (arg == "--repeats") {
       o.repeats = std::max(1, std::stoi(value()));
-    } else if (arg == "--accuracy") {
-      o.accuracy = std::stod(value());
     } else if (arg == "--no-collision") {
       o.collision = false;
     } else if (arg == "--model") {
@@ -144,8 +174,8 @@ Options parse(int argc, char** argv) {
     } else {
       std::fprintf(
           stderr,
-          "usage: bench_plant [--json] [--repeats N] [--accuracy A] "
-          "[--integrators a,b:step,...] [--no-collision] [--model URDF] [--scenario YAML]\n");
+          "usage: bench_plant [--json] [--repeats N] [--integrators rk4:1,dopri5:1e-8,...] "
+          "[--no-collision] [--model URDF] [--scenario YAML]\n");
       std::exit(arg == "--help" || arg == "-h" ? 0 : 2);
     }
   }
@@ -157,18 +187,16 @@ Options parse(int argc, char** argv) {
 int main(int argc, char** argv) {
   const Options o = parse(argc, argv);
   try {
-    mm::MobileManipulatorPlant reference_plant(plant_parameters(o, "rk_merson", 1e-12, 0));
-    std::fprintf(stderr, "bench_plant: reference run (rk_merson, accuracy 1e-12) ...\n");
+    const IntegratorChoice reference_choice{"rkf78", 1, 1e-10};
+    mm::MobileManipulatorPlant reference_plant(plant_parameters(o, reference_choice));
+    std::fprintf(stderr, "bench_plant: reference run (rkf78, accuracy 1e-10) ...\n");
     const Run reference = run_episode(reference_plant, true);
     const double duration = reference_plant.info().duration;
 
     nlohmann::json rows = nlohmann::json::array();
     for (const auto& entry : o.integrators) {
-      const auto colon = entry.find(':');
-      const std::string method = entry.substr(0, colon);
-      const double fixed_step =
-          colon == std::string::npos ? 0.0 : std::stod(entry.substr(colon + 1));
-      mm::MobileManipulatorPlant plant(plant_parameters(o, method, o.accuracy, fixed_step));
+      const IntegratorChoice choice = parse_integrator(entry);
+      mm::MobileManipulatorPlant plant(plant_parameters(o, choice));
       Run first = run_episode(plant, true);  // the recorded run for the accuracy figure
       std::vector<double> walls, cpus;
       for (int r = 0; first.ok && r < o.repeats; ++r) {
@@ -183,14 +211,17 @@ int main(int argc, char** argv) {
       std::sort(walls.begin(), walls.end());
       std::sort(cpus.begin(), cpus.end());
       const double median = walls[walls.size() / 2];
-      nlohmann::json row = {{"integrator", method},
-                            {"fixed_step_s", fixed_step},
-                            {"accuracy", fixed_step > 0 ? 0.0 : o.accuracy},
+      nlohmann::json row = {{"controller", "pd"},
+                            {"integrator", choice.method},
+                            {"substeps", choice.adaptive() ? 0 : choice.substeps},
+                            {"accuracy", choice.adaptive() ? choice.accuracy : 0.0},
                             {"wall_s", median},
                             {"cpu_s", cpus[cpus.size() / 2]},
                             {"rtf", duration / median},
                             {"steps", first.steps},
+                            {"rhs_evaluations", first.evaluations},
                             {"max_error_rad", max_deviation(first, reference)},
+                            {"peak_effort_ratio", first.peak_effort_ratio},
                             {"min_clearance_m", first.min_clearance},
                             {"ok", first.ok}};
       if (!first.ok) row["failure"] = first.failure;
@@ -203,20 +234,28 @@ int main(int argc, char** argv) {
     }
     std::printf("grab_and_go, %.0f s, 1 kHz ZOH, PD controller, median of %d runs%s\n", duration,
                 o.repeats, o.collision ? ", clearance monitor at 100 Hz" : "");
-    std::printf("reference: rk_merson at accuracy 1e-12, %.2f s wall, %ld steps%s\n",
-                reference.wall_s, reference.steps,
-                reference.ok ? "" : (" FAILED: " + reference.failure).c_str());
-    std::printf("| %-20s | %8s | %8s | %7s | %8s | %13s |\n", "integrator", "accuracy", "wall [s]",
-                "RTF", "steps", "max err [rad]");
-    std::printf("|%s|%s|%s|%s|%s|%s|\n", std::string(22, '-').c_str(), std::string(10, '-').c_str(),
-                std::string(10, '-').c_str(), std::string(9, '-').c_str(),
-                std::string(10, '-').c_str(), std::string(15, '-').c_str());
+    std::printf(
+        "reference: rkf78 at accuracy 1e-10, %.2f s wall, %ld steps; peak |u|/limit %.2f%s\n",
+        reference.wall_s, reference.steps, reference.peak_effort_ratio,
+        reference.ok ? "" : (" FAILED: " + reference.failure).c_str());
+    std::printf("| %-10s | %8s | %8s | %8s | %7s | %8s | %8s | %13s |\n", "integrator", "setting",
+                "wall [s]", "CPU [s]", "RTF", "steps", "EoM evals", "max err [rad]");
+    std::printf(
+        "|------------|----------|----------|----------|---------|----------|----------|"
+        "---------------|\n");
     for (const auto& row : rows) {
+      const bool adaptive = row["substeps"].get<int>() == 0;
+      char setting[32];
+      if (adaptive) {
+        std::snprintf(setting, sizeof setting, "%.0e", row["accuracy"].get<double>());
+      } else {
+        std::snprintf(setting, sizeof setting, "%d/tick", row["substeps"].get<int>());
+      }
       std::printf(
-          "| %-20s | %8.0e | %8.3f | %7.1f | %8ld | %13.2e |%s\n",
-          row["integrator"].get<std::string>().c_str(), row["accuracy"].get<double>(),
-          row["wall_s"].get<double>(), row["rtf"].get<double>(), row["steps"].get<long>(),
-          row["max_error_rad"].get<double>(),
+          "| %-10s | %8s | %8.3f | %8.3f | %7.1f | %8ld | %8ld | %13.2e |%s\n",
+          row["integrator"].get<std::string>().c_str(), setting, row["wall_s"].get<double>(),
+          row["cpu_s"].get<double>(), row["rtf"].get<double>(), row["steps"].get<long>(),
+          row["rhs_evaluations"].get<long>(), row["max_error_rad"].get<double>(),
           row["ok"].get<bool>() ? "" : (" FAILED: " + row["failure"].get<std::string>()).c_str());
     }
   } catch (const std::exception& e) {

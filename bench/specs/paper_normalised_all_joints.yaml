@@ -13,7 +13,7 @@ plant:
   scenario: ../../models/scenarios/grab_and_go.yaml
   payload: {mass: 3.5}
   control_rate: 1000
-  integrator: {method: rk3, accuracy: 1.0e-5}
+  integrator: {method: rk4, substeps: 1}
   actuator: {effort_limit: [150, 150, 150, 28, 28, 28], lag: 0.003}
   sensor: {delay_ticks: 1}
 controllers:

@@ -10,7 +10,7 @@ plant:
   model: ../robots/mir100_ur5_bh282.urdf
   scenario: ../scenarios/grab_and_go.yaml
   control_rate: 1000
-  integrator: {method: rk3, accuracy: 1.0e-5}
+  integrator: {method: rk4, substeps: 1}
 objective: {plugin: quadratic_cost, p: 1.0, q: 0.5, samples: 246}
 episode: {max_saturation_time: 2.0, trial_timeout: 300}
 grid:

@@ -1,7 +1,7 @@
-# simbody_mobile_manipulator: the study's plant (UR5 + MiR100 + BH282 + drill) on Debian's Simbody,
-# urdfdom, FCL and yaml-cpp. The implementation is a static library shared by the plugin module,
-# the physics tests and bench/plant.
-find_package(Simbody REQUIRED CONFIG)
+# simbody_mobile_manipulator: the study's plant (UR5 + MiR100 + BH282 + drill) on Simbody (the
+# Release build of scripts/setup.sh, cmake/SimtuneSimbody.cmake), urdfdom, FCL, yaml-cpp and
+# Boost.Odeint. The implementation is a static library shared by the plugin module, the physics
+# tests and bench/plant.
 find_package(urdfdom REQUIRED CONFIG)
 find_package(fcl REQUIRED CONFIG)
 
@@ -9,7 +9,6 @@ add_library(simtune_mobile_manipulator_impl STATIC
   src/actuator_model.cpp
   src/base_trajectory.cpp
   src/collision_monitor.cpp
-  src/integrator_choice.cpp
   src/joint_reference.cpp
   src/mobile_manipulator_plant.cpp
   src/multibody_model.cpp
@@ -24,18 +23,17 @@ set_target_properties(simtune_mobile_manipulator_impl PROPERTIES
   VISIBILITY_INLINES_HIDDEN ON)
 target_include_directories(simtune_mobile_manipulator_impl PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_include_directories(simtune_mobile_manipulator_impl SYSTEM PUBLIC
-  ${Simbody_INCLUDE_DIR} ${urdfdom_INCLUDE_DIRS})
+target_include_directories(simtune_mobile_manipulator_impl SYSTEM PUBLIC ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(simtune_mobile_manipulator_impl
-  PUBLIC simtune::core simtune::build_options ${Simbody_LIBRARIES} Eigen3::Eigen
+  PUBLIC simtune::core simtune::build_options Eigen3::Eigen
   PRIVATE ${urdfdom_LIBRARIES} fcl yaml-cpp)
-# Debian's libsimbody is built with asserts on: its users must not define NDEBUG (DESIGN.md 9).
-simtune_no_ndebug(simtune_mobile_manipulator_impl)
+# Simbody with the NDEBUG setting of the library found (PUBLIC: tests and bench include it too).
+simtune_use_simbody(simtune_mobile_manipulator_impl)
 # Simbody 3.7's headers are not valid C++20 (ambiguous reversed operator== on its index types):
-# the three translation units that include them are C++17; the rest of the plugin is C++20 and
+# the two translation units that include them are C++17; the rest of the plugin is C++20 and
 # sees Simbody only through simbody_simulation.hpp.
-set_source_files_properties(src/multibody_model.cpp src/integrator_choice.cpp
-  src/simbody_simulation.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
+set_source_files_properties(src/multibody_model.cpp src/simbody_simulation.cpp
+  PROPERTIES COMPILE_OPTIONS "-std=c++17")
 
 simtune_add_plugin(NAME simbody_mobile_manipulator
   SOURCES src/plugin.cpp

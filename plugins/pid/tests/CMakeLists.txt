@@ -13,6 +13,5 @@ if(EXISTS ${SIMTUNE_SOURCE_ROOT}/plugins/simbody_mobile_manipulator/CMakeLists.t
   target_link_libraries(test_pid_simbody PRIVATE simtune_pid_impl simtune_mobile_manipulator_impl
     simtune::build_options GTest::gtest_main)
   target_compile_definitions(test_pid_simbody PRIVATE SIMTUNE_SOURCE_ROOT="${SIMTUNE_SOURCE_ROOT}")
-  simtune_no_ndebug(test_pid_simbody)
   gtest_discover_tests(test_pid_simbody PROPERTIES LABELS "integration" DISCOVERY_TIMEOUT 60)
 endif()

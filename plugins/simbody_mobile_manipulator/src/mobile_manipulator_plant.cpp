@@ -65,14 +65,15 @@ Schema MobileManipulatorPlant::schema() {
   s.choice("fixed_joints", "merge", {"merge", "weld"},
            "merge: links on fixed joints join their parent's body (same physics, faster); weld: "
            "one Simbody body per link on a Weld");
-  s.choice("integrator.method", "rk_merson", simulation_integrator_names(),
-           "Simbody integrator (fixed_step > 0 turns error control off)");
-  s.real("integrator.accuracy", 1e-6, "relative accuracy of error-controlled integrators")
+  s.choice("integrator.method", "rk4", simulation_integrator_names(),
+           "integrator of the arm's equations of motion: fixed-step rk4, rk3, rk2, euler "
+           "(integrator.substeps steps per control tick) or error-controlled dopri5, rkf78 "
+           "(integrator.accuracy)");
+  s.integer("integrator.substeps", 1, "fixed-step methods: integrator steps per control tick")
+      .with_bounds(1, 1000);
+  s.real("integrator.accuracy", 1e-6,
+         "error-controlled methods: relative and absolute tolerance of each step")
       .with_bounds(1e-14, 1e-1);
-  s.real("integrator.fixed_step", 0.0,
-         "fixed integrator step; 0 = error-controlled (needed > 0 by semi_explicit_euler)")
-      .with_unit("s")
-      .with_bounds(0.0, 1.0);
   s.real_list("actuator.effort_limit", std::vector<double>{},
               "symmetric torque saturation per joint; empty = the URDF <limit effort>")
       .with_unit("N*m")
@@ -104,7 +105,8 @@ Schema MobileManipulatorPlant::schema() {
       .with_unit("rad/s")
       .with_bounds(1e-6, 10.0);
   s.real_list("rotor_inertia", std::vector<double>{0.1},
-              "reflected rotor inertia N^2*J per joint (one value = all joints)")
+              "reflected rotor inertia (armature) n^2*J per joint, on that joint's own diagonal of "
+              "the mass matrix (one value = all joints)")
       .with_unit("kg*m^2")
       .with_bounds(0.0, 100.0);
   s.real("collision.rate", 100.0, "clearance checks per second; 0 = monitor off")
@@ -203,11 +205,11 @@ MobileManipulatorPlant::MobileManipulatorPlant(const Parameters& params) {
 
   integrator_method_ = params.string("integrator.method");
   accuracy_ = params.real("integrator.accuracy");
-  fixed_step_ = params.real("integrator.fixed_step");
+  substeps_ = static_cast<int>(params.integer("integrator.substeps"));
   SimbodySimulation::Settings settings;
   settings.method = integrator_method_;
   settings.accuracy = accuracy_;
-  settings.fixed_step = fixed_step_;
+  settings.substeps = substeps_;
   settings.gravity = params.real("gravity");
   settings.rotor_inertia = params.reals_for("rotor_inertia", n);
   settings.merge_fixed_joints = params.string("fixed_joints") == "merge";
@@ -281,15 +283,8 @@ StepStatus MobileManipulatorPlant::step(std::span<const double> effort) {
   const double t0 = static_cast<double>(tick_) * period_;
   const double t1 = static_cast<double>(tick_ + 1) * period_;
   actuators_.begin_tick(t0, effort.data());
-  switch (simulation_->advance_to(t1, detail_, sizeof(detail_))) {
-    case SimbodySimulation::Advance::kOk:
-      break;
-    case SimbodySimulation::Advance::kNoProgress:
-      return fail(StepCode::kIntegrator, "integrator made no progress");
-    case SimbodySimulation::Advance::kEnded:
-      return fail(StepCode::kIntegrator, "integrator ended the simulation");
-    case SimbodySimulation::Advance::kFailed:
-      return fail(StepCode::kIntegrator, detail_);
+  if (simulation_->advance_to(t1, detail_, sizeof(detail_)) != SimbodySimulation::Advance::kOk) {
+    return fail(StepCode::kIntegrator, detail_);
   }
   ++tick_;
   simulation_->joint_state(q_true_, qd_true_);
@@ -350,10 +345,13 @@ nlohmann::json MobileManipulatorPlant::episode_stats() const {
   j["ticks"] = tick_;
   j["simulated_time_s"] = static_cast<double>(tick_) * period_;
   j["integrator"] = integrator_method_;
-  j["accuracy"] = accuracy_;
-  j["fixed_step_s"] = fixed_step_;
+  if (simulation_integrator_is_adaptive(integrator_method_)) {
+    j["accuracy"] = accuracy_;
+  } else {
+    j["substeps"] = substeps_;
+  }
   j["steps"] = simulation_->steps();
-  j["realizations"] = simulation_->realizations();
+  j["rhs_evaluations"] = simulation_->rhs_evaluations();
   j["wall_time_s"] = std::chrono::duration<double>(wall_).count();
   j["payload_mass_kg"] = payload_mass_;
   if (collisions_) {

@@ -57,7 +57,7 @@ class MobileManipulatorPlant final : public Plant {
   double joint_margin_ = 0.5;
   std::string integrator_method_;
   double accuracy_ = 1e-6;
-  double fixed_step_ = 0;
+  int substeps_ = 1;
 
   ActuatorModel actuators_;
   SensorModel sensor_;

@@ -13,70 +13,6 @@ SimTK::Mat33 to_simbody(const Eigen::Matrix3d& m) {
   return out;
 }
 
-// Prescribes the Planar mobilizer's q = (yaw, x, y) from the base trajectory.
-class PrescribedBaseMotion : public SimTK::Motion::Custom::Implementation {
- public:
-  explicit PrescribedBaseMotion(const BaseTrajectory* base) : base_(base) {}
-  Implementation* clone() const override { return new PrescribedBaseMotion(*this); }
-  SimTK::Motion::Level getLevel(const SimTK::State&) const override {
-    return SimTK::Motion::Position;
-  }
-  void calcPrescribedPosition(const SimTK::State& s, int nq, SimTK::Real* q) const override {
-    (void)nq;
-    const BaseKinematics k = base_->at(s.getTime());
-    q[0] = k.pose.yaw;
-    q[1] = k.pose.x;
-    q[2] = k.pose.y;
-  }
-  void calcPrescribedPositionDot(const SimTK::State& s, int nq, SimTK::Real* qd) const override {
-    (void)nq;
-    const BaseKinematics k = base_->at(s.getTime());
-    qd[0] = k.yaw_rate;
-    qd[1] = k.vx;
-    qd[2] = k.vy;
-  }
-  void calcPrescribedPositionDotDot(const SimTK::State& s, int nq,
-                                    SimTK::Real* qdd) const override {
-    (void)nq;
-    const BaseKinematics k = base_->at(s.getTime());
-    qdd[0] = k.yaw_acceleration;
-    qdd[1] = k.ax;
-    qdd[2] = k.ay;
-  }
-
- private:
-  const BaseTrajectory* base_;
-};
-
-// Applies, on every actuated joint, the lagged drive torque minus the joint friction. Reads and
-// writes through u indices cached at Model stage: the MobilizedBody accessors cost a handle
-// lookup (dynamic_cast) per call, which showed up as ~10 % of the run time.
-class JointDriveForce : public SimTK::Force::Custom::Implementation {
- public:
-  JointDriveForce(const ActuatorModel* actuators, std::vector<SimTK::MobilizedBody> joints)
-      : actuators_(actuators), joints_(std::move(joints)), u_index_(joints_.size(), 0) {}
-  void realizeModel(SimTK::State& state) const override {
-    for (std::size_t j = 0; j < joints_.size(); ++j) {
-      u_index_[j] = joints_[j].getFirstUIndex(state);
-    }
-  }
-  void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>&,
-                 SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobility_forces) const override {
-    const double t = state.getTime();
-    const SimTK::Vector& u = state.getU();
-    for (std::size_t j = 0; j < joints_.size(); ++j) {
-      const int ui = u_index_[j];
-      mobility_forces[ui] += actuators_->torque(j, t) - actuators_->friction(j, u[ui]);
-    }
-  }
-  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
-
- private:
-  const ActuatorModel* actuators_;
-  std::vector<SimTK::MobilizedBody> joints_;
-  mutable std::vector<int> u_index_;  // filled by realizeModel (a Simbody realize hook)
-};
-
 // Mass properties of several rigidly joined links about the group's frame origin.
 struct MassAccumulator {
   double mass = 0;
@@ -103,12 +39,9 @@ SimTK::Transform to_simbody(const Eigen::Isometry3d& x) {
       r, SimTK::Vec3(x.translation().x(), x.translation().y(), x.translation().z()));
 }
 
-MultibodyModel::MultibodyModel(const RobotDescription& robot, const BaseTrajectory* base,
-                               const ActuatorModel* actuators,
-                               const std::vector<double>& rotor_inertia, double gravity,
+MultibodyModel::MultibodyModel(const RobotDescription& robot, double gravity,
                                FixedJoints fixed_joints)
-    : matter_(system_), forces_(system_) {
-  SimTK::Force::Gravity(forces_, matter_, -SimTK::ZAxis, gravity);
+    : matter_(system_), forces_(system_), gravity_(forces_, matter_, -SimTK::ZAxis, gravity) {
   const std::size_t links = robot.links.size();
   link_bodies_.resize(links);
   link_in_body_.assign(links, SimTK::Transform());
@@ -131,24 +64,8 @@ MultibodyModel::MultibodyModel(const RobotDescription& robot, const BaseTrajecto
   for (std::size_t l = 0; l < links; ++l) {
     mass[carrier[l]].add(robot.links[l].inertial, in_carrier[l]);
   }
-  // Reflected rotor inertia of a joint, lumped on its child body as a thin massless disc about
-  // the joint axis (axial I_r, transverse I_r / 2, the least a valid inertia allows).
-  for (std::size_t c = 0; c < robot.actuated_joints.size(); ++c) {
-    const Joint& j = robot.joints[robot.actuated_joints[c]];
-    const double ir = rotor_inertia[c];
-    mass[j.child_link].add_about_origin(
-        0.5 * ir * (Eigen::Matrix3d::Identity() + j.axis * j.axis.transpose()));
-  }
   auto body_of = [&](std::size_t link) {
     const MassAccumulator& m = mass[link];
-    // Simbody refuses a body with inertia but no mass (an assertion that blames itself): here
-    // only the rotor inertia on a massless body can make one (the URDF reader checks the rest).
-    if (!(m.mass > 0) && !m.inertia_about_origin.isZero(0)) {
-      throw ParameterError("model", robot.file + ": link '" + robot.links[link].name +
-                                        "' has no mass (nor has any link fixed to it), but its "
-                                        "joint adds a reflected rotor inertia to it; give it an "
-                                        "<inertial> with a mass, or set rotor_inertia to 0");
-    }
     const Eigen::Vector3d com =
         m.mass > 0 ? Eigen::Vector3d(m.first_moment / m.mass) : Eigen::Vector3d::Zero();
     return SimTK::Body::Rigid(
@@ -158,7 +75,6 @@ MultibodyModel::MultibodyModel(const RobotDescription& robot, const BaseTrajecto
 
   base_ = SimTK::MobilizedBody::Planar(matter_.Ground(), SimTK::Transform(),
                                        body_of(robot.root_link), SimTK::Transform());
-  SimTK::Motion::Custom(base_, new PrescribedBaseMotion(base));
   link_bodies_[robot.root_link] = base_;
 
   joint_bodies_.resize(robot.actuated_joints.size());
@@ -188,7 +104,6 @@ MultibodyModel::MultibodyModel(const RobotDescription& robot, const BaseTrajecto
     link_bodies_[l] = link_bodies_[carrier[l]];
     link_in_body_[l] = to_simbody(in_carrier[l]);
   }
-  SimTK::Force::Custom(forces_, new JointDriveForce(actuators, joint_bodies_));
   system_.realizeTopology();
   SimTK::State& state = system_.updDefaultState();
   system_.realizeModel(state);
@@ -196,6 +111,8 @@ MultibodyModel::MultibodyModel(const RobotDescription& robot, const BaseTrajecto
     q_index_.push_back(b.getFirstQIndex(state));
     u_index_.push_back(b.getFirstUIndex(state));
   }
+  base_q_index_ = base_.getFirstQIndex(state);
+  base_u_index_ = base_.getFirstUIndex(state);
 }
 
 Eigen::Isometry3d MultibodyModel::link_pose(const SimTK::State& state, std::size_t link) const {

@@ -1,44 +1,34 @@
 #pragma once
-// The Simbody system built from a RobotDescription: the root link on a Planar mobilizer whose
-// motion (x, y, yaw) is prescribed by a BaseTrajectory, Pin mobilizers for revolute joints (each
-// re-aimed so that its z axis is the URDF axis), fixed joints either merged into their parent body
-// (default: the same rigid physics with fewer bodies, so every realize() is cheaper) or as Welds,
-// uniform gravity along -z, and one force element that applies the drives' torques and the joint
-// friction.
-//
-// Every translation unit that includes Simbody must be compiled without NDEBUG: Debian's
-// libsimbody is built with asserts on and a different NDEBUG changes its CacheEntryInfo layout
-// (DESIGN.md section 9), which crashes in realizeTopology().
-#if defined(NDEBUG)
-#error "Simbody users must be compiled without NDEBUG (use simtune_no_ndebug / USES_SIMBODY)"
-#endif
-
+// The Simbody system built from a RobotDescription: the root link on a Planar mobilizer (x, y,
+// yaw) whose coordinates the simulation sets from the base trajectory, Pin mobilizers for revolute
+// joints (each re-aimed so that its z axis is the URDF axis), fixed joints either merged into their
+// parent body (default: the same rigid physics with fewer bodies, so every realize() is cheaper) or
+// as Welds, and uniform gravity along -z. The model holds the rigid bodies only: drive torques,
+// friction and the drives' reflected rotor inertia (armature) enter the equations of motion in
+// ArmDynamics, which uses this system's operators.
 #include <Simbody.h>
 
 #include <Eigen/Geometry>
 #include <memory>
 #include <vector>
 
-#include "actuator_model.hpp"
-#include "base_trajectory.hpp"
 #include "robot_description.hpp"
+#include "simbody_ndebug_check.hpp"
 
 namespace simtune::mobile_manipulator {
 
 class MultibodyModel {
  public:
-  // `base` and `actuators` must outlive the model (the plant owns all three). `rotor_inertia` has
-  // one reflected rotor inertia [kg*m^2] per actuated joint.
   enum class FixedJoints { kMerge, kWeld };
-  MultibodyModel(const RobotDescription& robot, const BaseTrajectory* base,
-                 const ActuatorModel* actuators, const std::vector<double>& rotor_inertia,
-                 double gravity, FixedJoints fixed_joints = FixedJoints::kMerge);
+  MultibodyModel(const RobotDescription& robot, double gravity,
+                 FixedJoints fixed_joints = FixedJoints::kMerge);
   MultibodyModel(const MultibodyModel&) = delete;
   MultibodyModel& operator=(const MultibodyModel&) = delete;
 
   SimTK::MultibodySystem& system() { return system_; }
   [[nodiscard]] const SimTK::MultibodySystem& system() const { return system_; }
   [[nodiscard]] const SimTK::SimbodyMatterSubsystem& matter() const { return matter_; }
+  [[nodiscard]] const SimTK::Force::Gravity& gravity() const { return gravity_; }
   [[nodiscard]] const SimTK::State& default_state() const { return system_.getDefaultState(); }
 
   // The mobilized body that carries a link, and the link's frame in that body.
@@ -62,6 +52,11 @@ class MultibodyModel {
   }
   [[nodiscard]] std::size_t channel_count() const { return joint_bodies_.size(); }
   [[nodiscard]] const SimTK::MobilizedBody& base_body() const { return base_; }
+  // Index of the base's first q and u (Planar: rotation about z, then x, y translation).
+  [[nodiscard]] int base_q_index() const { return base_q_index_; }
+  [[nodiscard]] int base_u_index() const { return base_u_index_; }
+  [[nodiscard]] int q_index(std::size_t channel) const { return q_index_[channel]; }
+  [[nodiscard]] int u_index(std::size_t channel) const { return u_index_[channel]; }
 
   // World pose of a link (state realised to Position).
   [[nodiscard]] Eigen::Isometry3d link_pose(const SimTK::State& state, std::size_t link) const;
@@ -70,11 +65,13 @@ class MultibodyModel {
   SimTK::MultibodySystem system_;
   SimTK::SimbodyMatterSubsystem matter_;
   SimTK::GeneralForceSubsystem forces_;
+  SimTK::Force::Gravity gravity_;
   SimTK::MobilizedBody::Planar base_;
   std::vector<SimTK::MobilizedBody> link_bodies_;
   std::vector<SimTK::Transform> link_in_body_;
   std::vector<SimTK::MobilizedBody> joint_bodies_;
   std::vector<int> q_index_, u_index_;
+  int base_q_index_ = 0, base_u_index_ = 0;
 };
 
 SimTK::Transform to_simbody(const Eigen::Isometry3d& x);

@@ -1,22 +1,277 @@
 #include "simbody_simulation.hpp"
 
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <boost/numeric/odeint.hpp>
+#include <cmath>
 #include <cstdio>
 
-#include "integrator_choice.hpp"
 #include "multibody_model.hpp"
+#include "simtune/error.hpp"
 
 namespace simtune::mobile_manipulator {
+namespace odeint = boost::numeric::odeint;
+namespace {
+
+using OdeState = std::vector<double>;  // [q_a (n), q'_a (n)]
+
+enum class Method { kRk4, kRk3, kRk2, kEuler, kDopri5, kFehlberg78 };
+
+struct MethodName {
+  const char* name;
+  Method method;
+  bool adaptive;
+};
+constexpr MethodName kMethods[] = {
+    {"rk4", Method::kRk4, false},      {"rk3", Method::kRk3, false},
+    {"rk2", Method::kRk2, false},      {"euler", Method::kEuler, false},
+    {"dopri5", Method::kDopri5, true}, {"rkf78", Method::kFehlberg78, true},
+};
+
+const MethodName& find_method(const std::string& name) {
+  for (const auto& m : kMethods) {
+    if (name == m.name) return m;
+  }
+  std::string allowed;
+  for (const auto& m : kMethods) allowed += std::string(allowed.empty() ? "" : ", ") + m.name;
+  throw ParameterError("integrator.method",
+                       "unknown integrator '" + name + "'; allowed: " + allowed);
+}
+
+// Kutta's third-order method and Heun's second-order method as odeint Butcher tableaus.
+using Rk3Stepper = odeint::explicit_generic_rk<3, 3, OdeState, double, OdeState, double>;
+using Rk2Stepper = odeint::explicit_generic_rk<2, 2, OdeState, double, OdeState, double>;
+Rk3Stepper make_rk3() {
+  const boost::array<double, 1> a1 = {{0.5}};
+  const boost::array<double, 2> a2 = {{-1.0, 2.0}};
+  const Rk3Stepper::coef_a_type a = boost::fusion::make_vector(a1, a2);
+  const Rk3Stepper::coef_b_type b = {{1.0 / 6, 2.0 / 3, 1.0 / 6}};
+  const Rk3Stepper::coef_c_type c = {{0.0, 0.5, 1.0}};
+  return Rk3Stepper(a, b, c);
+}
+Rk2Stepper make_rk2() {
+  const boost::array<double, 1> a1 = {{1.0}};
+  const Rk2Stepper::coef_a_type a = boost::fusion::make_vector(a1);
+  const Rk2Stepper::coef_b_type b = {{0.5, 0.5}};
+  const Rk2Stepper::coef_c_type c = {{0.0, 1.0}};
+  return Rk2Stepper(a, b, c);
+}
+
+using Dopri5 = odeint::controlled_runge_kutta<odeint::runge_kutta_dopri5<OdeState>>;
+using Fehlberg78 = odeint::controlled_runge_kutta<odeint::runge_kutta_fehlberg78<OdeState>>;
+
+}  // namespace
 
 struct SimbodySimulation::Impl {
-  Impl(const RobotDescription& robot, const BaseTrajectory* base, const ActuatorModel* actuators,
-       const Settings& settings)
-      : model(robot, base, actuators, settings.rotor_inertia, settings.gravity,
-              settings.merge_fixed_joints ? MultibodyModel::FixedJoints::kMerge
-                                          : MultibodyModel::FixedJoints::kWeld),
-        integrator(make_integrator(settings.method, model.system(), settings.accuracy,
-                                   settings.fixed_step)) {}
+  Impl(const RobotDescription& robot, const BaseTrajectory* base_trajectory,
+       const ActuatorModel* drive_model, const Settings& s)
+      : model(robot, s.gravity,
+              s.merge_fixed_joints ? MultibodyModel::FixedJoints::kMerge
+                                   : MultibodyModel::FixedJoints::kWeld),
+        base(base_trajectory),
+        actuators(drive_model),
+        method(find_method(s.method)),
+        substeps(s.substeps),
+        accuracy(s.accuracy),
+        rotor(s.rotor_inertia),
+        n(model.channel_count()),
+        rk3(make_rk3()),
+        rk2(make_rk2()),
+        dopri5(odeint::make_controlled(s.accuracy, s.accuracy,
+                                       odeint::runge_kutta_dopri5<OdeState>())),
+        fehlberg78(odeint::make_controlled(s.accuracy, s.accuracy,
+                                           odeint::runge_kutta_fehlberg78<OdeState>())) {
+    if (rotor.size() != n) {
+      throw ParameterError("rotor_inertia", "expected " + std::to_string(n) + " values, found " +
+                                                std::to_string(rotor.size()));
+    }
+    if (substeps < 1) throw ParameterError("integrator.substeps", "must be at least 1");
+    state = model.default_state();
+    model.system().realize(state, SimTK::Stage::Instance);
+    const int nu = state.getNU();
+    mass.resize(nu, nu);
+    mobility_forces.resize(nu);
+    mobility_forces = 0;
+    known_udot.resize(nu);
+    known_udot = 0;
+    residual.resize(nu);
+    drive_matrix.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+    drive_rhs.resize(static_cast<Eigen::Index>(n));
+    drive_solution.resize(static_cast<Eigen::Index>(n));
+    cholesky = Eigen::LLT<Eigen::MatrixXd>(static_cast<Eigen::Index>(n));
+    x.assign(2 * n, 0.0);
+    hinge.resize(n);
+    origin.resize(n);
+    ancestor_or_self.assign(n * n, 0);
+    for (std::size_t j = 0; j < n; ++j) {
+      for (SimTK::MobilizedBodyIndex b = model.joint_body(j).getMobilizedBodyIndex();
+           b != SimTK::GroundIndex; b = model.matter()
+                                            .getMobilizedBody(b)
+                                            .getParentMobilizedBody()
+                                            .getMobilizedBodyIndex()) {
+        for (std::size_t i = 0; i < n; ++i) {
+          if (model.joint_body(i).getMobilizedBodyIndex() == b) ancestor_or_self[i * n + j] = 1;
+        }
+      }
+    }
+  }
+
+  // Loads (t, q_a, q'_a) and the base's prescribed motion at t into the working state.
+  void load(double t, const double* q, const double* u, const BaseKinematics& k) {
+    SimTK::Vector& Q = state.updQ();
+    const int bq = model.base_q_index();
+    Q[bq] = k.pose.yaw;
+    Q[bq + 1] = k.pose.x;
+    Q[bq + 2] = k.pose.y;
+    for (std::size_t c = 0; c < n; ++c) Q[model.q_index(c)] = q[c];
+    SimTK::Vector& U = state.updU();
+    const int bu = model.base_u_index();
+    U[bu] = k.yaw_rate;
+    U[bu + 1] = k.vx;
+    U[bu + 2] = k.vy;
+    for (std::size_t c = 0; c < n; ++c) U[model.u_index(c)] = u[c];
+    (void)t;  // nothing in the Simbody system depends on time: the base is set here
+  }
+
+  // Fills drive_matrix = M_aa + diag(I_r) for the loaded state (realised to Position) by the
+  // composite-rigid-body method on Simbody's operators: with R_j the composite spatial inertia of
+  // joint j's body and its subtree (about that body's origin, in Ground) and H_i the hinge column
+  // of joint i (the spatial velocity of its body's origin per unit speed), M_ij = H_j' R_j H_i@j
+  // for i an ancestor of (or equal to) j, where H_i@j is H_i shifted to j's body origin; M_ij = 0
+  // when neither joint is the other's ancestor. This is the arm block of Simbody's calcM() (a
+  // test compares the two) at a fraction of its cost: calcM() takes one multiplyByM() pass per
+  // mobility, including the base's three.
+  void fill_drive_matrix(bool with_rotor) {
+    model.matter().calcCompositeBodyInertias(state, composite);
+    for (std::size_t c = 0; c < n; ++c) {
+      const SimTK::MobilizedBody& b = model.joint_body(c);
+      hinge[c] = b.getHCol(state, SimTK::MobilizerUIndex(0));
+      origin[c] = b.getBodyOriginLocation(state);
+    }
+    for (std::size_t j = 0; j < n; ++j) {
+      const SimTK::SpatialInertia& r = composite[model.joint_body(j).getMobilizedBodyIndex()];
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!ancestor_or_self[i * n + j]) continue;
+        SimTK::SpatialVec shifted = hinge[i];
+        shifted[1] += hinge[i][0] % (origin[j] - origin[i]);
+        const SimTK::SpatialVec momentum = r * shifted;
+        const double m =
+            SimTK::dot(hinge[j][0], momentum[0]) + SimTK::dot(hinge[j][1], momentum[1]);
+        const auto ei = static_cast<Eigen::Index>(i), ej = static_cast<Eigen::Index>(j);
+        drive_matrix(ei, ej) = m;
+        drive_matrix(ej, ei) = m;
+      }
+    }
+    for (std::size_t c = 0; c < n; ++c) {
+      if (with_rotor)
+        drive_matrix(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(c)) += rotor[c];
+    }
+  }
+
+  // The arm block of Simbody's own mass matrix (calcM, all mobilities): the reference for tests.
+  void fill_rigid_matrix_from_calc_m() {
+    model.matter().calcM(state, mass);
+    for (std::size_t r = 0; r < n; ++r) {
+      for (std::size_t c = 0; c < n; ++c) {
+        drive_matrix(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) =
+            mass(model.u_index(r), model.u_index(c));
+      }
+    }
+  }
+
+  // The equations of motion: dx/dt at (x, t).
+  void derivative(const OdeState& xs, OdeState& dxdt, double t) {
+    ++evaluations;
+    const double* q = xs.data();
+    const double* u = xs.data() + n;
+    const BaseKinematics k = base->at(t);
+    load(t, q, u, k);
+    model.system().realize(state, SimTK::Stage::Velocity);
+    fill_drive_matrix(true);
+    const int bu = model.base_u_index();
+    known_udot[bu] = k.yaw_acceleration;
+    known_udot[bu + 1] = k.ax;
+    known_udot[bu + 2] = k.ay;
+    for (std::size_t c = 0; c < n; ++c) {
+      mobility_forces[model.u_index(c)] = actuators->torque(c, t) - actuators->friction(c, u[c]);
+    }
+    model.matter().calcResidualForceIgnoringConstraints(
+        state, mobility_forces, model.gravity().getBodyForces(state), known_udot, residual);
+    for (std::size_t c = 0; c < n; ++c) {
+      drive_rhs(static_cast<Eigen::Index>(c)) = -residual[model.u_index(c)];
+    }
+    cholesky.compute(drive_matrix);
+    if (cholesky.info() != Eigen::Success) {
+      singular = true;
+      std::fill(dxdt.begin(), dxdt.end(), std::nan(""));
+      return;
+    }
+    drive_solution = drive_rhs;
+    cholesky.solveInPlace(drive_solution);
+    for (std::size_t c = 0; c < n; ++c) {
+      dxdt[c] = u[c];
+      dxdt[n + c] = drive_solution(static_cast<Eigen::Index>(c));
+    }
+  }
+
+  // Odeint calls a system as f(x, dxdt, t); this forwards to the equations of motion.
+  struct EquationsOfMotion {
+    Impl* impl;
+    void operator()(const OdeState& xs, OdeState& dxdt, double t) const {
+      impl->derivative(xs, dxdt, t);
+    }
+  };
+
+  std::vector<double> mass_matrix_at(const std::vector<double>& q, bool drive) {
+    const std::vector<double> u(n, 0.0);
+    load(0, q.data(), u.data(), base->at(0));
+    model.system().realize(state, SimTK::Stage::Position);
+    if (drive) {
+      fill_drive_matrix(true);
+    } else {
+      fill_rigid_matrix_from_calc_m();
+    }
+    std::vector<double> out(n * n);
+    for (std::size_t r = 0; r < n; ++r) {
+      for (std::size_t c = 0; c < n; ++c) {
+        out[r * n + c] = drive_matrix(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c));
+      }
+    }
+    return out;
+  }
+
   MultibodyModel model;
-  std::unique_ptr<SimTK::Integrator> integrator;
+  const BaseTrajectory* base;
+  const ActuatorModel* actuators;
+  MethodName method;
+  int substeps;
+  double accuracy;
+  std::vector<double> rotor;
+  std::size_t n;
+
+  SimTK::State state;  // working state: loaded for every evaluation
+  SimTK::Matrix mass;
+  SimTK::Array_<SimTK::SpatialInertia, SimTK::MobilizedBodyIndex> composite;
+  std::vector<SimTK::SpatialVec> hinge;
+  std::vector<SimTK::Vec3> origin;
+  std::vector<char> ancestor_or_self;  // [i * n + j]: joint i's body is on joint j's path
+  SimTK::Vector mobility_forces, known_udot, residual;
+  Eigen::MatrixXd drive_matrix;
+  Eigen::VectorXd drive_rhs, drive_solution;
+  Eigen::LLT<Eigen::MatrixXd> cholesky;
+
+  odeint::runge_kutta4<OdeState> rk4;
+  Rk3Stepper rk3;
+  Rk2Stepper rk2;
+  odeint::euler<OdeState> euler;
+  Dopri5 dopri5;
+  Fehlberg78 fehlberg78;
+  double adaptive_dt = 1e-4;  // last step size proposed by the error control [s]
+
+  OdeState x;
+  double t = 0;
+  long steps = 0, evaluations = 0;
+  bool singular = false;
 };
 
 SimbodySimulation::SimbodySimulation(const RobotDescription& robot, const BaseTrajectory* base,
@@ -25,62 +280,135 @@ SimbodySimulation::SimbodySimulation(const RobotDescription& robot, const BaseTr
 
 SimbodySimulation::~SimbodySimulation() = default;
 
-const std::vector<std::string>& simulation_integrator_names() { return integrator_names(); }
+const std::vector<std::string>& simulation_integrator_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (const auto& m : kMethods) v.emplace_back(m.name);
+    return v;
+  }();
+  return names;
+}
+
+bool simulation_integrator_is_adaptive(const std::string& method) {
+  return find_method(method).adaptive;
+}
 
 void SimbodySimulation::reset(const std::vector<double>& q0) {
-  SimTK::State s = impl_->model.default_state();
-  for (std::size_t c = 0; c < impl_->model.channel_count(); ++c) {
-    impl_->model.joint_body(c).setOneQ(s, 0, q0[c]);
-    impl_->model.joint_body(c).setOneU(s, 0, 0.0);
-  }
-  s.setTime(0);
-  impl_->integrator->initialize(s);
-  impl_->integrator->resetAllStatistics();
+  Impl& m = *impl_;
+  std::copy(q0.begin(), q0.end(), m.x.begin());
+  std::fill(m.x.begin() + static_cast<std::ptrdiff_t>(m.n), m.x.end(), 0.0);
+  m.t = 0;
+  m.steps = 0;
+  m.evaluations = 0;
+  m.singular = false;
+  m.adaptive_dt = 1e-4;
 }
 
 SimbodySimulation::Advance SimbodySimulation::advance_to(double t1, char* message,
                                                          std::size_t size) {
-  SimTK::Integrator& integ = *impl_->integrator;
+  Impl& m = *impl_;
+  const Impl::EquationsOfMotion eom{&m};
   try {
-    // The drive torques changed: tell the integrator, then step until t1 (after a reinitialize
-    // the first stepTo() may return without advancing; DESIGN.md section 9).
-    integ.reinitialize(SimTK::Stage::Dynamics, false);
-    const double tolerance = 1e-12 * std::max(1.0, std::abs(t1));
-    for (int attempts = 0; integ.getTime() < t1 - tolerance; ++attempts) {
-      if (attempts > 10000) return Advance::kNoProgress;
-      if (integ.stepTo(t1) == SimTK::Integrator::EndOfSimulation) return Advance::kEnded;
+    if (!m.method.adaptive) {
+      const double h = (t1 - m.t) / m.substeps;
+      for (int s = 0; s < m.substeps; ++s) {
+        const double ts = m.t + s * h;
+        switch (m.method.method) {
+          case Method::kRk4:
+            m.rk4.do_step(eom, m.x, ts, h);
+            break;
+          case Method::kRk3:
+            m.rk3.do_step(eom, m.x, ts, h);
+            break;
+          case Method::kRk2:
+            m.rk2.do_step(eom, m.x, ts, h);
+            break;
+          default:
+            m.euler.do_step(eom, m.x, ts, h);
+            break;
+        }
+        ++m.steps;
+      }
+    } else {
+      // The drive input changed at m.t: restart the error-controlled stepper there (its FSAL
+      // derivative belongs to the previous tick) and step until t1 exactly.
+      m.dopri5.reset();
+      double t = m.t;
+      int rejected = 0;
+      while (t < t1) {
+        const bool clipped = m.adaptive_dt >= t1 - t;
+        double dt = clipped ? t1 - t : m.adaptive_dt;
+        const odeint::controlled_step_result r = m.method.method == Method::kDopri5
+                                                     ? m.dopri5.try_step(eom, m.x, t, dt)
+                                                     : m.fehlberg78.try_step(eom, m.x, t, dt);
+        if (r == odeint::success) {
+          ++m.steps;
+          rejected = 0;
+          if (clipped) {
+            t = t1;  // exactly, whatever the rounding of t + (t1 - t)
+          } else {
+            m.adaptive_dt = dt;  // odeint's proposal for the next step
+          }
+        } else {
+          m.adaptive_dt = dt;
+          if (++rejected > 200 || !(dt > 1e-14)) {
+            std::snprintf(message, size,
+                          "the error-controlled integrator made no progress at t = %.6f s", t);
+            return Advance::kFailed;
+          }
+        }
+      }
     }
   } catch (const std::exception& e) {
     std::snprintf(message, size, "%s", e.what());
     return Advance::kFailed;
   }
+  m.t = t1;
+  if (m.singular) {
+    std::snprintf(message, size,
+                  "the arm's mass matrix plus rotor inertia is singular (a massless link whose "
+                  "joint has no rotor inertia?)");
+    return Advance::kFailed;
+  }
   return Advance::kOk;
 }
 
-double SimbodySimulation::time() const { return impl_->integrator->getTime(); }
+double SimbodySimulation::time() const { return impl_->t; }
 
 void SimbodySimulation::joint_state(std::vector<double>& q, std::vector<double>& qd) const {
-  const SimTK::State& s = impl_->integrator->getState();
-  for (std::size_t c = 0; c < impl_->model.channel_count(); ++c) {
-    q[c] = impl_->model.joint_q(s, c);
-    qd[c] = impl_->model.joint_u(s, c);
+  const Impl& m = *impl_;
+  for (std::size_t c = 0; c < m.n; ++c) {
+    q[c] = m.x[c];
+    qd[c] = m.x[m.n + c];
   }
 }
 
 void SimbodySimulation::link_poses(std::vector<Eigen::Isometry3d>& poses) const {
-  const SimTK::State& s = impl_->integrator->getState();
-  impl_->model.system().realize(s, SimTK::Stage::Position);
-  for (std::size_t l = 0; l < poses.size(); ++l) poses[l] = impl_->model.link_pose(s, l);
+  Impl& m = *impl_;
+  m.load(m.t, m.x.data(), m.x.data() + m.n, m.base->at(m.t));
+  m.model.system().realize(m.state, SimTK::Stage::Position);
+  for (std::size_t l = 0; l < poses.size(); ++l) poses[l] = m.model.link_pose(m.state, l);
 }
 
 double SimbodySimulation::total_energy() const {
-  const SimTK::State& s = impl_->integrator->getState();
-  impl_->model.system().realize(s, SimTK::Stage::Dynamics);
-  return impl_->model.system().calcEnergy(s);
+  Impl& m = *impl_;
+  m.load(m.t, m.x.data(), m.x.data() + m.n, m.base->at(m.t));
+  m.model.system().realize(m.state, SimTK::Stage::Dynamics);
+  double rotor_energy = 0;
+  for (std::size_t c = 0; c < m.n; ++c)
+    rotor_energy += 0.5 * m.rotor[c] * m.x[m.n + c] * m.x[m.n + c];
+  return m.model.system().calcEnergy(m.state) + rotor_energy;
 }
 
-long SimbodySimulation::steps() const { return impl_->integrator->getNumStepsTaken(); }
-long SimbodySimulation::realizations() const { return impl_->integrator->getNumRealizations(); }
+long SimbodySimulation::steps() const { return impl_->steps; }
+long SimbodySimulation::rhs_evaluations() const { return impl_->evaluations; }
+
+std::vector<double> SimbodySimulation::drive_mass_matrix(const std::vector<double>& q) const {
+  return impl_->mass_matrix_at(q, true);
+}
+std::vector<double> SimbodySimulation::rigid_mass_matrix(const std::vector<double>& q) const {
+  return impl_->mass_matrix_at(q, false);
+}
 
 std::vector<double> SimbodySimulation::holding_torques(const std::vector<double>& q) const {
   const MultibodyModel& m = impl_->model;
@@ -90,10 +418,9 @@ std::vector<double> SimbodySimulation::holding_torques(const std::vector<double>
   m.system().realize(s, SimTK::Stage::Dynamics);
   // Residual of M*udot + C - f_applied with udot = 0, velocities 0 and gravity the only applied
   // force: the mobility forces that must be added to hold still.
-  const SimTK::Vector_<SimTK::SpatialVec>& gravity =
-      m.system().getRigidBodyForces(s, SimTK::Stage::Dynamics);
   SimTK::Vector residual;
-  m.matter().calcResidualForceIgnoringConstraints(s, SimTK::Vector(s.getNU(), 0.0), gravity,
+  m.matter().calcResidualForceIgnoringConstraints(s, SimTK::Vector(s.getNU(), 0.0),
+                                                  m.gravity().getBodyForces(s),
                                                   SimTK::Vector(s.getNU(), 0.0), residual);
   std::vector<double> out(m.channel_count());
   for (std::size_t c = 0; c < m.channel_count(); ++c) {

@@ -4,6 +4,18 @@
 // which C++20's reversed operator== candidates make ambiguous), so the translation units that
 // include Simbody are compiled as C++17 and everything else talks to them through this class.
 // This header and the ones it includes must stay C++17-clean.
+//
+// Equations of motion. The base's planar motion is prescribed (q, q', q'' from the trajectory);
+// the arm's joint accelerations solve
+//   (M_aa(q) + diag(I_r)) q''_a = tau(t) - friction(q'_a) - bias_a(t, q, q')
+// where M_aa is the arm block of the rigid multibody mass matrix, I_r the drives' reflected rotor
+// inertia (the armature: n^2 J of a rotor J behind a gear n, which loads only its own joint), and
+// bias_a = M_ab q''_b + C(q, q') - g(q) the residual of Simbody's inverse dynamics with the arm's
+// accelerations zero and the base's prescribed. Simbody supplies M (calcM), the residual
+// (calcResidualForceIgnoringConstraints) and gravity; the rotor's own inertia J on the parent body
+// (I_r / n^2, about 1e-5 kg*m^2 for n = 100) is neglected. The state (q_a, q'_a) is integrated by
+// Boost.Odeint, fixed-step (aligned with the control ticks, where the input is discontinuous) or
+// error-controlled.
 #include <Eigen/Geometry>
 #include <cstddef>
 #include <memory>
@@ -16,19 +28,17 @@
 
 namespace simtune::mobile_manipulator {
 
-class MultibodyModel;
-
 class SimbodySimulation {
  public:
   struct Settings {
-    std::string method = "rk_merson";  // see integrator_names()
-    double accuracy = 1e-6;
-    double fixed_step = 0;              // [s]; 0 = error-controlled
-    double gravity = 9.80665;           // [m/s^2] along -z
-    std::vector<double> rotor_inertia;  // [kg*m^2] per actuated joint
+    std::string method = "rk4";  // see simulation_integrator_names()
+    int substeps = 1;            // fixed-step methods: integrator steps per advance_to() call
+    double accuracy = 1e-6;      // error-controlled methods: relative (and absolute) tolerance
+    double gravity = 9.80665;    // [m/s^2] along -z
+    std::vector<double> rotor_inertia;  // [kg*m^2] per actuated joint (armature)
     bool merge_fixed_joints = true;     // false: one welded body per link
   };
-  enum class Advance { kOk, kNoProgress, kEnded, kFailed };
+  enum class Advance { kOk, kFailed };
 
   // `base` and `actuators` must outlive the simulation. Throws ParameterError for bad settings.
   SimbodySimulation(const RobotDescription& robot, const BaseTrajectory* base,
@@ -39,17 +49,23 @@ class SimbodySimulation {
 
   // Time 0, joint positions q0 [rad], joint velocities zero. May allocate.
   void reset(const std::vector<double>& q0);
-  // Advances to t1 after the drive inputs changed. Never throws; on kFailed `message` holds the
-  // integrator's reason (truncated to `size`). No allocation on success.
+  // Advances from time() to t1 with the drive inputs of the current tick. Never throws; on
+  // kFailed `message` holds the reason (truncated to `size`). No allocation.
   Advance advance_to(double t1, char* message, std::size_t size);
 
   [[nodiscard]] double time() const;
   void joint_state(std::vector<double>& q, std::vector<double>& qd) const;  // sizes preset
   void link_poses(std::vector<Eigen::Isometry3d>& poses) const;             // size preset
-  [[nodiscard]] double total_energy() const;  // kinetic + gravitational potential [J]
-  [[nodiscard]] long steps() const;           // integrator steps since reset
-  [[nodiscard]] long realizations() const;
+  // Kinetic energy of the rigid bodies and of the rotors (1/2 I_r q'^2) plus gravitational
+  // potential energy [J], with the base at rest (for conservation tests).
+  [[nodiscard]] double total_energy() const;
+  [[nodiscard]] long steps() const;            // integrator steps since reset (accepted)
+  [[nodiscard]] long rhs_evaluations() const;  // evaluations of the equations of motion
 
+  // The matrix the integrator solves with at configuration q (base at its start pose):
+  // M_aa(q) + diag(I_r), and the rigid block M_aa(q) alone. Row-major, channels x channels.
+  [[nodiscard]] std::vector<double> drive_mass_matrix(const std::vector<double>& q) const;
+  [[nodiscard]] std::vector<double> rigid_mass_matrix(const std::vector<double>& q) const;
   // Torques [N*m] that hold the arm still at q with the base at rest at its start pose (gravity
   // only), from Simbody's inverse dynamics. For validation.
   [[nodiscard]] std::vector<double> holding_torques(const std::vector<double>& q) const;
@@ -62,7 +78,9 @@ class SimbodySimulation {
   std::unique_ptr<Impl> impl_;
 };
 
-// Names accepted by Settings::method, the default first (C++17-clean copy of integrator_choice).
+// Names accepted by Settings::method, the default first.
 const std::vector<std::string>& simulation_integrator_names();
+// True for the error-controlled methods (they use `accuracy`, not `substeps`).
+bool simulation_integrator_is_adaptive(const std::string& method);
 
 }  // namespace simtune::mobile_manipulator

@@ -22,8 +22,8 @@ joints:
   const auto params =
       testing::plant_parameters({{"model", testing::model_path("robots/mir100_ur5_bh282.urdf")},
                                  {"scenario", scenario},
-                                 {"integrator.method", std::string("rk_merson")},
-                                 {"integrator.accuracy", 1e-6},
+                                 {"integrator.method", std::string("dopri5")},
+                                 {"integrator.accuracy", 1e-8},
                                  {"friction.viscous", std::vector<double>{0.0}},
                                  {"friction.coulomb", std::vector<double>{0.0}},
                                  {"collision.rate", 0.0},

@@ -30,6 +30,7 @@ base:
                                  {"friction.viscous", std::vector<double>{3.0}},
                                  {"friction.coulomb", std::vector<double>{0.0}},
                                  {"rotor_inertia", std::vector<double>{0.0}},
+                                 {"integrator.method", std::string("dopri5")},
                                  {"integrator.accuracy", 1e-8}});
   MobileManipulatorPlant plant(params);
   plant.reset(3);

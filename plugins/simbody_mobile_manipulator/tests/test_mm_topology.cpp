@@ -1,6 +1,8 @@
-// The NDEBUG pitfall (DESIGN.md section 9): Debian's libsimbody is built with asserts on; code
-// compiled with NDEBUG sees another CacheEntryInfo layout and crashes in realizeTopology(). This
-// test builds the full plant with the project's flags and realises every stage.
+// The NDEBUG pitfall: Simbody's CacheEntryInfo layout depends on NDEBUG, so code compiled with a
+// different NDEBUG than the Simbody library (Debian's binary package has asserts on, the Release
+// build of scripts/setup.sh has them off) crashes in realizeTopology(). This test is compiled with
+// the flags the build gives every Simbody user, checks they match the library found, builds the
+// full plant and realises every stage.
 #include <gtest/gtest.h>
 
 #include "test_support.hpp"
@@ -10,7 +12,9 @@ namespace {
 
 TEST(MobileManipulatorTopology, PlantBuiltWithProjectFlagsRealizesEveryStage) {
 #if defined(NDEBUG)
-  FAIL() << "this test must be compiled without NDEBUG";
+  EXPECT_EQ(SIMTUNE_SIMBODY_NDEBUG, 1) << "compiled with NDEBUG against an assert-enabled Simbody";
+#else
+  EXPECT_EQ(SIMTUNE_SIMBODY_NDEBUG, 0) << "compiled without NDEBUG against a Release Simbody";
 #endif
   const auto params =
       testing::plant_parameters({{"model", testing::model_path("robots/mir100_ur5_bh282.urdf")},
