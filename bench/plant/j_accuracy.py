@@ -8,12 +8,11 @@ relative error of J computed with each integrator against a reference (rkf78 at 
 next to the spread of J across several reference-quality integrators (the "chaos floor": below
 it an integrator is as good as any reference).
 
-  j_accuracy.py SIMTUNE RUN_DIR SPEC [--jobs N] [--out DIR] [--candidates K] [--json]
+  j_accuracy.py SIMTUNE RUN_DIR SPEC [--jobs N] [--out DIR] [--candidates K] [--cases A,B] [--json]
 
 RUN_DIR is a finished `simtune run SPEC` directory: its baseline and tuned sets are used, and K
 (default 10) candidate sets rebuilt from the journal's trials of the last tuned joint (the tuned
-set with that joint's nonlinear PID parameters replaced by the candidate's, in the same relative
-scaling). Everything runs through `simtune bench` on a suite whose cases are integrator settings.
+set with that joint's nonlinear PID parameters replaced by the candidate's). Everything runs through `simtune bench` on a suite whose cases are integrator settings.
 """
 import argparse
 import json
@@ -66,8 +65,6 @@ def candidate_sets(run_dir, count):
         "('tune', 'tune_sequential') and ok = 1 order by id").fetchall()
     last_joint = rows[-1][0]
     rows = [r for r in rows if r[0] == last_joint]
-    best = min(rows, key=lambda r: r[3])
-    best_params = json.loads(best[2])
     member = next(m for m in tuned if m["joints"] == [last_joint])
     step = max(1, len(rows) // count)
     sets = {}
@@ -75,13 +72,10 @@ def candidate_sets(run_dir, count):
         params = json.loads(params_text)
         m = json.loads(json.dumps(member))
         for key, value in params.items():
+            # The candidate's parameters as the journal has them (with `relative: true` the
+            # gains are multiples of the joint's ZN gains, as in the tuned set); one per joint.
             old = m["parameters"][key]
-            # The stage searched multiples of the ZN gains (relative: true) for kp/kd and absolute
-            # values for the shape parameters: scale the tuned absolute values accordingly.
-            if key.startswith(("kp_", "kd_")) and best_params.get(key):
-                m["parameters"][key] = old * value / best_params[key]
-            else:
-                m["parameters"][key] = value
+            m["parameters"][key] = [value] if isinstance(old, list) else value
         sets[f"candidate_{joint}_{trial}"] = [
             (m if x["joints"] == [last_joint] else x) for x in tuned]
     return sets
@@ -96,11 +90,19 @@ def main():
     ap.add_argument("--out", default=None)
     ap.add_argument("--candidates", type=int, default=10)
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--cases", default=None,
+                    help="comma-separated integrator cases to run (default all; the reference "
+                         "always runs)")
     a = ap.parse_args()
     out = a.out or os.path.join(a.run_dir, "j_accuracy")
     os.makedirs(out, exist_ok=True)
 
     plant, objective, episode = read_spec_plant(a.spec)
+    global REFERENCE_QUALITY, CANDIDATES
+    if a.cases:
+        keep = set(a.cases.split(","))
+        REFERENCE_QUALITY = [c for c in REFERENCE_QUALITY if c[0] in keep]
+        CANDIDATES = [c for c in CANDIDATES if c[0] in keep]
     cases = [REFERENCE] + REFERENCE_QUALITY + CANDIDATES
     suite = {
         "suite_version": 1,
