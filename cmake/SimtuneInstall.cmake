@@ -2,6 +2,9 @@
 #
 # `cmake --install <build dir> --prefix <prefix>` lays out:
 #   bin/simtune                             the CLI (its rule is in core/app/CMakeLists.txt)
+#   bin/bench_optimizers                    optimisers on Problem plugins, third-party ones too
+#                                           (rule in bench/optimizers/CMakeLists.txt; with
+#                                           SIMTUNE_BUILD_BENCH, the default)
 #   lib/libsimtune.so*                      libsimtune, exported as simtune::core
 #   lib/simtune/plugins/simtune_*.so        the first-party plugins (rule in simtune_add_plugin)
 #   include/simtune/*.hpp                   the public headers only (core/src stays private)

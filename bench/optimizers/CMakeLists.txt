@@ -1,7 +1,13 @@
-# bench_optimizers: every optimizer on every synthetic problem, seeds x evaluations, simple regret
-# and optimiser overhead. Links the plugins' static libraries directly.
+# bench_optimizers: optimiser plugins on Problem plugins (built-in or third-party), seeds x
+# evaluations, simple regret or best cost, and optimiser overhead. Loads everything through the
+# plugin registry, as `simtune` does, and is installed with the SDK.
 add_executable(bench_optimizers bench_optimizers.cpp)
-target_link_libraries(bench_optimizers PRIVATE simtune_gp_ei_impl simtune_baseline_optimizers_impl
-                      simtune_problems_synthetic_impl nlohmann_json::nlohmann_json
+target_link_libraries(bench_optimizers PRIVATE simtune::core nlohmann_json::nlohmann_json
                       simtune::build_options)
-set_target_properties(bench_optimizers PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${SIMTUNE_BIN_DIR})
+target_include_directories(bench_optimizers PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+set_target_properties(bench_optimizers PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${SIMTUNE_BIN_DIR}
+  INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+# The plugins are runtime dependencies: build them with the program.
+add_dependencies(bench_optimizers simtune_plugin_gp_ei simtune_plugin_baseline_optimizers
+                 simtune_plugin_problems_synthetic)
+install(TARGETS bench_optimizers RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,86 +1,76 @@
-// bench_optimizers: runs every optimizer on every synthetic problem for S seeds x N evaluations
-// and reports the simple regret (best value found minus the known minimum) at 10, 20 and 30
-// evaluations (median and quartiles over seeds) and the median optimiser overhead per iteration
-// (the time spent in ask + tell, excluding the evaluation itself).
+// bench_optimizers: runs optimisers on Problems for S seeds x N evaluations and reports, per
+// (optimiser, problem), the best cost found at 10, 20 and 30 evaluations (median and quartiles
+// over seeds) as simple regret (best minus the problem's known minimum) when the problem knows
+// its minimum, and the median optimiser overhead per iteration (ask + tell, evaluation excluded)
+// with the overhead of the last iteration separately (the one with the most points in the model).
 //
-//   bench_optimizers [--json] [--seeds S] [--evaluations N] [--first-seed K]
-//                    [--optimizers gp_ei,random_search,...] [--problems branin,hartmann6,...]
-//                    [--gp KEY=VALUE ...]   (override gp_ei parameters, e.g. --gp kernel=se_ard)
-//                    [--batch Q]            (ask Q points at a time with ask_batch, then tell all)
+// Optimisers and problems are plugins, loaded like `simtune` loads them (--plugin-path,
+// SIMTUNE_PLUGIN_PATH, then the plugin folder next to this program), so a third-party Problem is
+// benchmarked exactly like the built-in `synthetic` functions:
+//
+//   bench_optimizers [--json] [--seeds S] [--first-seed K] [--evaluations N] [--batch Q]
+//                    [--plugin-path DIR ...] [--allow-unsafe-plugins]
+//                    [--optimizers gp_ei,gp_hybrid,...] [--problems branin,hartmann6,...]
+//                    [--problem PLUGIN[:key=value,...] ...]
+//                    [--gp KEY=VALUE ...]   (override a gp_ei / gp_hybrid parameter)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <functional>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "gp_ei_optimizer.hpp"
-#include "gp_hybrid_optimizer.hpp"
-#include "nlopt_search.hpp"
-#include "random_search.hpp"
+#include "plugin/plugin_argument.hpp"
+#include "plugin/registry.hpp"
 #include "simtune/error.hpp"
-#include "sobol_search.hpp"
-#include "synthetic_problem.hpp"
+#include "simtune/optimizer.hpp"
+#include "simtune/plugin.hpp"
 
 namespace {
 
+using simtune::Instance;
 using simtune::Optimizer;
 using simtune::Parameters;
-using simtune::Schema;
+using simtune::PluginRecord;
+using simtune::Problem;
+using simtune::Registry;
 
+// The optimisers of the table: a plugin and fixed settings (the nlopt methods are one plugin).
 struct OptimizerConfig {
   std::string name;
-  std::function<std::unique_ptr<Optimizer>()> make;
+  std::string plugin;
+  std::vector<std::pair<std::string, std::string>> settings;
 };
 
-template <class T>
-std::unique_ptr<Optimizer> build(const std::map<std::string, simtune::Value>& values) {
-  Parameters given;
-  for (const auto& [k, v] : values) given.set(k, v);
-  return std::make_unique<T>(simtune::complete(T::schema(), given));
+std::vector<OptimizerConfig> known_optimizers() {
+  return {{"gp_ei", "gp_ei", {}},
+          {"gp_hybrid", "gp_hybrid", {}},
+          {"random_search", "random_search", {}},
+          {"sobol", "sobol", {}},
+          {"nlopt_bobyqa", "nlopt", {{"method", "bobyqa"}}},
+          {"nlopt_neldermead", "nlopt", {{"method", "neldermead"}}},
+          {"nlopt_cobyla", "nlopt", {{"method", "cobyla"}}}};
 }
 
-// Parses "key=value" against the gp_ei schema's declared type.
-std::pair<std::string, simtune::Value> parse_gp_override(const std::string& text) {
-  const auto eq = text.find('=');
-  if (eq == std::string::npos) throw std::invalid_argument("--gp expects KEY=VALUE, got " + text);
-  const std::string key = text.substr(0, eq), value = text.substr(eq + 1);
-  const Schema schema = simtune::gp::GpHybridOptimizer::schema();
-  const auto* spec = schema.find(key);
-  if (!spec) throw std::invalid_argument("gp_ei has no parameter '" + key + "'");
-  switch (spec->type) {
-    case simtune::ParamType::kReal:
-      return {key, std::stod(value)};
-    case simtune::ParamType::kInteger:
-      return {key, static_cast<std::int64_t>(std::stoll(value))};
-    case simtune::ParamType::kBool:
-      return {key, value == "true"};
-    default:
-      return {key, value};
-  }
+// A name without parameters is a Problem plugin when one has that name, else a synthetic
+// function: "branin" is synthetic:function=branin.
+std::string problem_argument(const Registry& registry, const std::string& name) {
+  if (name.find(':') != std::string::npos) return name;
+  const auto* r = registry.find_any(name);
+  if (r && r->kind == simtune::plugin_detail::kind_of<Problem>()) return name;
+  return "synthetic:function=" + name;
 }
 
-std::vector<OptimizerConfig> all_optimizers(const std::map<std::string, simtune::Value>& gp) {
-  using simtune::gp::GpEiOptimizer;
-  using simtune::optim::NloptSearch;
-  using simtune::optim::RandomSearch;
-  using simtune::optim::SobolSearch;
-  std::vector<OptimizerConfig> list;
-  list.push_back({"gp_ei", [gp] { return build<GpEiOptimizer>(gp); }});
-  list.push_back({"gp_hybrid", [gp] { return build<simtune::gp::GpHybridOptimizer>(gp); }});
-  list.push_back({"random_search", [] { return build<RandomSearch>({}); }});
-  list.push_back({"sobol", [] { return build<SobolSearch>({}); }});
-  for (const char* method : {"bobyqa", "neldermead", "cobyla"}) {
-    const std::string m = method;
-    list.push_back({"nlopt_" + m, [m] { return build<NloptSearch>({{"method", m}}); }});
-  }
-  return list;
+std::string problem_label(const simtune::PluginArgument& arg) {
+  if (arg.plugin == "synthetic" && arg.settings.size() == 1 && arg.settings[0].first == "function")
+    return arg.settings[0].second;
+  return arg.text;
 }
 
 std::vector<std::string> split(const std::string& text) {
@@ -100,29 +90,31 @@ double quantile(std::vector<double> values, double q) {  // linear interpolation
   return values[lo] + (pos - static_cast<double>(lo)) * (values[hi] - values[lo]);
 }
 
-struct CaseResult {
-  std::string optimizer, problem;
-  std::vector<std::size_t> checkpoints;
-  std::vector<std::vector<double>> regret;  // [checkpoint][seed]
-  std::vector<double> overhead_ms;          // every iteration of every seed
+struct ProblemCase {
+  std::string label;
+  Instance<Problem> problem;
+  std::optional<double> minimum;
 };
 
-CaseResult run_case(const OptimizerConfig& config, const std::string& function, std::size_t seeds,
-                    std::uint64_t first_seed, std::size_t evaluations, std::size_t batch,
+struct CaseResult {
+  std::vector<std::vector<double>> best;  // [checkpoint][seed], inf when nothing succeeded
+  std::vector<double> overhead_ms;        // every iteration of every seed
+  std::vector<double> last_overhead_ms;   // the last iteration of every seed
+  std::size_t failures = 0;
+};
+
+CaseResult run_case(const Registry& registry, const PluginRecord& record, const Parameters& params,
+                    Problem& problem, std::size_t seeds, std::uint64_t first_seed,
+                    std::size_t evaluations, std::size_t batch,
                     const std::vector<std::size_t>& checkpoints) {
-  Parameters given;
-  given.set("function", function);
-  simtune::synthetic::SyntheticProblem problem(
-      simtune::complete(simtune::synthetic::SyntheticProblem::schema(), given));
-  const double minimum = *problem.known_minimum();
-  CaseResult result{
-      config.name, function, checkpoints, std::vector<std::vector<double>>(checkpoints.size()), {}};
+  CaseResult result{std::vector<std::vector<double>>(checkpoints.size()), {}, {}, 0};
   using Clock = std::chrono::steady_clock;
   for (std::size_t s = 0; s < seeds; ++s) {
-    auto optimizer = config.make();
+    auto optimizer = registry.create<Optimizer>(record, params);
     optimizer->begin(problem.space(), evaluations, first_seed + s);
     double best = INFINITY;
     std::size_t done = 0;
+    double per_point = 0;
     while (done < evaluations) {
       const std::size_t q = std::min(batch, evaluations - done);
       const auto t0 = Clock::now();
@@ -134,18 +126,27 @@ CaseResult run_case(const OptimizerConfig& config, const std::string& function, 
         const auto t1 = Clock::now();
         optimizer->tell(u, outcome);
         spent += Clock::now() - t1;
-        if (outcome.ok) best = std::min(best, outcome.cost);
+        if (outcome.ok && std::isfinite(outcome.cost))
+          best = std::min(best, outcome.cost);
+        else
+          ++result.failures;
         ++done;
         for (std::size_t c = 0; c < checkpoints.size(); ++c)
-          if (checkpoints[c] == done) result.regret[c].push_back(best - minimum);
+          if (checkpoints[c] == done) result.best[c].push_back(best);
       }
       // Overhead per evaluated point, so that batch and sequential runs compare directly.
-      const double per_point = std::chrono::duration<double, std::milli>(spent).count() /
-                               static_cast<double>(points.size());
+      per_point = std::chrono::duration<double, std::milli>(spent).count() /
+                  static_cast<double>(points.size());
       for (std::size_t j = 0; j < points.size(); ++j) result.overhead_ms.push_back(per_point);
     }
+    result.last_overhead_ms.push_back(per_point);
   }
   return result;
+}
+
+int fail(const std::string& message) {
+  std::cerr << "bench_optimizers: " << message << "\n";
+  return 2;
 }
 
 }  // namespace
@@ -154,8 +155,9 @@ int main(int argc, char** argv) {
   bool json = false;
   std::size_t seeds = 20, evaluations = 30, batch = 1;
   std::uint64_t first_seed = 1;
-  std::vector<std::string> optimizer_names, problem_names;
-  std::map<std::string, simtune::Value> gp_overrides;
+  std::vector<std::string> optimizer_names, problem_texts;
+  std::vector<std::pair<std::string, std::string>> gp_overrides;
+  simtune::RegistryOptions registry_options;
   try {
     for (int i = 1; i < argc; ++i) {
       const std::string arg = argv[i];
@@ -176,13 +178,29 @@ int main(int argc, char** argv) {
       else if (arg == "--optimizers")
         optimizer_names = split(value());
       else if (arg == "--problems")
-        problem_names = split(value());
-      else if (arg == "--gp")
-        gp_overrides.insert(parse_gp_override(value()));
-      else if (arg == "--help" || arg == "-h") {
-        std::cout << "usage: bench_optimizers [--json] [--seeds S] [--first-seed K] "
-                     "[--evaluations N] [--optimizers a,b] [--problems a,b] [--gp KEY=VALUE] "
-                     "[--batch Q]\n";
+        for (const auto& p : split(value())) problem_texts.push_back(p);
+      else if (arg == "--problem")
+        problem_texts.push_back(value());
+      else if (arg == "--plugin-path")
+        registry_options.plugin_paths.push_back(value());
+      else if (arg == "--allow-unsafe-plugins")
+        registry_options.allow_unsafe = true;
+      else if (arg == "--gp") {
+        const std::string text = value();
+        const auto eq = text.find('=');
+        if (eq == std::string::npos || eq == 0)
+          throw std::invalid_argument("--gp expects KEY=VALUE, got " + text);
+        gp_overrides.emplace_back(text.substr(0, eq), text.substr(eq + 1));
+      } else if (arg == "--help" || arg == "-h") {
+        std::cout
+            << "usage: bench_optimizers [--json] [--seeds S] [--first-seed K] [--evaluations N]\n"
+               "         [--batch Q] [--plugin-path DIR]... [--allow-unsafe-plugins]\n"
+               "         [--optimizers a,b] [--problems f,g] [--problem PLUGIN[:k=v,...]]...\n"
+               "         [--gp KEY=VALUE]...\n"
+               "Optimizers: gp_ei, gp_hybrid, random_search, sobol, nlopt_bobyqa,\n"
+               "nlopt_neldermead, nlopt_cobyla. --problems takes synthetic function names;\n"
+               "--problem any Problem plugin with its parameters (e.g. "
+               "synthetic:function=levy10).\n";
         return 0;
       } else {
         throw std::invalid_argument("unknown option " + arg);
@@ -191,29 +209,85 @@ int main(int argc, char** argv) {
     if (seeds == 0 || evaluations == 0 || batch == 0)
       throw std::invalid_argument("seeds, evaluations and batch must be >= 1");
   } catch (const std::exception& e) {
-    std::cerr << "bench_optimizers: " << e.what() << "\n";
+    return fail(e.what());
+  }
+
+  Registry registry(registry_options);
+  registry.discover();
+
+  // Optimisers: the chosen configs, their plugins found and their parameters validated up front.
+  struct ChosenOptimizer {
+    std::string name;
+    const PluginRecord* record;
+    Parameters params;
+  };
+  std::vector<ChosenOptimizer> optimizers;
+  const auto known = known_optimizers();
+  for (const auto& o : optimizer_names)
+    if (std::none_of(known.begin(), known.end(), [&](const auto& c) { return c.name == o; })) {
+      std::string names;
+      for (const auto& c : known) names += (names.empty() ? "" : ", ") + c.name;
+      return fail("unknown optimizer '" + o + "'; known: " + names);
+    }
+  for (const auto& [key, v] : gp_overrides) {
+    bool used = false;
+    for (const char* gp : {"gp_ei", "gp_hybrid"})
+      if (const auto* r = registry.find_any(gp); r && r->schema.find(key)) used = true;
+    if (!used)
+      return fail("--gp " + key + "=" + v + ": neither gp_ei nor gp_hybrid has '" + key + "'");
+  }
+  try {
+    for (const auto& config : known) {
+      if (!optimizer_names.empty() && std::find(optimizer_names.begin(), optimizer_names.end(),
+                                                config.name) == optimizer_names.end())
+        continue;
+      const PluginRecord& record =
+          registry.find(simtune::plugin_detail::kind_of<Optimizer>(), config.plugin);
+      auto settings = config.settings;
+      if (config.plugin == "gp_ei" || config.plugin == "gp_hybrid")
+        for (const auto& kv : gp_overrides)
+          if (record.schema.find(kv.first)) settings.push_back(kv);
+      optimizers.push_back({config.name, &record,
+                            simtune::parameters_from_settings(record.schema, settings,
+                                                              "optimizer(" + config.name + ")")});
+    }
+  } catch (const simtune::PluginLoadError& e) {
+    return fail(std::string(e.what()));
+  } catch (const simtune::InputError& e) {
+    for (const auto& d : e.diagnostics()) std::cerr << "error: " << d.str() << "\n";
     return 2;
   }
 
-  const auto optimizers = all_optimizers(gp_overrides);
-  std::vector<const OptimizerConfig*> chosen;
-  for (const auto& o : optimizers)
-    if (optimizer_names.empty() ||
-        std::find(optimizer_names.begin(), optimizer_names.end(), o.name) != optimizer_names.end())
-      chosen.push_back(&o);
-  const auto& names = simtune::synthetic::function_names();
-  for (const auto& p : problem_names)
-    if (std::find(names.begin(), names.end(), p) == names.end()) {
-      std::cerr << "bench_optimizers: unknown problem '" << p << "'\n";
+  // Problems: every synthetic function unless some are named.
+  if (problem_texts.empty()) {
+    const auto* synthetic = registry.find_any("synthetic");
+    if (!synthetic) return fail("no Problem named 'synthetic' found; check --plugin-path");
+    for (const auto& name : synthetic->schema.find("function")->allowed)
+      problem_texts.push_back(name);
+  }
+  std::vector<ProblemCase> problems;
+  for (const auto& text : problem_texts) {
+    try {
+      const auto arg =
+          simtune::parse_plugin_argument(problem_argument(registry, text), "--problem");
+      const PluginRecord& record =
+          registry.find(simtune::plugin_detail::kind_of<Problem>(), arg.plugin);
+      const Parameters params = simtune::parameters_from_settings(record.schema, arg.settings,
+                                                                  "problem(" + arg.plugin + ")");
+      auto problem = registry.create<Problem>(record, params);
+      const auto minimum = problem->known_minimum();
+      problems.push_back({problem_label(arg), std::move(problem), minimum});
+    } catch (const simtune::PluginLoadError& e) {
+      return fail(std::string(e.what()));
+    } catch (const simtune::InputError& e) {
+      for (const auto& d : e.diagnostics()) std::cerr << "error: " << d.str() << "\n";
       return 2;
+    } catch (const simtune::ParameterError& e) {
+      return fail("problem '" + text + "': " + e.key() + ": " + e.what());
+    } catch (const std::exception& e) {
+      return fail("problem '" + text + "' could not be built: " + e.what());
     }
-  for (const auto& o : optimizer_names)
-    if (std::none_of(optimizers.begin(), optimizers.end(),
-                     [&](const auto& c) { return c.name == o; })) {
-      std::cerr << "bench_optimizers: unknown optimizer '" << o << "'\n";
-      return 2;
-    }
-  if (problem_names.empty()) problem_names = names;
+  }
 
   std::vector<std::size_t> checkpoints;
   for (std::size_t c : {10, 20, 30})
@@ -222,38 +296,54 @@ int main(int argc, char** argv) {
 
   nlohmann::json out = nlohmann::json::array();
   if (!json) {
-    std::printf("%zu seeds x %zu evaluations (batch %zu); simple regret median [q25, q75]\n\n",
-                seeds, evaluations, batch);
-    std::printf("| %-17s | %-11s |", "optimizer", "problem");
-    for (auto c : checkpoints) std::printf(" regret@%-19zu |", c);
-    std::printf(" overhead ms/iter |\n|---|---|");
+    std::printf(
+        "%zu seeds x %zu evaluations (batch %zu); median [q25, q75] over seeds of the "
+        "simple regret (best - known minimum), or of the best cost (*) when the problem "
+        "has no known minimum\n\n",
+        seeds, evaluations, batch);
+    std::printf("| %-17s | %-20s |", "optimizer", "problem");
+    for (auto c : checkpoints) std::printf(" @%-26zu |", c);
+    std::printf(" overhead ms/iter | at last iter |\n|---|---|");
     for (std::size_t c = 0; c < checkpoints.size(); ++c) std::printf("---|");
-    std::printf("---|\n");
+    std::printf("---|---|\n");
   }
-  for (const auto& problem : problem_names) {
-    for (const auto* config : chosen) {
-      const CaseResult r =
-          run_case(*config, problem, seeds, first_seed, evaluations, batch, checkpoints);
+  for (auto& p : problems) {
+    for (const auto& o : optimizers) {
+      CaseResult r;
+      try {
+        r = run_case(registry, *o.record, o.params, *p.problem, seeds, first_seed, evaluations,
+                     batch, checkpoints);
+      } catch (const std::exception& e) {
+        return fail(o.name + " on " + p.label + ": " + e.what());
+      }
+      const double offset = p.minimum.value_or(0.0);
+      auto stat = [&](std::size_t c, double q) { return quantile(r.best[c], q) - offset; };
       const double overhead = quantile(r.overhead_ms, 0.5);
+      const double last = quantile(r.last_overhead_ms, 0.5);
       if (json) {
-        nlohmann::json row{{"optimizer", r.optimizer},
-                           {"problem", r.problem},
-                           {"seeds", seeds},
-                           {"evaluations", evaluations},
-                           {"overhead_ms", overhead}};
+        nlohmann::json row{{"optimizer", o.name},     {"problem", p.label},
+                           {"seeds", seeds},          {"evaluations", evaluations},
+                           {"overhead_ms", overhead}, {"last_overhead_ms", last},
+                           {"failures", r.failures}};
+        if (p.minimum) row["known_minimum"] = *p.minimum;
         for (std::size_t c = 0; c < checkpoints.size(); ++c) {
           const std::string k = std::to_string(checkpoints[c]);
-          row["regret_median_" + k] = quantile(r.regret[c], 0.5);
-          row["regret_q25_" + k] = quantile(r.regret[c], 0.25);
-          row["regret_q75_" + k] = quantile(r.regret[c], 0.75);
+          row["best_median_" + k] = quantile(r.best[c], 0.5);
+          row["best_q25_" + k] = quantile(r.best[c], 0.25);
+          row["best_q75_" + k] = quantile(r.best[c], 0.75);
+          if (p.minimum) {
+            row["regret_median_" + k] = stat(c, 0.5);
+            row["regret_q25_" + k] = stat(c, 0.25);
+            row["regret_q75_" + k] = stat(c, 0.75);
+          }
         }
         out.push_back(row);
       } else {
-        std::printf("| %-17s | %-11s |", r.optimizer.c_str(), r.problem.c_str());
+        std::printf("| %-17s | %-20s |", o.name.c_str(), p.label.c_str());
         for (std::size_t c = 0; c < checkpoints.size(); ++c)
-          std::printf(" %8.3g [%7.3g, %7.3g] |", quantile(r.regret[c], 0.5),
-                      quantile(r.regret[c], 0.25), quantile(r.regret[c], 0.75));
-        std::printf(" %16.3f |\n", overhead);
+          std::printf(" %9.3g [%7.3g, %7.3g]%s |", stat(c, 0.5), stat(c, 0.25), stat(c, 0.75),
+                      p.minimum ? " " : "*");
+        std::printf(" %16.3f | %12.3f |\n", overhead, last);
         std::fflush(stdout);
       }
     }

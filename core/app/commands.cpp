@@ -16,6 +16,7 @@
 #endif
 #include "exec/isolated_executor.hpp"
 #include "params/params_json.hpp"
+#include "plugin/plugin_argument.hpp"
 #include "spec/spec.hpp"
 #include "study/study.hpp"
 #include "tables.hpp"
@@ -92,15 +93,64 @@ int cmd_plugins(const GlobalOptions& g) {
   return kExitOk;
 }
 
+namespace {
+
+// A Problem's search space and known minimum, built with the parameters given after the name
+// (`simtune describe synthetic:function=levy10`). Null when the plugin is not a Problem.
+nlohmann::json describe_problem(const Registry& registry, const PluginRecord& record,
+                                const PluginArgument& arg) {
+  if (record.kind != plugin_detail::kind_of<Problem>()) return nullptr;
+  const Parameters params = parameters_from_settings(record.schema, arg.settings, arg.plugin);
+  auto problem = registry.create<Problem>(record, params);
+  nlohmann::json dims = nlohmann::json::array();
+  for (const auto& d : problem->space().dimensions())
+    dims.push_back({{"name", d.name},
+                    {"lower", d.lower},
+                    {"upper", d.upper},
+                    {"scale", d.log ? "log" : "linear"}});
+  nlohmann::json out = {{"parameters", to_json(params)}, {"dimensions", dims}};
+  const auto minimum = problem->known_minimum();
+  out["known_minimum"] = minimum ? nlohmann::json(*minimum) : nlohmann::json(nullptr);
+  return out;
+}
+
+}  // namespace
+
 int cmd_describe(const GlobalOptions& g, const std::string& name) {
   auto registry_ptr = load_registry(g);
   Registry& registry = *registry_ptr;
-  const PluginRecord* r = registry.find_any(name);
+  PluginArgument arg;
+  try {
+    arg = parse_plugin_argument(name, "describe");
+  } catch (const InputError& e) {
+    print_diagnostics(e);
+    return kExitBadInput;
+  }
+  const PluginRecord* r = registry.find_any(arg.plugin);
   if (!r) {
     std::string available;
     for (const auto& p : registry.plugins()) available += (available.empty() ? "" : ", ") + p.name;
-    std::cerr << "error: no plugin named '" << name << "'; available: " << available << '\n';
+    std::cerr << "error: no plugin named '" << arg.plugin << "'; available: " << available << '\n';
     return kExitBadInput;
+  }
+  if (!arg.settings.empty() && r->kind != plugin_detail::kind_of<Problem>()) {
+    std::cerr << "error: parameters after the name (" << name
+              << ") are read only for Problem plugins; " << r->name << " is of kind "
+              << kind_name(r->kind) << '\n';
+    return kExitBadInput;
+  }
+  nlohmann::json problem;
+  try {
+    problem = describe_problem(registry, *r, arg);
+  } catch (const InputError& e) {
+    print_diagnostics(e);
+    return kExitBadInput;
+  } catch (const ParameterError& e) {
+    std::cerr << "error: " << name << ": " << e.key() << ": " << e.what() << '\n';
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "error: problem " << name << " could not be built: " << e.what() << '\n';
+    return kExitFailed;
   }
   if (g.json) {
     nlohmann::json params = nlohmann::json::array();
@@ -119,14 +169,11 @@ int cmd_describe(const GlobalOptions& g, const std::string& name) {
       if (!p.relative_to.empty()) j["relative_to"] = p.relative_to;
       params.push_back(j);
     }
-    std::cout << nlohmann::json({{"name", r->name},
-                                 {"kind", kind_name(r->kind)},
-                                 {"version", r->version},
-                                 {"summary", r->summary},
-                                 {"library", r->library},
-                                 {"parameters", params}})
-                     .dump(2)
-              << '\n';
+    nlohmann::json out = {{"name", r->name},       {"kind", kind_name(r->kind)},
+                          {"version", r->version}, {"summary", r->summary},
+                          {"library", r->library}, {"parameters", params}};
+    if (!problem.is_null()) out["problem"] = problem;
+    std::cout << out.dump(2) << '\n';
     return kExitOk;
   }
   std::cout << r->name << " (" << kind_name(r->kind) << ", version " << r->version << ")\n"
@@ -139,6 +186,20 @@ int cmd_describe(const GlobalOptions& g, const std::string& name) {
                       p.tunable ? (p.scale == Scale::kLog ? "yes (log)" : "yes") : "", p.doc});
   }
   std::cout << t.str();
+  if (!problem.is_null()) {
+    std::cout << "\nProblem " << name << ": " << problem["dimensions"].size() << " dimensions\n";
+    Table d;
+    d.header = {"dimension", "lower", "upper", "scale"};
+    for (const auto& dim : problem["dimensions"])
+      d.rows.push_back({dim["name"].get<std::string>(), format_number(dim["lower"].get<double>()),
+                        format_number(dim["upper"].get<double>()),
+                        dim["scale"].get<std::string>()});
+    std::cout << d.str() << "known minimum: "
+              << (problem["known_minimum"].is_null()
+                      ? std::string("unknown")
+                      : format_number(problem["known_minimum"].get<double>()))
+              << '\n';
+  }
   return kExitOk;
 }
 

@@ -30,7 +30,11 @@ int main(int argc, char** argv) {
 
   std::string name;
   auto* describe = app.add_subcommand("describe", "Show a plugin's parameter schema");
-  describe->add_option("NAME", name, "Plugin name")->required();
+  describe
+      ->add_option("NAME", name,
+                   "Plugin name; a Problem may take parameters, NAME:key=value,... "
+                   "(its dimensions, bounds and known minimum are shown)")
+      ->required();
   describe->add_flag("--json", g.json, "Machine-readable schema");
 
   std::string spec;

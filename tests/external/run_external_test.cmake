@@ -12,7 +12,10 @@
 #      is the message that docs/plugin-guide.md shows;
 #   5. follows docs/plugin-guide.md's walk-through literally: writes the files it shows into an
 #      empty folder, builds them the way it says and checks that `simtune plugins` lists the
-#      plugin.
+#      plugin;
+#   6. builds a third-party Problem plugin (problem_plugin/), shows it with `simtune describe` and
+#      benchmarks it with the installed `bench_optimizers` through --plugin-path and
+#      SIMTUNE_PLUGIN_PATH.
 #
 # Variables (all required): SIMTUNE_BUILD_DIR, SIMTUNE_SOURCE_DIR, WORK_DIR, GENERATOR,
 # CXX_COMPILER, BUILD_TYPE.
@@ -455,5 +458,78 @@ foreach(walkthrough_spec ${walkthrough_specs})
     expect("the guide's spec ${walkthrough_spec} runs without failed trials:\n${walkthrough_summary}")
   endif()
 endforeach()
+
+# ---------------------------------------------------------------------------------------------
+# 6. A third-party Problem plugin (tests/external/problem_plugin): the installed `simtune
+#    describe` shows its dimensions, bounds and known minimum, and the installed
+#    `bench_optimizers` benchmarks it next to a built-in synthetic function, found through
+#    --plugin-path and through SIMTUNE_PLUGIN_PATH.
+unset(ENV{SIMTUNE_PLUGIN_PATH})
+set(problem_build ${WORK_DIR}/problem_plugin_build)
+configure_and_build(problem_plugin ${CMAKE_CURRENT_LIST_DIR}/problem_plugin ${problem_build})
+set(problem_plugins ${problem_build}/plugins)
+set(bench_optimizers ${prefix}/bin/bench_optimizers)
+if(NOT EXISTS ${bench_optimizers})
+  expect("the install has bin/bench_optimizers")
+endif()
+run("simtune describe a third-party problem" ${simtune} --plugin-path ${problem_plugins}
+    describe pi_gain_bowl:kp_opt=5)
+foreach(needle "Problem pi_gain_bowl:kp_opt=5: 2 dimensions" "kp" "ki" "0.01" "1000" "log"
+               "known minimum: 1")
+  string(FIND "${run_output}" "${needle}" at)
+  if(at EQUAL -1)
+    expect("simtune describe shows '${needle}':\n${run_output}")
+  endif()
+endforeach()
+run("simtune describe a third-party problem --json" ${simtune} --plugin-path ${problem_plugins}
+    describe pi_gain_bowl:kp_opt=5 --json)
+string(JSON upper GET "${run_output}" problem dimensions 0 upper)
+string(JSON known GET "${run_output}" problem known_minimum)
+if(NOT upper EQUAL 1000 OR NOT known EQUAL 1)
+  expect("describe --json gives kp's upper bound 1000 and known minimum 1:\n${run_output}")
+endif()
+
+set(bench_args --problem pi_gain_bowl:kp_opt=5 --problems branin --seeds 3 --evaluations 15
+    --optimizers gp_hybrid,nlopt_bobyqa,random_search --json)
+run("bench_optimizers --plugin-path" ${bench_optimizers} --plugin-path ${problem_plugins}
+    ${bench_args})
+set(by_flag "${run_output}")
+string(JSON rows LENGTH "${by_flag}")
+if(NOT rows EQUAL 6)
+  expect("bench_optimizers reports 3 optimizers x 2 problems:\n${by_flag}")
+endif()
+set(third_party_rows 0)
+math(EXPR last "${rows} - 1")
+foreach(i RANGE ${last})
+  string(JSON problem GET "${by_flag}" ${i} problem)
+  string(JSON optimizer GET "${by_flag}" ${i} optimizer)
+  string(JSON regret GET "${by_flag}" ${i} regret_median_15)
+  if(problem STREQUAL "pi_gain_bowl:kp_opt=5")
+    math(EXPR third_party_rows "${third_party_rows} + 1")
+    string(JSON known GET "${by_flag}" ${i} known_minimum)
+    if(NOT known EQUAL 1 OR regret LESS 0)
+      expect("${optimizer} on the third-party problem: known minimum 1, regret >= 0 (${regret})")
+    endif()
+    # The bowl is smooth in log gains: the model-based optimisers get close in 15 evaluations.
+    if(NOT optimizer STREQUAL "random_search" AND NOT regret LESS 0.05)
+      expect("${optimizer} reaches regret < 0.05 on the log-gain bowl (got ${regret})")
+    endif()
+  endif()
+endforeach()
+if(NOT third_party_rows EQUAL 3)
+  expect("three rows for the third-party problem:\n${by_flag}")
+endif()
+set(ENV{SIMTUNE_PLUGIN_PATH} ${problem_plugins})
+run("bench_optimizers with SIMTUNE_PLUGIN_PATH" ${bench_optimizers} ${bench_args})
+unset(ENV{SIMTUNE_PLUGIN_PATH})
+if(NOT run_output STREQUAL by_flag)
+  expect("SIMTUNE_PLUGIN_PATH gives the same benchmark as --plugin-path")
+endif()
+execute_process(COMMAND ${bench_optimizers} ${bench_args} RESULT_VARIABLE rc
+                OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "pi_gain_bowl")
+  expect("without the plugin path bench_optimizers exits 2 naming the missing problem "
+         "(exit ${rc}):\n${err}")
+endif()
 
 message(STATUS "external plugin SDK: all checks passed")
