@@ -14,7 +14,7 @@
 //                    [--problem PLUGIN[:key=value,...] ...]
 //                    [--gp KEY=VALUE ...]   (override a gp_ei / gp_hybrid parameter)
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -108,7 +108,13 @@ CaseResult run_case(const Registry& registry, const PluginRecord& record, const 
                     std::size_t evaluations, std::size_t batch,
                     const std::vector<std::size_t>& checkpoints) {
   CaseResult result{std::vector<std::vector<double>>(checkpoints.size()), {}, {}, 0};
-  using Clock = std::chrono::steady_clock;
+  // Process CPU time (every thread: NLopt's methods run on a worker thread), so that the overhead
+  // does not depend on how busy the machine is.
+  auto cpu_now = [] {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
+  };
   for (std::size_t s = 0; s < seeds; ++s) {
     auto optimizer = registry.create<Optimizer>(record, params);
     optimizer->begin(problem.space(), evaluations, first_seed + s);
@@ -117,15 +123,15 @@ CaseResult run_case(const Registry& registry, const PluginRecord& record, const 
     double per_point = 0;
     while (done < evaluations) {
       const std::size_t q = std::min(batch, evaluations - done);
-      const auto t0 = Clock::now();
+      const double t0 = cpu_now();
       const auto points =
           q == 1 ? std::vector<std::vector<double>>{optimizer->ask()} : optimizer->ask_batch(q);
-      auto spent = Clock::now() - t0;
+      double spent = cpu_now() - t0;
       for (const auto& u : points) {
         const auto outcome = problem.evaluate(problem.space().to_physical(u));
-        const auto t1 = Clock::now();
+        const double t1 = cpu_now();
         optimizer->tell(u, outcome);
-        spent += Clock::now() - t1;
+        spent += cpu_now() - t1;
         if (outcome.ok && std::isfinite(outcome.cost))
           best = std::min(best, outcome.cost);
         else
@@ -135,8 +141,7 @@ CaseResult run_case(const Registry& registry, const PluginRecord& record, const 
           if (checkpoints[c] == done) result.best[c].push_back(best);
       }
       // Overhead per evaluated point, so that batch and sequential runs compare directly.
-      per_point = std::chrono::duration<double, std::milli>(spent).count() /
-                  static_cast<double>(points.size());
+      per_point = spent / static_cast<double>(points.size());
       for (std::size_t j = 0; j < points.size(); ++j) result.overhead_ms.push_back(per_point);
     }
     result.last_overhead_ms.push_back(per_point);

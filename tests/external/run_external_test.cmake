@@ -522,7 +522,10 @@ endif()
 set(ENV{SIMTUNE_PLUGIN_PATH} ${problem_plugins})
 run("bench_optimizers with SIMTUNE_PLUGIN_PATH" ${bench_optimizers} ${bench_args})
 unset(ENV{SIMTUNE_PLUGIN_PATH})
-if(NOT run_output STREQUAL by_flag)
+# The same numbers, timings aside.
+string(REGEX REPLACE "\"(last_)?overhead_ms\": [^,\n]*" "" by_env "${run_output}")
+string(REGEX REPLACE "\"(last_)?overhead_ms\": [^,\n]*" "" by_flag "${by_flag}")
+if(NOT by_env STREQUAL by_flag)
   expect("SIMTUNE_PLUGIN_PATH gives the same benchmark as --plugin-path")
 endif()
 execute_process(COMMAND ${bench_optimizers} ${bench_args} RESULT_VARIABLE rc
