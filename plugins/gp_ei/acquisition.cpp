@@ -26,39 +26,59 @@ Acquisition::Acquisition(const GaussianProcess& model, double incumbent, double 
       d_mean_(model.dims()),
       d_var_(model.dims()) {}
 
+double Acquisition::combine(const double* x, double mean, double var,
+                            double feasibility_m) const {
+  const double sigma = std::sqrt(std::max(var, kMinVariance));
+  double value = std::log(sigma) + log_h((incumbent_ - mean - xi_) / sigma);
+  if (feasibility_) value += log_normal_cdf((feasibility_m + feasibility_mean_) / kFeasibilityScale);
+  for (const auto& p : penalties_) {
+    double dist2 = 0;
+    for (std::size_t i = 0; i < model_.dims(); ++i)
+      dist2 += (x[i] - p.centre[i]) * (x[i] - p.centre[i]);
+    value += log_normal_cdf((lipschitz_ * std::sqrt(dist2) - p.mean + best_observed_) / p.sigma);
+  }
+  return value;
+}
+
+void Acquisition::evaluate_many(const Eigen::MatrixXd& X, std::vector<double>& out) const {
+  Eigen::VectorXd mean, var, feasibility_m, feasibility_var;
+  model_.predict_many(X, mean, var);
+  if (feasibility_) feasibility_->predict_many(X, feasibility_m, feasibility_var);
+  out.resize(static_cast<std::size_t>(X.cols()));
+  for (Eigen::Index c = 0; c < X.cols(); ++c)
+    out[static_cast<std::size_t>(c)] =
+        combine(&X(0, c), mean(c), var(c), feasibility_ ? feasibility_m(c) : 0.0);
+}
+
 double Acquisition::evaluate(const double* x, double* grad) const {
   const std::size_t d = model_.dims();
   double mean = 0, var = 0;
-  if (grad)
-    model_.predict_with_gradient(x, mean, var, d_mean_.data(), d_var_.data());
-  else
+  if (!grad) {
     model_.predict(x, mean, var);
+    double m = 0, s2 = 0;
+    if (feasibility_) feasibility_->predict(x, m, s2);
+    return combine(x, mean, var, m);
+  }
+  model_.predict_with_gradient(x, mean, var, d_mean_.data(), d_var_.data());
   const bool exact = var < kMinVariance;
   const double sigma = std::sqrt(std::max(var, kMinVariance));
   const double u = (incumbent_ - mean - xi_) / sigma;
   double value = std::log(sigma) + log_h(u);
-  if (grad) {
-    const double dlh = d_log_h(u);
-    for (std::size_t i = 0; i < d; ++i) {
-      const double d_sigma = exact ? 0.0 : d_var_[i] / (2.0 * sigma);
-      const double du = (-d_mean_[i] - u * d_sigma) / sigma;
-      grad[i] = d_sigma / sigma + dlh * du;
-    }
+  const double dlh = d_log_h(u);
+  for (std::size_t i = 0; i < d; ++i) {
+    const double d_sigma = exact ? 0.0 : d_var_[i] / (2.0 * sigma);
+    const double du = (-d_mean_[i] - u * d_sigma) / sigma;
+    grad[i] = d_sigma / sigma + dlh * du;
   }
 
   if (feasibility_) {
     // Probit of the classifier's posterior mean with a fixed sharpness (see the header).
     double m = 0, s2 = 0;
-    if (grad)
-      feasibility_->predict_with_gradient(x, m, s2, d_mean_.data(), d_var_.data());
-    else
-      feasibility_->predict(x, m, s2);
+    feasibility_->predict_with_gradient(x, m, s2, d_mean_.data(), d_var_.data());
     const double z = (m + feasibility_mean_) / kFeasibilityScale;
     value += log_normal_cdf(z);
-    if (grad) {
-      const double ratio = inverse_mills(z);
-      for (std::size_t i = 0; i < d; ++i) grad[i] += ratio * d_mean_[i] / kFeasibilityScale;
-    }
+    const double ratio = inverse_mills(z);
+    for (std::size_t i = 0; i < d; ++i) grad[i] += ratio * d_mean_[i] / kFeasibilityScale;
   }
 
   for (const auto& p : penalties_) {
@@ -67,7 +87,7 @@ double Acquisition::evaluate(const double* x, double* grad) const {
     const double dist = std::sqrt(dist2);
     const double z = (lipschitz_ * dist - p.mean + best_observed_) / p.sigma;
     value += log_normal_cdf(z);
-    if (grad && dist > 0) {
+    if (dist > 0) {
       const double coef = inverse_mills(z) * lipschitz_ / (p.sigma * dist);
       for (std::size_t i = 0; i < d; ++i) grad[i] += coef * (x[i] - p.centre[i]);
     }

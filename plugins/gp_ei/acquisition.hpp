@@ -44,8 +44,12 @@ class Acquisition {
   [[nodiscard]] std::size_t dims() const { return model_.dims(); }
   // log-acquisition at x; fills grad (dims values) when not null.
   double evaluate(const double* x, double* grad) const;
+  // log-acquisition at the columns of X (dims x m), without gradients: one batched prediction.
+  void evaluate_many(const Eigen::MatrixXd& X, std::vector<double>& out) const;
 
  private:
+  [[nodiscard]] double combine(const double* x, double mean, double var,
+                               double feasibility_m) const;
   const GaussianProcess& model_;
   double incumbent_;
   double xi_;

@@ -64,9 +64,14 @@ MaximiserResult maximise_acquisition(const Acquisition& acquisition,
     }
     candidates.push_back(std::move(x));
   }
-  std::vector<double> scores(candidates.size());
-  for (std::size_t c = 0; c < candidates.size(); ++c)
-    scores[c] = acquisition.evaluate(candidates[c].data(), nullptr);
+  std::vector<double> scores;
+  {
+    Eigen::MatrixXd X(static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(candidates.size()));
+    for (std::size_t c = 0; c < candidates.size(); ++c)
+      for (std::size_t i = 0; i < d; ++i)
+        X(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c)) = candidates[c][i];
+    acquisition.evaluate_many(X, scores);
+  }
   std::vector<std::size_t> order(candidates.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(),

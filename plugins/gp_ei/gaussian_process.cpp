@@ -51,6 +51,7 @@ void GaussianProcess::fit(const Eigen::MatrixXd& X, const Eigen::VectorXd& y) {
   }
   alpha_ = chol_.solve(y);
   kstar_.resize(n);
+  dk_star_.resize(n);
   v_.resize(n);
   w_.resize(n);
 }
@@ -66,9 +67,25 @@ void GaussianProcess::predict(const double* x, double& mean, double& variance) c
   variance = std::max(hyper_.signal_variance - v_.squaredNorm(), 0.0);
 }
 
+void GaussianProcess::predict_many(const Eigen::MatrixXd& X, Eigen::VectorXd& mean,
+                                   Eigen::VectorXd& variance) const {
+  const Eigen::Index n = X_.cols(), m = X.cols();
+  Eigen::MatrixXd kstar(n, m);
+  for (Eigen::Index c = 0; c < m; ++c)
+    for (Eigen::Index a = 0; a < n; ++a) kstar(a, c) = covariance(&X(0, c), &X_(0, a));
+  mean.noalias() = kstar.transpose() * alpha_;
+  chol_.matrixL().solveInPlace(kstar);
+  variance = (hyper_.signal_variance - kstar.colwise().squaredNorm().array()).max(0.0).matrix();
+}
+
 void GaussianProcess::predict_with_gradient(const double* x, double& mean, double& variance,
                                             double* d_mean, double* d_variance) const {
-  fill_kstar(x);
+  for (Eigen::Index a = 0; a < X_.cols(); ++a) {
+    double k = 0, dk = 0;
+    kernel_value_and_d_r2(family_, scaled_r2(x, &X_(0, a)), k, dk);
+    kstar_(a) = hyper_.signal_variance * k;
+    dk_star_(a) = dk;
+  }
   mean = kstar_.dot(alpha_);
   v_ = chol_.matrixL().solve(kstar_);
   variance = std::max(hyper_.signal_variance - v_.squaredNorm(), 0.0);
@@ -78,7 +95,7 @@ void GaussianProcess::predict_with_gradient(const double* x, double& mean, doubl
   for (Eigen::Index a = 0; a < X_.cols(); ++a) {
     const double* xa = &X_(0, a);
     // dk(x, x_a)/dx_i = sf2 k'(r2) 2 (x_i - x_a,i) / l_i^2.
-    const double dk = hyper_.signal_variance * kernel_d_r2(family_, scaled_r2(x, xa));
+    const double dk = hyper_.signal_variance * dk_star_(a);
     const double coef_mean = dk * alpha_(a);
     const double coef_var = -2.0 * dk * w_(a);
     for (std::size_t i = 0; i < dims_; ++i) {

@@ -32,6 +32,10 @@ class GaussianProcess {
 
   // Posterior of the latent function (no observation noise) at x (dims values).
   void predict(const double* x, double& mean, double& variance) const;
+  // The posterior at many points at once (X: dims x m, one column per point): one triangular
+  // solve for all of them, which is what makes scoring a thousand candidates cheap.
+  void predict_many(const Eigen::MatrixXd& X, Eigen::VectorXd& mean,
+                    Eigen::VectorXd& variance) const;
   // The same, plus d mean/dx and d variance/dx (dims values each).
   void predict_with_gradient(const double* x, double& mean, double& variance, double* d_mean,
                              double* d_variance) const;
@@ -50,7 +54,7 @@ class GaussianProcess {
   Eigen::LLT<Eigen::MatrixXd> chol_;
   Eigen::VectorXd alpha_;
   // Scratch for predictions (one GP is used by one thread at a time).
-  mutable Eigen::VectorXd kstar_, v_, w_;
+  mutable Eigen::VectorXd kstar_, dk_star_, v_, w_;
 };
 
 }  // namespace simtune::gp

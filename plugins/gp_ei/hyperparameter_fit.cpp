@@ -43,8 +43,10 @@ double MarginalLikelihood::evaluate(const double* theta, double* grad) {
   for (std::size_t i = 0; i < m; ++i) r2_ += sq_diffs_[i] * std::exp(-2.0 * theta[i]);
   for (Eigen::Index a = 0; a < n_; ++a)
     for (Eigen::Index b = 0; b <= a; ++b) {
-      K_(a, b) = K_(b, a) = sf2 * kernel_value(family_, r2_(a, b));
-      dk_(a, b) = dk_(b, a) = sf2 * kernel_d_r2(family_, r2_(a, b));
+      double k = 0, dk = 0;
+      kernel_value_and_d_r2(family_, r2_(a, b), k, dk);
+      K_(a, b) = K_(b, a) = sf2 * k;
+      dk_(a, b) = dk_(b, a) = sf2 * dk;
     }
   Eigen::MatrixXd Ky = K_;
   Ky.diagonal().array() += sn2 + 1e-10 * sf2;
@@ -60,7 +62,11 @@ double MarginalLikelihood::evaluate(const double* theta, double* grad) {
                        0.5 * static_cast<double>(n_) * std::log(2.0 * std::numbers::pi);
   if (grad) {
     // d/dtheta = 0.5 tr((alpha alpha^T - Ky^-1) dKy/dtheta)  (Rasmussen & Williams eq. 5.9).
-    W_ = alpha * alpha.transpose() - chol.solve(Eigen::MatrixXd::Identity(n_, n_));
+    // K^-1 = L^-T L^-1 from the triangular inverse: a third of the work of solving K X = I.
+    Eigen::MatrixXd l_inv = Eigen::MatrixXd::Identity(n_, n_);
+    chol.matrixL().solveInPlace(l_inv);
+    W_.noalias() = alpha * alpha.transpose();
+    W_.noalias() -= l_inv.transpose() * l_inv;
     for (std::size_t i = 0; i < m; ++i) {
       // dK/dlog l_i = k'(r2) * (-2 sq_diff_i / l_i^2).
       const double inv_l2 = std::exp(-2.0 * theta[i]);

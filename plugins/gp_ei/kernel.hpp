@@ -24,4 +24,17 @@ inline double kernel_d_r2(KernelFamily family, double r2) {
   return -(5.0 / 6.0) * (1.0 + s5r) * std::exp(-s5r);
 }
 
+// Both at once, sharing the exponential (the likelihood's and the gradient's inner loops).
+inline void kernel_value_and_d_r2(KernelFamily family, double r2, double& k, double& dk) {
+  if (family == KernelFamily::kSquaredExponential) {
+    k = std::exp(-0.5 * r2);
+    dk = -0.5 * k;
+    return;
+  }
+  const double s5r = std::sqrt(5.0 * r2);
+  const double e = std::exp(-s5r);
+  k = (1.0 + s5r + 5.0 * r2 / 3.0) * e;
+  dk = -(5.0 / 6.0) * (1.0 + s5r) * e;
+}
+
 }  // namespace simtune::gp

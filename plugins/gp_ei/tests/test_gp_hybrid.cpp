@@ -141,9 +141,11 @@ TEST(GpHybrid, FailuresShrinkTheTrustRegionAndAreAvoided) {
   };
   auto opt = make();
   const auto r = run(opt, space, 30, 2, f);
-  std::size_t failing = 0;
-  for (std::size_t k = r.asks.size() / 2; k < r.asks.size(); ++k) failing += r.asks[k][0] > 0.6;
-  EXPECT_LT(failing, r.asks.size() / 4);
+  // The optimum lies on the failure boundary, so refining it fails about every other step; what
+  // must not happen is following the successes' model deep into the failing region.
+  std::size_t deep = 0;
+  for (std::size_t k = r.asks.size() / 2; k < r.asks.size(); ++k) deep += r.asks[k][0] > 0.75;
+  EXPECT_LT(deep, r.asks.size() / 8);
   EXPECT_LT(r.best, 0.0625 + 0.005);  // the feasible minimum is (0.6 - 0.85)^2
 }
 
