@@ -104,13 +104,92 @@ auto call_optimizer(const std::string& name, const char* call, Call&& f) -> decl
   }
 }
 
+}  // namespace
+
 std::uint64_t episode_seed(const Spec& spec) {
   // Every evaluation episode of a run uses the same seed: the objective is then a deterministic
   // function of the controller parameters, and tuned and baseline sets meet the same noise.
   return derive_seed(spec.seed, {hash_name("episode")});
 }
 
-}  // namespace
+Calibration calibrate_controller(const TrialFactory& factory, const ResolvedController& member,
+                                 std::uint64_t seed) {
+  auto controller = factory.registry().create<Controller>(*member.record, member.params);
+  controller->bind(factory.plant_info(), member.channels);
+  StudyExperiment experiment(factory, seed);
+  return controller->calibrate(experiment);
+}
+
+std::uint64_t calibration_seed(const Spec& spec, std::size_t stage_index,
+                               const std::string& set_name, std::size_t member) {
+  return derive_seed(spec.seed, {stage_index, hash_name(set_name), member});
+}
+
+TuningCandidate prepare_candidate(const TrialFactory& factory, const StageSpec& stage,
+                                  const ResolvedSet& current,
+                                  const std::vector<std::string>& group) {
+  const PlantInfo& info = factory.plant_info();
+  TuningCandidate tc;
+  tc.joints = group;
+  for (const auto& j : group) {
+    tc.label += (tc.label.empty() ? "" : "+") + j;
+    tc.channels.push_back(factory.channel_index(j));
+  }
+  // Seed the candidate from the linear gains of the controller it replaces (ZN gains).
+  tc.base_params = stage.candidate.params;
+  tc.seeded = nlohmann::json::object();
+  const Schema& schema = stage.candidate.record->schema;
+  if (stage.seed_from_baseline && tc.channels.size() == 1 && schema.find("init.kp")) {
+    const std::size_t c = tc.channels[0];
+    std::size_t owner = current.members.size();
+    for (std::size_t m = 0; m < current.members.size(); ++m)
+      for (std::size_t ch : current.members[m].channels)
+        if (ch == c) owner = m;
+    if (owner < current.members.size()) {
+      auto ctrl = factory.registry().create<Controller>(*current.members[owner].record,
+                                                        current.members[owner].params);
+      ctrl->bind(info, current.members[owner].channels);
+      if (auto g = ctrl->linear_gains(info.channels[c].name)) {
+        tc.base_params.set("init.kp", g->kp);
+        if (schema.find("init.ki")) tc.base_params.set("init.ki", g->ki);
+        if (schema.find("init.kd")) tc.base_params.set("init.kd", g->kd);
+        tc.seeded = {{"kp", g->kp},
+                     {"ki", g->ki},
+                     {"kd", g->kd},
+                     {"from", current.members[owner].record->name}};
+      }
+    }
+  }
+  for (const auto& p : stage.search) tc.dims.push_back({p.name, p.lower, p.upper, p.log});
+  tc.space = SearchSpace(tc.dims);
+  // First point: the candidate's own values (e.g. the ZN-equivalent point), clamped into the box.
+  std::vector<double> guess;
+  for (const auto& d : tc.dims) {
+    const double v = scalar_of(tc.base_params, d.name).value_or(0.5 * (d.lower + d.upper));
+    guess.push_back(std::clamp(v, d.lower, d.upper));
+  }
+  tc.space.initial_guesses.push_back(tc.space.to_unit(guess));
+  return tc;
+}
+
+ResolvedController candidate_controller(const TuningCandidate& tc, const StageSpec& stage,
+                                        std::span<const double> physical, std::string* invalid) {
+  const Schema& schema = stage.candidate.record->schema;
+  ResolvedController rc;
+  rc.record = stage.candidate.record;
+  rc.params = tc.base_params;
+  rc.channels = tc.channels;
+  for (std::size_t d = 0; d < tc.dims.size(); ++d) {
+    const ParamSpec* ps = schema.find(tc.dims[d].name);
+    Value v = tuned_value(*ps, physical[d]);
+    if (invalid) {
+      const std::string why = check_value(*ps, v);
+      if (!why.empty()) *invalid += tc.dims[d].name + ": " + why + "; ";
+    }
+    rc.params.set(tc.dims[d].name, v);
+  }
+  return rc;
+}
 
 // ---------------------------------------------------------------------------------------------
 Study::Study(const Spec& spec, const Registry& registry, RunOptions options)
@@ -253,10 +332,9 @@ nlohmann::json Study::run_calibrate(std::size_t index, const StageSpec& stage) {
                      " calibrate] " + name + "[" + std::to_string(m) + "] " + member.record->name +
                      " ...",
                  true);
-        StudyExperiment experiment(factory_, derive_seed(spec_.seed, {index, hash_name(name), m}));
         Calibration cal;
         try {
-          cal = controller->calibrate(experiment);
+          cal = calibrate_controller(factory_, member, calibration_seed(spec_, index, name, m));
         } catch (const std::exception& e) {
           throw RuntimeFailure("calibration of " + name + "[" + std::to_string(m) + "] (" +
                                member.record->name + ") failed: " + e.what());
@@ -312,50 +390,11 @@ nlohmann::json Study::run_tune(std::size_t index, const StageSpec& stage) {
   std::size_t done_trials = 0;
   const auto stage_t0 = Clock::now();
   for (const auto& group : groups) {
-    std::string label;
-    std::vector<std::size_t> channels;
-    for (const auto& j : group) {
-      label += (label.empty() ? "" : "+") + j;
-      channels.push_back(factory_.channel_index(j));
-    }
-    // Seed the candidate from the linear gains of the controller it replaces (ZN gains).
-    Parameters base_params = stage.candidate.params;
-    nlohmann::json seeded = nlohmann::json::object();
-    const Schema& schema = stage.candidate.record->schema;
-    if (stage.seed_from_baseline && channels.size() == 1 && schema.find("init.kp")) {
-      const std::size_t c = channels[0];
-      std::size_t owner = current.members.size();
-      for (std::size_t m = 0; m < current.members.size(); ++m)
-        for (std::size_t ch : current.members[m].channels)
-          if (ch == c) owner = m;
-      if (owner < current.members.size()) {
-        auto ctrl = registry_.create<Controller>(*current.members[owner].record,
-                                                 current.members[owner].params);
-        ctrl->bind(info, current.members[owner].channels);
-        if (auto g = ctrl->linear_gains(info.channels[c].name)) {
-          base_params.set("init.kp", g->kp);
-          if (schema.find("init.ki")) base_params.set("init.ki", g->ki);
-          if (schema.find("init.kd")) base_params.set("init.kd", g->kd);
-          seeded = {{"kp", g->kp},
-                    {"ki", g->ki},
-                    {"kd", g->kd},
-                    {"from", current.members[owner].record->name}};
-        }
-      }
-    }
-    std::vector<Dimension> dims;
-    for (const auto& p : stage.search) dims.push_back({p.name, p.lower, p.upper, p.log});
-    SearchSpace space(dims);
-    {
-      // First point: the candidate's own values (e.g. the ZN-equivalent point), clamped into the
-      // box.
-      std::vector<double> guess;
-      for (const auto& d : dims) {
-        const double v = scalar_of(base_params, d.name).value_or(0.5 * (d.lower + d.upper));
-        guess.push_back(std::clamp(v, d.lower, d.upper));
-      }
-      space.initial_guesses.push_back(space.to_unit(guess));
-    }
+    const TuningCandidate tc = prepare_candidate(factory_, stage, current, group);
+    const std::string& label = tc.label;
+    const nlohmann::json& seeded = tc.seeded;
+    const std::vector<Dimension>& dims = tc.dims;
+    const SearchSpace& space = tc.space;
     const std::string& optimizer_name = stage.optimizer.plugin;
     auto optimizer = call_optimizer(optimizer_name, "could not be built", [&] {
       return registry_.create<Optimizer>(*stage.optimizer.record, stage.optimizer.params);
@@ -437,18 +476,8 @@ nlohmann::json Study::run_tune(std::size_t index, const StageSpec& stage) {
           continue;
         }
         ResolvedSet candidate = current;
-        ResolvedController rc;
-        rc.record = stage.candidate.record;
-        rc.params = base_params;
-        rc.channels = channels;
         std::string invalid;
-        for (std::size_t d = 0; d < dims.size(); ++d) {
-          const ParamSpec* ps = schema.find(dims[d].name);
-          Value v = tuned_value(*ps, ev.physical[d]);
-          const std::string why = check_value(*ps, v);
-          if (!why.empty()) invalid += dims[d].name + ": " + why + "; ";
-          rc.params.set(dims[d].name, v);
-        }
+        ResolvedController rc = candidate_controller(tc, stage, ev.physical, &invalid);
         if (!invalid.empty()) {
           TrialResult res;
           res.outcome = Outcome::failure(FailureReason::kInvalidParameters, invalid);
@@ -510,15 +539,9 @@ nlohmann::json Study::run_tune(std::size_t index, const StageSpec& stage) {
       jr["best_cost"] = nullptr;
       jr["note"] = "no feasible candidate; the joint keeps its previous controller";
     } else {
-      ResolvedController rc;
-      rc.record = stage.candidate.record;
-      rc.params = base_params;
-      rc.channels = channels;
+      ResolvedController rc = candidate_controller(tc, stage, best_x, nullptr);
       nlohmann::json best_params = nlohmann::json::object();
-      for (std::size_t d = 0; d < dims.size(); ++d) {
-        rc.params.set(dims[d].name, tuned_value(*schema.find(dims[d].name), best_x[d]));
-        best_params[dims[d].name] = best_x[d];
-      }
+      for (std::size_t d = 0; d < dims.size(); ++d) best_params[dims[d].name] = best_x[d];
       jr["best_cost"] = best;
       jr["best_trial"] = best_trial;
       jr["best_parameters"] = best_params;

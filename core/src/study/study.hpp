@@ -8,6 +8,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,39 @@ struct RunOptions {
   bool write_traces = true;
   ExecutorFactory make_executor;  // empty: local threads
 };
+
+// The seed of every evaluation episode of a run.
+SIMTUNE_API std::uint64_t episode_seed(const Spec& spec);
+// The seed of member `member` of set `set_name` calibrated by stage `stage_index`.
+SIMTUNE_API std::uint64_t calibration_seed(const Spec& spec, std::size_t stage_index,
+                                           const std::string& set_name, std::size_t member);
+// Calibrates one controller on fresh plants of the factory (what a calibrate stage does per
+// member); throws what the controller throws.
+SIMTUNE_API Calibration calibrate_controller(const TrialFactory& factory,
+                                             const ResolvedController& member,
+                                             std::uint64_t seed);
+
+// One joint group of a tune stage as the study evaluates it: the candidate's parameters seeded
+// from the controller it replaces (init.kp/ki/kd from its linear gains), the search space with
+// the candidate's own values as the first guess.
+struct TuningCandidate {
+  std::string label;  // "shoulder_lift", or joints joined by '+'
+  std::vector<std::string> joints;
+  std::vector<std::size_t> channels;
+  Parameters base_params;
+  nlohmann::json seeded;  // the gains seeded, {} when none
+  std::vector<Dimension> dims;
+  SearchSpace space;
+};
+SIMTUNE_API TuningCandidate prepare_candidate(const TrialFactory& factory, const StageSpec& stage,
+                                              const ResolvedSet& current,
+                                              const std::vector<std::string>& group);
+// The candidate controller at a physical point of its space. With `invalid`, values its schema
+// rejects are listed there ("name: why; ").
+SIMTUNE_API ResolvedController candidate_controller(const TuningCandidate& candidate,
+                                                    const StageSpec& stage,
+                                                    std::span<const double> physical,
+                                                    std::string* invalid);
 
 class SIMTUNE_API Study {
  public:
