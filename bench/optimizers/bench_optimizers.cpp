@@ -14,9 +14,9 @@
 //                    [--problem PLUGIN[:key=value,...] ...]
 //                    [--gp KEY=VALUE ...]   (override a gp_ei / gp_hybrid parameter)
 #include <algorithm>
-#include <ctime>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -50,6 +50,8 @@ struct OptimizerConfig {
 
 std::vector<OptimizerConfig> known_optimizers() {
   return {{"gp_ei", "gp_ei", {}},
+          // The paper's GP-EI (bench/specs/paper.yaml): squared-exponential ARD kernel.
+          {"gp_ei_paper", "gp_ei", {{"kernel", "se_ard"}}},
           {"gp_hybrid", "gp_hybrid", {}},
           {"random_search", "random_search", {}},
           {"sobol", "sobol", {}},
@@ -202,7 +204,8 @@ int main(int argc, char** argv) {
                "         [--batch Q] [--plugin-path DIR]... [--allow-unsafe-plugins]\n"
                "         [--optimizers a,b] [--problems f,g] [--problem PLUGIN[:k=v,...]]...\n"
                "         [--gp KEY=VALUE]...\n"
-               "Optimizers: gp_ei, gp_hybrid, random_search, sobol, nlopt_bobyqa,\n"
+               "Optimizers: gp_ei, gp_ei_paper (kernel se_ard), gp_hybrid, random_search, sobol,\n"
+               "nlopt_bobyqa, "
                "nlopt_neldermead, nlopt_cobyla. --problems takes synthetic function names;\n"
                "--problem any Problem plugin with its parameters (e.g. "
                "synthetic:function=levy10).\n";
@@ -250,8 +253,11 @@ int main(int argc, char** argv) {
           registry.find(simtune::plugin_detail::kind_of<Optimizer>(), config.plugin);
       auto settings = config.settings;
       if (config.plugin == "gp_ei" || config.plugin == "gp_hybrid")
-        for (const auto& kv : gp_overrides)
-          if (record.schema.find(kv.first)) settings.push_back(kv);
+        for (const auto& kv : gp_overrides) {
+          if (!record.schema.find(kv.first)) continue;
+          std::erase_if(settings, [&](const auto& s) { return s.first == kv.first; });
+          settings.push_back(kv);
+        }
       optimizers.push_back({config.name, &record,
                             simtune::parameters_from_settings(record.schema, settings,
                                                               "optimizer(" + config.name + ")")});

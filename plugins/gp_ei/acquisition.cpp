@@ -26,11 +26,11 @@ Acquisition::Acquisition(const GaussianProcess& model, double incumbent, double 
       d_mean_(model.dims()),
       d_var_(model.dims()) {}
 
-double Acquisition::combine(const double* x, double mean, double var,
-                            double feasibility_m) const {
+double Acquisition::combine(const double* x, double mean, double var, double feasibility_m) const {
   const double sigma = std::sqrt(std::max(var, kMinVariance));
   double value = std::log(sigma) + log_h((incumbent_ - mean - xi_) / sigma);
-  if (feasibility_) value += log_normal_cdf((feasibility_m + feasibility_mean_) / kFeasibilityScale);
+  if (feasibility_)
+    value += log_normal_cdf((feasibility_m + feasibility_mean_) / kFeasibilityScale);
   for (const auto& p : penalties_) {
     double dist2 = 0;
     for (std::size_t i = 0; i < model_.dims(); ++i)

@@ -37,8 +37,7 @@ SIMTUNE_API std::uint64_t calibration_seed(const Spec& spec, std::size_t stage_i
 // Calibrates one controller on fresh plants of the factory (what a calibrate stage does per
 // member); throws what the controller throws.
 SIMTUNE_API Calibration calibrate_controller(const TrialFactory& factory,
-                                             const ResolvedController& member,
-                                             std::uint64_t seed);
+                                             const ResolvedController& member, std::uint64_t seed);
 
 // One joint group of a tune stage as the study evaluates it: the candidate's parameters seeded
 // from the controller it replaces (init.kp/ki/kd from its linear gains), the search space with
