@@ -6,7 +6,10 @@
 // study's own (saturating, chaotic) controllers is measured by bench/plant/j_accuracy.py.
 //
 //   bench_plant [--json] [--repeats N] [--integrators rk4:1,rk4:2,dopri5:1e-8,...]
-//               [--no-collision] [--model URDF] [--scenario YAML]
+//               [--quantisation RAD] [--no-collision] [--model URDF] [--scenario YAML]
+// --quantisation 0 turns the encoder's rounding off: with it on, runs that differ by less than
+// one encoder step can measure different angles, which puts a floor of a few 1e-6 rad under
+// every integrator's error.
 // An entry is METHOD[:X]: X = steps per control tick for the fixed-step methods (rk4, rk3, rk2,
 // euler; default 1), X = accuracy for the error-controlled ones (dopri5, rkf78; default 1e-6).
 #include <algorithm>
@@ -30,6 +33,7 @@ struct Options {
   bool json = false;
   int repeats = 5;
   bool collision = true;
+  double quantisation = -1;  // < 0: the plant's default encoder resolution
   std::vector<std::string> integrators = {"rk4:1",       "rk4:2",     "rk3:1",    "rk3:2",
                                           "rk2:1",       "rk2:4",     "euler:10", "dopri5:1e-6",
                                           "dopri5:1e-8", "rkf78:1e-8"};
@@ -96,6 +100,7 @@ simtune::Parameters plant_parameters(const Options& o, const IntegratorChoice& c
   given.set("integrator.accuracy", c.accuracy);
   given.set("integrator.substeps", static_cast<std::int64_t>(c.substeps));
   given.set("collision.rate", o.collision ? 100.0 : 0.0);
+  if (o.quantisation >= 0) given.set("sensor.quantisation", o.quantisation);
   return simtune::complete(mm::MobileManipulatorPlant::schema(), given);
 }
 
@@ -161,6 +166,8 @@ Options parse(int argc, char** argv) {
       o.json = true;
     } else if (arg == "--repeats") {
       o.repeats = std::max(1, std::stoi(value()));
+    } else if (arg == "--quantisation") {
+      o.quantisation = std::stod(value());
     } else if (arg == "--no-collision") {
       o.collision = false;
     } else if (arg == "--model") {
@@ -175,7 +182,7 @@ Options parse(int argc, char** argv) {
       std::fprintf(
           stderr,
           "usage: bench_plant [--json] [--repeats N] [--integrators rk4:1,dopri5:1e-8,...] "
-          "[--no-collision] [--model URDF] [--scenario YAML]\n");
+          "[--quantisation RAD] [--no-collision] [--model URDF] [--scenario YAML]\n");
       std::exit(arg == "--help" || arg == "-h" ? 0 : 2);
     }
   }

@@ -129,7 +129,7 @@ def main():
         controllers.append(cand_dir)
     bench_out = os.path.join(out, "bench")
     subprocess.run([a.simtune, "bench", suite_path, "--controllers", *controllers, "--out",
-                    bench_out, "--jobs", str(a.jobs), "-q"], check=True)
+                    bench_out, "--jobs", str(a.jobs), "--traces", "none", "-q"], check=True)
     with open(os.path.join(bench_out, "summary.json")) as f:
         bench = json.load(f)
 

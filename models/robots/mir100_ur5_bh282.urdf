@@ -1,10 +1,13 @@
 <?xml version="1.0"?>
 <!--
   MiR100 mobile base + UR5 (CB3) arm + Barrett BH8-282 hand + power drill payload, as one robot.
-  Units: m, kg, kg*m^2, rad, N*m, rad/s. Every number is from shared/FACTS.md (section in brackets).
+  Units: m, kg, kg*m^2, rad, N*m, rad/s. Each block's comment names the public source of its
+  numbers (collected in docs/sources.md).
 
   Frames follow the ROS2 UR description (UniversalRobots/Universal_Robots_ROS2_Description,
-  config/ur5/default_kinematics.yaml and physical_parameters.yaml; FACTS 1.2, 1.3(a), 1.4):
+  config/ur5/default_kinematics.yaml for the frames, physical_parameters.yaml for masses, centres
+  of mass (UR's "DH parameters for calculations of kinematics and dynamics" article) and the
+  solid-cylinder inertias, config/ur5/joint_limits.yaml for the limits):
   every UR joint rotates about the z axis of its child link. Joint names are the simtune channel
   names (shoulder_pan ... wrist_3), without ROS's "_joint" suffix.
 
@@ -15,7 +18,9 @@
 -->
 <robot name="mir100_ur5_bh282">
 
-  <!-- MiR100 base (FACTS 2): 77 kg box inertial of the MiR simulation model, CoM at
+  <!-- MiR100 base (DFKI-NI/mir_robot, mir_description/urdf/include/mir_v1.urdf.xacro and
+       mir_navigation/config/move_base_common_params.yaml): 77 kg box inertial of the MiR
+       simulation model, CoM at
        x = -0.05 + 0.0376, z = 0.15; inertia from the 0.50 x 0.30 x 0.20 m box. Collision box =
        the 0.900 x 0.586 m navigation footprint (x in [-0.412, 0.488]) up to the 0.352 m top plate,
        with 0.05 m ground clearance. -->
@@ -32,14 +37,15 @@
   </link>
 
   <!-- UR5 mounted flat on the top plate, forward of centre and to one side, as on the MuR205
-       (FACTS 2, "Where a UR5 goes on the MiR"); z = 0.352 m top-surface height. -->
+       (match-ROS/match_mobile_robotics, mur/mur_description/urdf/mur_205.gazebo.urdf); z = 0.352 m
+       top-surface height (mir_v1.urdf.xacro). -->
   <joint name="arm_mount" type="fixed">
     <parent link="mir_base"/>
     <child link="base_link"/>
     <origin xyz="0.215 0.10 0.352" rpy="0 0 0"/>
   </joint>
 
-  <!-- UR base: 4.0 kg ("might be incorrect" in both UR repos), cylinder r 0.06 l 0.05 (FACTS 1.3). -->
+  <!-- UR base: 4.0 kg ("might be incorrect" in both UR repos), cylinder r 0.06 l 0.05 (ur_macro.xacro). -->
   <link name="base_link">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -175,7 +181,9 @@
     </collision>
   </link>
 
-  <!-- BarrettHand BH8-282 on the tool flange (FACTS 3): 0.98 kg; palm envelope ~ Ø 0.09 m, with
+  <!-- BarrettHand BH8-282 on the tool flange: 0.98 kg (Barrett's product figure; the Barrett
+       wiki's "Inertial Tensors and Mass Properties for the BarrettHand BH8-282" gives 0.388 kg
+       for the base and 0.179 kg per finger); palm envelope ~ Ø 0.09 m, with
        the fingers closed around the drill about 0.12 m long. Inertia: solid cylinder r 0.045,
        l 0.084 (the palm and finger motors dominate), CoM 0.04 m out from the flange. -->
   <joint name="hand_mount" type="fixed">
@@ -195,7 +203,8 @@
     </collision>
   </link>
 
-  <!-- The drill held in the hand (FACTS 3: 3.5 kg, heavy end of cordless drills). The plugin
+  <!-- The drill held in the hand (the study's 3.5 kg: the heavy end of cordless drills, which
+       weigh 1.6-4.5 kg). The plugin
        replaces this inertial and collision box from payload.mass / payload.com / payload.size. -->
   <joint name="payload_grasp" type="fixed">
     <parent link="bh282_hand"/>

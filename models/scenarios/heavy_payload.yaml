@@ -1,7 +1,7 @@
 scenario_version: 1
 name: heavy_payload
 description: >-
-  grab_and_go with a 5 kg payload (the UR5's rated payload; FACTS 1.2).
+  grab_and_go with a 5 kg payload (the UR5's rated payload, UR5 CB3 user manual).
 duration: 25.0
 payload: {mass: 5.0}
 base:

@@ -1,7 +1,7 @@
 scenario_version: 1
 name: light_payload
 description: >-
-  grab_and_go with a 1 kg payload (a small cordless drill; FACTS 3).
+  grab_and_go with a 1 kg payload (a small cordless drill: cordless drills weigh 1.6-4.5 kg).
 duration: 25.0
 payload: {mass: 1.0}
 base:

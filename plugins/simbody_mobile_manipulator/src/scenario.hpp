@@ -14,7 +14,8 @@
 namespace simtune::mobile_manipulator {
 
 // Motion limits the file is checked against. Defaults: the MiR100 simulation's diff-drive limits
-// (FACTS 2: 1.0 m/s, 2.0 m/s^2, 1.5 rad/s, 2.5 rad/s^2); jerk limits allow 10 ms ramps.
+// (DFKI-NI/mir_robot, mir_description/config/diffdrive_controller.yaml: 1.0 m/s, 2.0 m/s^2,
+// 1.5 rad/s, 2.5 rad/s^2); jerk limits allow 10 ms ramps.
 struct MotionLimits {
   double base_speed = 1.0;         // [m/s]
   double base_acceleration = 2.0;  // [m/s^2]

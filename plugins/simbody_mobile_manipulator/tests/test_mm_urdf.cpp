@@ -23,7 +23,7 @@ TEST(RobotDescription, ShippedRobotHasTheUr5ChannelsMassesAndLimits) {
     EXPECT_NEAR(j.velocity, 3.141592653589793, 1e-12);
     arm_mass += robot.links[j.child_link].inertial.mass;
   }
-  EXPECT_NEAR(arm_mass, 17.0489, 1e-9);  // FACTS 1.2: links 1-6 of the ROS2 UR5
+  EXPECT_NEAR(arm_mass, 17.0489, 1e-9);  // links 1-6 of the ROS2 UR5 (physical_parameters.yaml)
   EXPECT_EQ(robot.links[robot.root_link].name, "mir_base");
   EXPECT_EQ(robot.links[robot.root_link].inertial.mass, 77.0);
   EXPECT_EQ(robot.links[robot.find_link("bh282_hand")].inertial.mass, 0.98);
