@@ -2,6 +2,10 @@
 # python3-matplotlib (a pyenv `python3` earlier on PATH may not).
 set(SIMTUNE_REPORT_PYTHON /usr/bin/python3)
 install(PROGRAMS simtune_report.py DESTINATION ${CMAKE_INSTALL_DATADIR}/simtune)
+# The summary.json schemas the script validates against (docs/schemas in the source tree).
+install(FILES ${PROJECT_SOURCE_DIR}/docs/schemas/run_summary.schema.json
+              ${PROJECT_SOURCE_DIR}/docs/schemas/bench_summary.schema.json
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/simtune/schemas)
 # report.html: its Python module, the replay script and the page template, next to the script.
 install(FILES html_report.py replay.js report_template.html
         DESTINATION ${CMAKE_INSTALL_DATADIR}/simtune)
@@ -14,6 +18,14 @@ if(SIMTUNE_BUILD_TESTS)
              COMMAND ${SIMTUNE_REPORT_PYTHON}
                      ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_simtune_report.py)
     set_tests_properties(report.figures PROPERTIES LABELS integration TIMEOUT 300
+                         ENVIRONMENT "MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
+    # The report of a real `simtune run` and `simtune bench` (a small lti.process study), their
+    # summaries validated against docs/schemas (python3-jsonschema).
+    add_test(NAME report.real_run
+             COMMAND ${SIMTUNE_REPORT_PYTHON}
+                     ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_report_real_run.py
+                     $<TARGET_FILE:simtune> ${PROJECT_SOURCE_DIR})
+    set_tests_properties(report.real_run PROPERTIES LABELS integration TIMEOUT 300
                          ENVIRONMENT "MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
     # report.html without a browser: the URDF reader, the resampling, the inlined page.
     add_test(NAME report.html

@@ -72,7 +72,51 @@ def load_summary(run_dir):
     if kind not in ("run", "bench"):
         raise BadInput(f"{path}: key 'kind' is '{kind}'; allowed: 'run', 'bench'")
     check_summary_types(path, summary)
+    check_summary_schema(path, summary)
     return summary
+
+
+# summary.json's layout is docs/schemas/{run,bench}_summary.schema.json, the same files the C++
+# tests validate real outputs against. Installed next to this script in schemas/.
+SUMMARY_VERSION = 1
+SCHEMA_DIRS = [os.path.join(os.path.dirname(os.path.abspath(__file__)), "schemas"),
+               os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "docs",
+                            "schemas")]
+
+
+def summary_schema(kind):
+    name = f"{kind}_summary.schema.json"
+    for folder in SCHEMA_DIRS:
+        candidate = os.path.join(folder, name)
+        if os.path.isfile(candidate):
+            with open(candidate, encoding="utf-8") as f:
+                return json.load(f), candidate
+    raise BadInput(f"cannot find {name} (looked in {', '.join(SCHEMA_DIRS)}); the simtune "
+                   "installation is incomplete")
+
+
+def check_summary_schema(path, summary):
+    """A summary with a summary_version is checked against its schema (python3-jsonschema).
+    One without predates the versioned layout and gets the type checks above only."""
+    version = summary.get("summary_version")
+    if version is None:
+        return
+    if version != SUMMARY_VERSION:
+        raise BadInput(f"{path}: key 'summary_version' is {json.dumps(version)}; this report "
+                       f"reads version {SUMMARY_VERSION} (written by another simtune version?)")
+    try:
+        import jsonschema
+    except ImportError:
+        log("python3-jsonschema is not installed: summary.json is not checked against its schema")
+        return
+    schema, schema_file = summary_schema(summary.get("kind", "run"))
+    errors = sorted(jsonschema.Draft202012Validator(schema).iter_errors(summary),
+                    key=lambda e: list(map(str, e.absolute_path)))
+    if errors:
+        e = errors[0]
+        where = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in e.absolute_path)
+        raise BadInput(f"{path}: key '{where.lstrip('.') or '(top level)'}': {e.message} "
+                       f"(schema {os.path.basename(schema_file)}; {len(errors)} problem(s))")
 
 
 # The JSON type of every summary key the report reads (None = null is also accepted). A summary

@@ -539,6 +539,7 @@ nlohmann::json run_bench(const Suite& suite, const std::vector<BenchEntry>& entr
     channels.push_back({{"name", c.name}, {"effort_limit", c.effort_limit}});
   nlohmann::json summary = {
       {"kind", "bench"},
+      {"summary_version", kSummaryVersion},
       {"name", suite.name},
       {"description", suite.description},
       {"suite_file", suite.file.string()},

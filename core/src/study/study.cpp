@@ -250,6 +250,7 @@ nlohmann::json Study::run() {
   const PlantInfo& info = factory_.plant_info();
   nlohmann::json summary;
   summary["kind"] = "run";
+  summary["summary_version"] = kSummaryVersion;
   summary["name"] = spec_.name;
   summary["description"] = spec_.description;
   summary["spec_file"] = spec_.file.string();
