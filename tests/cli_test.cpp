@@ -39,6 +39,19 @@ TEST(Cli, PluginsJsonListsTheTestPlugins) {
   EXPECT_TRUE(found);
 }
 
+// Issue 16: the report script read a run folder named "-q" as its --quiet option.
+TEST(Cli, ReportOnAFolderNamedLikeAnOptionWritesItsReport) {
+  testing::TempDir tmp;
+  std::filesystem::create_directory(tmp.path() / "-q");
+  tmp.write("-q/summary.json", R"({"kind": "run", "name": "dash", "stages": []})");
+  std::string out;
+  EXPECT_EQ(testing::run_command(
+                "cd " + tmp.path().string() + " && " + simtune_cmd() + " report -- -q 2>&1", &out),
+            0)
+      << out;
+  EXPECT_TRUE(std::filesystem::is_regular_file(tmp.path() / "-q" / "report.md")) << out;
+}
+
 TEST(Cli, CheckBadSpecExitsTwoNamingLineAndKey) {
   testing::TempDir tmp;
   const auto spec = tmp.write("bad.yaml", R"(spec_version: 1

@@ -425,7 +425,8 @@ int cmd_report(const GlobalOptions& g, const std::string& dir) {
   }
   const pid_t pid = ::fork();
   if (pid == 0) {
-    ::execl(python.c_str(), python.c_str(), script.c_str(), dir.c_str(),
+    // "--": a run folder named like an option ("-q") is still the folder.
+    ::execl(python.c_str(), python.c_str(), script.c_str(), "--", dir.c_str(),
             static_cast<char*>(nullptr));
     ::_exit(127);
   }
