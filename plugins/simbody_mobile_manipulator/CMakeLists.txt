@@ -3,6 +3,7 @@
 # Boost.Odeint. The implementation is a static library shared by the plugin module, the physics
 # tests and bench/plant.
 find_package(urdfdom REQUIRED CONFIG)
+find_package(console_bridge REQUIRED CONFIG)  # urdfdom's logger; its errors are collected
 find_package(fcl REQUIRED CONFIG)
 
 add_library(simtune_mobile_manipulator_impl STATIC
@@ -26,7 +27,7 @@ target_include_directories(simtune_mobile_manipulator_impl PUBLIC
 target_include_directories(simtune_mobile_manipulator_impl SYSTEM PUBLIC ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(simtune_mobile_manipulator_impl
   PUBLIC simtune::core simtune::build_options Eigen3::Eigen
-  PRIVATE ${urdfdom_LIBRARIES} fcl yaml-cpp)
+  PRIVATE ${urdfdom_LIBRARIES} console_bridge::console_bridge fcl yaml-cpp)
 # Simbody with the NDEBUG setting of the library found (PUBLIC: tests and bench include it too).
 simtune_use_simbody(simtune_mobile_manipulator_impl)
 # Simbody 3.7's headers are not valid C++20 (ambiguous reversed operator== on its index types):
