@@ -159,12 +159,29 @@ MobileManipulatorPlant::MobileManipulatorPlant(const Parameters& params) {
 
   // Payload: replace the payload link's inertial and collision box.
   const std::string& payload_link = params.string("payload.link");
-  if (!payload_link.empty()) {
+  if (payload_link.empty()) {
+    // No payload link: the URDF's links stay as written and no payload is reported. A payload
+    // value given anyway would be silently ignored, so it is an error.
+    for (const char* key : {"payload.mass", "payload.com", "payload.size"}) {
+      if (!params.entry(key).defaulted) {
+        throw ParameterError(key, std::string(key) +
+                                      " is set but payload.link is \"\" (no payload link); name "
+                                      "the link to load, or remove " +
+                                      key);
+      }
+    }
+    if (scenario_.payload.mass || scenario_.payload.com || scenario_.payload.size) {
+      throw ParameterError("payload.link", "scenario " + scenario_.file +
+                                               " sets a payload but payload.link is \"\" (no "
+                                               "payload link); name the link to load it into");
+    }
+  } else {
     const int link = robot_.find_link(payload_link);
     if (link < 0) {
       throw ParameterError("payload.link", "link '" + payload_link + "' is not in " + robot_.file +
                                                "; use an existing link or \"\" for no payload");
     }
+    has_payload_ = true;
     payload_mass_ = resolve_real(params, "payload.mass", scenario_.payload.mass);
     if (payload_mass_ < 0 || payload_mass_ > 50) {
       throw ParameterError("payload.mass", "payload mass must lie in [0, 50] kg");
@@ -231,7 +248,7 @@ MobileManipulatorPlant::MobileManipulatorPlant(const Parameters& params) {
     info_.extra_names.emplace_back(name);
   }
   extra_payload_ = info_.extra_names.size();
-  info_.extra_names.emplace_back("payload_mass");
+  if (has_payload_) info_.extra_names.emplace_back("payload_mass");
   extra_clearance_ = info_.extra_names.size();
   if (collisions_) info_.extra_names.emplace_back("clearance");
   extra_torque_ = info_.extra_names.size();
@@ -336,7 +353,7 @@ void MobileManipulatorPlant::observe(Observation& out) const {
   const double base[] = {k.pose.x, k.pose.y, k.pose.yaw,        k.vx, k.vy, k.yaw_rate,
                          k.ax,     k.ay,     k.yaw_acceleration};
   std::copy(std::begin(base), std::end(base), out.extras.begin() + extra_base_);
-  out.extras[extra_payload_] = payload_mass_;
+  if (has_payload()) out.extras[extra_payload_] = payload_mass_;
   if (collisions_) out.extras[extra_clearance_] = clearance_;
 }
 
@@ -353,7 +370,7 @@ nlohmann::json MobileManipulatorPlant::episode_stats() const {
   j["steps"] = simulation_->steps();
   j["rhs_evaluations"] = simulation_->rhs_evaluations();
   j["wall_time_s"] = std::chrono::duration<double>(wall_).count();
-  j["payload_mass_kg"] = payload_mass_;
+  if (has_payload()) j["payload_mass_kg"] = payload_mass_;
   if (collisions_) {
     j["min_clearance_m"] = collisions_->min_clearance();
     j["collision_pairs"] = collisions_->pair_count();

@@ -44,6 +44,8 @@ class MobileManipulatorPlant final : public Plant {
   [[nodiscard]] const std::vector<double>& true_positions() const { return q_true_; }
   [[nodiscard]] const std::vector<double>& true_velocities() const { return qd_true_; }
   [[nodiscard]] double payload_mass() const { return payload_mass_; }
+  // False with payload.link "": the URDF's links are used as written, no payload is reported.
+  [[nodiscard]] bool has_payload() const { return has_payload_; }
 
  private:
   StepStatus fail(StepCode code, const char* detail);
@@ -54,6 +56,7 @@ class MobileManipulatorPlant final : public Plant {
   PlantInfo info_;
   ReferenceMode reference_mode_ = ReferenceMode::kScenario;
   double payload_mass_ = 0;
+  bool has_payload_ = false;
   double joint_margin_ = 0.5;
   std::string integrator_method_;
   double accuracy_ = 1e-6;

@@ -2,6 +2,7 @@
 // divergence and collision statuses instead of exceptions, observation layout.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "actuator_model.hpp"
@@ -122,6 +123,36 @@ TEST(MobileManipulatorPlant, ScenarioPayloadAppliesUnlessTheParameterIsGiven) {
   EXPECT_EQ(MobileManipulatorPlant(ur5_parameters(heavy)).payload_mass(), 5.0);
   EXPECT_EQ(MobileManipulatorPlant(ur5_parameters(heavy, {{"payload.mass", 2.0}})).payload_mass(),
             2.0);
+}
+
+// Issue 16, item 6: payload.link "" kept the URDF's 3.5 kg payload link in the model while the
+// payload_mass extra and the episode statistics reported 0 kg. Without a payload link no payload
+// is reported, and payload values that would be ignored are errors.
+TEST(MobileManipulatorPlant, NoPayloadLinkReportsNoPayloadAndRefusesPayloadValues) {
+  const auto hold = testing::model_path("scenarios/static_hold.yaml");
+  MobileManipulatorPlant plant(ur5_parameters(hold, {{"payload.link", std::string()}}));
+  EXPECT_FALSE(plant.has_payload());
+  const auto& names = plant.info().extra_names;
+  EXPECT_EQ(std::find(names.begin(), names.end(), "payload_mass"), names.end());
+  EXPECT_FALSE(plant.episode_stats().contains("payload_mass_kg"));
+  // The default payload link reports its payload.
+  EXPECT_TRUE(MobileManipulatorPlant(ur5_parameters(hold)).has_payload());
+
+  try {
+    (void)MobileManipulatorPlant(
+        ur5_parameters(hold, {{"payload.link", std::string()}, {"payload.mass", 2.0}}));
+    FAIL() << "payload.mass with no payload link was ignored";
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.key(), "payload.mass");
+  }
+  try {
+    (void)MobileManipulatorPlant(ur5_parameters(testing::model_path("scenarios/heavy_payload.yaml"),
+                                                {{"payload.link", std::string()}}));
+    FAIL() << "the scenario's payload with no payload link was ignored";
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.key(), "payload.link");
+    EXPECT_NE(std::string(e.what()).find("heavy_payload.yaml"), std::string::npos) << e.what();
+  }
 }
 
 TEST(MobileManipulatorPlant, NonFiniteEffortIsAStatusAndTheEpisodeStaysFailedUntilReset) {
