@@ -52,6 +52,24 @@ TEST(Cli, ReportOnAFolderNamedLikeAnOptionWritesItsReport) {
   EXPECT_TRUE(std::filesystem::is_regular_file(tmp.path() / "-q" / "report.md")) << out;
 }
 
+// Issue 16, item 9: text from a spec reached the terminal raw (escape sequences, newlines).
+TEST(Cli, EscapesAndNewlinesFromASpecAreEscapedInTheTerminal) {
+  testing::TempDir tmp;
+  const auto spec = tmp.write("escapes.yaml", R"(spec_version: 1
+plant: {plugin: test.oscillator}
+controllers:
+  c: [{plugin: "evil\e[2J\nerror: forged", joints: all}]
+study:
+  - {stage: compare, controllers: [c]}
+objective: {plugin: test.iae}
+)");
+  std::string out;
+  EXPECT_EQ(testing::run_command(simtune_cmd() + " check " + spec.string(), &out), 2) << out;
+  EXPECT_EQ(out.find('\x1b'), std::string::npos) << out;
+  EXPECT_NE(out.find("evil\\x1b[2J\\x0aerror: forged"), std::string::npos) << out;
+  EXPECT_EQ(out.find("\nerror: forged"), std::string::npos) << out;
+}
+
 TEST(Cli, CheckBadSpecExitsTwoNamingLineAndKey) {
   testing::TempDir tmp;
   const auto spec = tmp.write("bad.yaml", R"(spec_version: 1
@@ -157,6 +175,42 @@ study:
   }
   EXPECT_EQ(compared, 2);
   EXPECT_EQ(out.find("warning"), std::string::npos) << out;
+
+// Issue 16, item 7: a suite's name becomes out/bench-<name>; it is one safe path component.
+TEST(Cli, CheckSuiteWhoseNameLeavesTheOutFolderExitsTwo) {
+  testing::TempDir tmp;
+  const auto suite = tmp.write("suite.yaml",
+                               "suite_version: 1\nname: ../../escaped\nseed: 1\n"
+                               "plant: {plugin: lti.process, duration: 5.0}\n"
+                               "objective: {plugin: iae_cost}\ncases:\n  - {name: fine}\n");
+  std::string out;
+  EXPECT_EQ(testing::run_command(std::string(SIMTUNE_BINARY) + " check " + suite.string(), &out),
+            2);
+  EXPECT_NE(out.find(suite.string() + ":2:"), std::string::npos) << out;
+  EXPECT_NE(out.find("the name contains '/'"), std::string::npos) << out;
+}
+
+// Issue 16, item 15: a model path that is a symlink loop was "file not found" plus a false
+// "required parameter is missing".
+TEST(Cli, ModelPathThatIsASymlinkLoopSaysSo) {
+  testing::TempDir tmp;
+  std::filesystem::create_symlink("loop.urdf", tmp.path() / "loop.urdf");
+  const auto spec = tmp.write("loop.yaml", std::string(R"(spec_version: 1
+plant: {plugin: simbody.mobile_manipulator, model: loop.urdf, scenario: )") +
+                                               SIMTUNE_SOURCE_ROOT +
+                                               R"(/models/scenarios/static_hold.yaml}
+controllers:
+  c: [{plugin: pid, joints: all}]
+study:
+  - {stage: compare, controllers: [c]}
+objective: {plugin: iae_cost}
+)");
+  std::string out;
+  EXPECT_EQ(testing::run_command(std::string(SIMTUNE_BINARY) + " check " + spec.string(), &out), 2)
+      << out;
+  EXPECT_NE(out.find("Too many levels of symbolic links"), std::string::npos) << out;
+  EXPECT_EQ(out.find("required parameter is missing"), std::string::npos) << out;
+  EXPECT_NE(out.find("\n1 error(s)"), std::string::npos) << out;
 }
 
 TEST(Cli, DescribeShowsUnitsAndBounds) {

@@ -7,6 +7,7 @@
 
 #include <fstream>
 
+#include "bench/bench.hpp"
 #include "comparable_summary.hpp"
 #include "spec/spec.hpp"
 #include "store/journal.hpp"
@@ -77,8 +78,18 @@ TEST(Study, TuneAndCompareWritesSummaryJournalAndTraces) {
   EXPECT_DOUBLE_EQ(tuned, best);
   EXPECT_DOUBLE_EQ(s["stages"][0]["joints"][0]["history"][0].get<double>(), base);
   EXPECT_TRUE(std::filesystem::exists(out.path() / "run" / "traces" / "compare_tuned.csv"));
-  Journal j = Journal::resume(out.path() / "run" / "journal.sqlite", s["spec_hash"], 11, "run");
-  EXPECT_EQ(j.count(), 10);
+  // Read as a reader would (a resume also compares the input fingerprints, which this test does
+  // not rebuild).
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open_v2((out.path() / "run" / "journal.sqlite").c_str(), &db,
+                            SQLITE_OPEN_READONLY, nullptr),
+            SQLITE_OK);
+  sqlite3_stmt* count = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(db, "SELECT COUNT(*) FROM trials", -1, &count, nullptr), SQLITE_OK);
+  ASSERT_EQ(sqlite3_step(count), SQLITE_ROW);
+  EXPECT_EQ(sqlite3_column_int64(count, 0), 10);
+  sqlite3_finalize(count);
+  sqlite3_close(db);
   // The tuned set records the candidate's winning parameters.
   const auto& members = s["sets"]["tuned"];
   ASSERT_EQ(members.size(), 1u);
@@ -143,6 +154,27 @@ TEST(Study, ResumeWithAnotherSpecIsRefused) {
     FAIL();
   } catch (const RuntimeFailure& e) {
     EXPECT_NE(std::string(e.what()).find("another spec"), std::string::npos) << e.what();
+  }
+}
+
+// Issue 16, item 15: a wrongly typed gain in a run folder's summary gave no file or key path.
+TEST(Bench, ControllersFromARunFolderWithABadGainNameFileAndKey) {
+  testing::TempDir tmp;
+  std::filesystem::create_directory(tmp.path() / "run");
+  const auto summary = tmp.write("run/summary.json", R"({"sets": {"tuned": [
+      {"plugin": "test.pd", "joints": ["x"], "parameters": {"kp": "abc"}}]}})");
+  auto registry = testing::test_registry();
+  PlantInfo info;
+  info.channels.push_back({"x", 10.0, -1.0, 1.0, 1e300});
+  try {
+    (void)load_bench_controllers({(tmp.path() / "run").string()}, *registry, info);
+    FAIL() << "a gain of \"abc\" was accepted";
+  } catch (const InputError& e) {
+    ASSERT_EQ(e.diagnostics().size(), 1u);
+    const auto& d = e.diagnostics()[0];
+    EXPECT_EQ(d.mark.file, summary.string());
+    EXPECT_EQ(d.key_path, "sets.tuned[0].parameters.kp");
+    EXPECT_NE(d.message.find("\"abc\""), std::string::npos) << d.message;
   }
 }
 

@@ -28,12 +28,14 @@ namespace fs = std::filesystem;
 namespace {
 
 void print_diagnostics(const InputError& e) {
-  for (const auto& d : e.diagnostics()) std::cerr << "error: " << d.str() << '\n';
+  for (const auto& d : e.diagnostics()) std::cerr << "error: " << terminal_safe(d.str()) << '\n';
   std::cerr << e.diagnostics().size() << " error(s)\n";
 }
 
 std::unique_ptr<Registry> load_registry(const GlobalOptions& g) {
-  auto registry = std::make_unique<Registry>(g.registry);
+  RegistryOptions options = g.registry;
+  options.probe_in_child = options.probe_in_child || g.isolate;  // run --isolate: loading too
+  auto registry = std::make_unique<Registry>(options);
   registry->discover();
   return registry;
 }
@@ -331,14 +333,15 @@ int cmd_run(const GlobalOptions& g, const std::string& spec_file, const std::str
   bool failed = false;
   try {
     Study study(spec, registry, options);
-    std::cerr << "simtune: running '" << spec.name << "' into " << options.out_dir.string() << '\n';
+    std::cerr << "simtune: running '" << terminal_safe(spec.name) << "' into "
+              << terminal_safe(options.out_dir.string()) << '\n';
     summary = study.run();
     failed = study.had_failures();
   } catch (const InputError& e) {
     print_diagnostics(e);
     return kExitBadInput;
   } catch (const RuntimeFailure& e) {
-    std::cerr << "error: " << e.what() << '\n';
+    std::cerr << "error: " << terminal_safe(e.what(), true) << '\n';
     return kExitFailed;
   }
   for (const auto& st : summary["stages"]) {
@@ -386,10 +389,14 @@ int cmd_run(const GlobalOptions& g, const std::string& spec_file, const std::str
     }
   }
   print_compare_table(summary["compare"]);
+  const auto calibration_episodes = summary.value("calibration_episodes", std::int64_t{0});
   std::cout << "\n"
-            << summary["trials"].get<std::int64_t>() << " trials in "
-            << format_number(summary["wall_seconds"].get<double>(), 4) << " s; results in "
-            << options.out_dir.string() << "\n";
+            << summary["trials"].get<std::int64_t>() << " trials"
+            << (calibration_episodes > 0
+                    ? " and " + std::to_string(calibration_episodes) + " calibration episodes"
+                    : std::string())
+            << " in " << format_number(summary["wall_seconds"].get<double>(), 4)
+            << " s; results in " << options.out_dir.string() << "\n";
   return failed ? kExitFailed : kExitOk;
 }
 
@@ -484,7 +491,7 @@ int cmd_bench(const GlobalOptions& g, const std::string& suite_file,
     print_diagnostics(e);
     return kExitBadInput;
   } catch (const RuntimeFailure& e) {
-    std::cerr << "error: " << e.what() << '\n';
+    std::cerr << "error: " << terminal_safe(e.what(), true) << '\n';
     return kExitFailed;
   }
   if (g.json) {

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "tables.hpp"
 #ifdef SIMTUNE_HAVE_MPI
 #include "exec/mpi_executor.hpp"
 #endif
@@ -111,8 +112,13 @@ int main(int argc, char** argv) {
     if (*bench)
       return cmd_bench(g, suite, controllers, baseline, out_dir, jobs, resume, trace_cases);
     if (*report) return cmd_report(g, dir);
+  } catch (const simtune::PluginLoadError& e) {
+    // A search path or plugin set-up that cannot be used (a relative SIMTUNE_PLUGIN_PATH entry,
+    // two plugins of one name): bad input, like a bad spec.
+    std::cerr << "error: " << terminal_safe(e.what(), true) << '\n';
+    return kExitBadInput;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << '\n';
+    std::cerr << "error: " << terminal_safe(e.what(), true) << '\n';
     return kExitFailed;
   }
   return kExitBadInput;

@@ -7,16 +7,32 @@
 
 namespace simtune::cli {
 
+std::string terminal_safe(const std::string& text, bool keep_newlines) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    if ((c < 0x20 && !(keep_newlines && ch == '\n')) || c == 0x7f) {
+      char escaped[5];
+      std::snprintf(escaped, sizeof escaped, "\\x%02x", c);
+      out += escaped;
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
+
 std::string Table::str() const {
   std::vector<std::size_t> width(header.size(), 0);
-  for (std::size_t c = 0; c < header.size(); ++c) width[c] = header[c].size();
+  for (std::size_t c = 0; c < header.size(); ++c) width[c] = terminal_safe(header[c]).size();
   for (const auto& r : rows)
     for (std::size_t c = 0; c < r.size() && c < width.size(); ++c)
-      width[c] = std::max(width[c], r[c].size());
+      width[c] = std::max(width[c], terminal_safe(r[c]).size());
   std::ostringstream out;
   auto line = [&](const std::vector<std::string>& cells) {
     for (std::size_t c = 0; c < width.size(); ++c) {
-      const std::string cell = c < cells.size() ? cells[c] : "";
+      const std::string cell = c < cells.size() ? terminal_safe(cells[c]) : "";
       const bool right = c < right_align.size() && right_align[c];
       const std::string pad(width[c] - cell.size(), ' ');
       out << (c ? "  " : "") << (right ? pad + cell : cell + (c + 1 < width.size() ? pad : ""));

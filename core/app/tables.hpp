@@ -13,6 +13,11 @@ struct Table {
 };
 
 std::string format_number(double v, int significant = 6);
+
+// Text from input files and plugins made safe for a terminal: control characters (escape
+// sequences, carriage returns, and newlines unless `keep_newlines`) are written as \xNN, so a
+// name cannot recolour, move the cursor or fake lines of output.
+std::string terminal_safe(const std::string& text, bool keep_newlines = false);
 std::string format_percent(double fraction);
 
 }  // namespace simtune::cli

@@ -104,6 +104,8 @@ class FaultyStudy : public ::testing::Test {
       r.runtime_error = e.what();
     }
     r.journal = testing::check_journal(out / "journal.sqlite");
+    if (std::ifstream in(out / "summary.json"); in && r.summary.is_null())
+      r.summary = nlohmann::json::parse(in, nullptr, false);
     return r;
   }
 
@@ -351,6 +353,18 @@ TEST_F(FaultyStudy, CalibrationFaultEndsTheStudyAndKeepsEarlierTrials) {
   EXPECT_NE(r.runtime_error->find("fault.controller"), std::string::npos) << *r.runtime_error;
   EXPECT_NE(r.runtime_error->find("no oscillation"), std::string::npos) << *r.runtime_error;
   expect_intact(r, 1);
+  // Issue 16, item 16: a failed calibration wrote no summary.json. It now holds the finished
+  // compare stage and the failed calibration with its error and episode count.
+  ASSERT_TRUE(r.summary.is_object()) << "no summary.json after a failed calibration";
+  EXPECT_TRUE(r.summary.value("failed", false));
+  ASSERT_EQ(r.summary["stages"].size(), 2u);
+  EXPECT_EQ(r.summary["stages"][0]["stage"], "compare");
+  EXPECT_TRUE(r.summary["stages"][1].value("failed", false));
+  EXPECT_NE(r.summary["stages"][1]["error"].get<std::string>().find("no oscillation"),
+            std::string::npos);
+  EXPECT_EQ(r.summary["calibration_episodes"], 2);  // fault.controller runs two, then throws
+  EXPECT_NE(r.runtime_error->find("after 2 calibration episodes"), std::string::npos)
+      << *r.runtime_error;
 }
 
 // ---- what only --isolate contains ----------------------------------------------------------

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <fstream>
 #include <random>
 #include <stdexcept>
 #include <thread>
@@ -77,12 +78,20 @@ class FaultyPlant final : public simtune::Plant {
     s.real("tau", 0.2, "time constant").with_unit("s").with_bounds(1e-3, 1e3);
     s.real("duration", 0.5, "episode length").with_unit("s").with_bounds(1e-3, 1e3);
     s.real("control_rate", 100.0, "control rate").with_unit("Hz").with_bounds(1.0, 1e4);
+    s.path("reference_file", std::string(),
+           "a file holding the reference as one number (a referenced input, like a scenario); "
+           "empty: reference 1");
     add_fault_parameters(
         s, {"constructor", "reset", "observe", "step", "episode_stats", "nan_state", "slow_step"});
     return s;
   }
   explicit FaultyPlant(const Parameters& p) : fault_(p), tau_(p.real("tau")) {
     fault_.maybe_throw("constructor");
+    if (const std::string& file = p.string("reference_file"); !file.empty()) {
+      std::ifstream in(file);
+      if (!(in >> reference_))
+        throw simtune::ParameterError("reference_file", "no number in " + file);
+    }
     info_.name = "fault.plant";
     info_.channels.push_back({"x", 10.0, -100.0, 100.0, 1e300});
     info_.control_period = 1.0 / p.real("control_rate");
@@ -99,7 +108,7 @@ class FaultyPlant final : public simtune::Plant {
     o.time = static_cast<double>(tick_) * info_.control_period;
     o.q[0] = fault_.fires("nan_state", tick_) ? std::nan("") : x_;
     o.qd[0] = 0;
-    o.q_ref[0] = 1.0;
+    o.q_ref[0] = reference_;
     o.qd_ref[0] = 0;
   }
   simtune::StepStatus step(std::span<const double> u) override {
@@ -118,6 +127,7 @@ class FaultyPlant final : public simtune::Plant {
  private:
   Fault fault_;
   double tau_;
+  double reference_ = 1.0;
   simtune::PlantInfo info_;
   double x_ = 0;
   std::int64_t tick_ = 0;
@@ -160,7 +170,11 @@ class FaultyController final : public simtune::Controller {
     out[0] = kp_;
   }
   bool needs_calibration() const override { return fault_.is("calibrate"); }
-  simtune::Calibration calibrate(simtune::Experiment&) override {
+  simtune::Calibration calibrate(simtune::Experiment& experiment) override {
+    // Two experiment episodes first, as a real calibration would run, then the fault.
+    auto plant = experiment.make_plant();
+    plant->reset(experiment.seed());
+    plant->reset(experiment.seed());
     fault_.maybe_throw("calibrate");
     return {params_, {}};
   }

@@ -6,6 +6,8 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
@@ -15,6 +17,12 @@
 #include "simtune/optimizer.hpp"
 
 namespace simtune::testing {
+
+// A file's bytes, to check that something was never modified.
+inline std::string bytes_of(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
 
 struct JournalRow {
   std::int64_t stage_index = 0;

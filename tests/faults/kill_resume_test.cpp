@@ -189,10 +189,7 @@ TEST(NoDataLost, TwentyKillsInARowThenResumeEqualsTheUninterruptedRun) {
   EXPECT_EQ(comparable_summary(dir), comparable_summary(tmp.path() / "ref")) << where;
 }
 
-std::string bytes_of(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using testing::bytes_of;
 
 TEST(NoDataLost, ForeignOrCorruptedJournalIsRefusedAndNeverModified) {
   testing::TempDir tmp;

@@ -13,6 +13,7 @@
 #include "exec/parallel.hpp"
 #include "params/params_json.hpp"
 #include "simtune/version.hpp"
+#include "spec/file_names.hpp"
 #include "store/journal.hpp"
 #include "store/summary_file.hpp"
 #include "store/trial_record.hpp"
@@ -120,6 +121,10 @@ Suite load_suite(const fs::path& file_in, const Registry& registry) {
         {mark_of(root["suite_version"].IsDefined() ? root["suite_version"] : root, file),
          "suite_version", "expected suite_version: 1"});
   suite.name = root["name"].IsDefined() ? root["name"].Scalar() : suite.file.stem().string();
+  if (const std::string why = file_name_problem(suite.name); !why.empty())
+    problems.push_back(
+        {mark_of(root["name"].IsDefined() ? root["name"] : root, file), "name",
+         file_name_error("a suite's name (the suite file's name when 'name' is not given)", why)});
   if (root["description"].IsDefined()) suite.description = root["description"].Scalar();
   if (root["seed"].IsDefined() && !YAML::convert<std::uint64_t>::decode(root["seed"], suite.seed))
     problems.push_back({mark_of(root["seed"], file), "seed",
@@ -220,16 +225,16 @@ Suite load_suite(const fs::path& file_in, const Registry& registry) {
   try {
     suite.plant.record = &registry.find(SIMTUNE_KIND_PLANT, suite.plant.plugin);
   } catch (const PluginLoadError& e) {
-    throw InputError(
-        {{suite.plant.mark, "plant.plugin",
-          "unknown plant plugin '" + suite.plant.plugin + "'; available: " + e.available}});
+    throw InputError({{suite.plant.mark, "plant.plugin",
+                       "unknown plant plugin '" + suite.plant.plugin +
+                           "'; available: " + e.available + registry.refused_libraries()}});
   }
   try {
     suite.objective.record = &registry.find(SIMTUNE_KIND_OBJECTIVE, suite.objective.plugin);
   } catch (const PluginLoadError& e) {
-    throw InputError(
-        {{suite.objective.mark, "objective.plugin",
-          "unknown objective plugin '" + suite.objective.plugin + "'; available: " + e.available}});
+    throw InputError({{suite.objective.mark, "objective.plugin",
+                       "unknown objective plugin '" + suite.objective.plugin +
+                           "'; available: " + e.available + registry.refused_libraries()}});
   }
   suite.objective.params =
       read_parameters(suite.objective, suite.objective.record->schema, suite.dir, problems);
@@ -381,10 +386,21 @@ nlohmann::json run_bench(const Suite& suite, const std::vector<BenchEntry>& entr
   for (const auto& e : entries) names += e.set.name + ";";
   const std::string key = fnv1a_hex(suite.hash + names);
   const fs::path journal_file = options.out_dir / "journal.sqlite";
-  Journal journal = options.resume ? Journal::resume(journal_file, key, suite.seed, "bench")
-                                   : Journal::create(journal_file, key, suite.seed, "bench");
-
+  const RunFolderLock lock(options.out_dir);
   const std::vector<Spec> specs = suite_case_specs(suite);
+  std::vector<InputComponent> components = {
+      {"objective", suite.objective.record, &suite.objective.params}};
+  for (const Spec& s : specs)
+    components.push_back({s.plant.key_path, s.plant.record, &s.plant.params});
+  for (const auto& e : entries)
+    for (std::size_t i = 0; i < e.set.members.size(); ++i)
+      components.push_back({"sets." + e.set.name + "[" + std::to_string(i) + "]",
+                            e.set.members[i].record, &e.set.members[i].params});
+  Journal journal =
+      options.resume
+          ? Journal::resume(journal_file, key, suite.seed, "bench", input_fingerprints(components))
+          : Journal::create(journal_file, key, suite.seed, "bench", input_fingerprints(components));
+
   std::vector<std::unique_ptr<TrialFactory>> factories;
   for (const Spec& s : specs) factories.push_back(std::make_unique<TrialFactory>(s, registry));
   const PlantInfo& info = factories.front()->plant_info();

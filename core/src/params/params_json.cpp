@@ -22,14 +22,15 @@ nlohmann::json to_json(const Parameters& params) {
 }
 
 Parameters parameters_from_json(const nlohmann::json& object, const Schema& schema,
-                                const std::string& origin) {
+                                const std::string& origin, const std::string& key_prefix) {
   std::vector<Diagnostic> problems;
   Parameters given;
-  if (!object.is_object()) throw InputError({{{origin, 0, 0}, "", "expected a JSON object"}});
+  const SourceMark mark{origin, 0, 0};
+  if (!object.is_object()) throw InputError({{mark, key_prefix, "expected a JSON object"}});
   for (const auto& [name, v] : object.items()) {
     const ParamSpec* spec = schema.find(name);
     if (!spec) {
-      problems.push_back({{origin, 0, 0}, name, "unknown parameter"});
+      problems.push_back({mark, key_prefix + name, "unknown parameter"});
       continue;
     }
     Value value;
@@ -61,16 +62,23 @@ Parameters parameters_from_json(const nlohmann::json& object, const Schema& sche
       }
     } catch (const nlohmann::json::exception&) {
       problems.push_back(
-          {{origin, 0, 0},
-           name,
+          {mark, key_prefix + name,
            std::string("expected ") + to_string(spec->type) + ", found " + v.dump()});
       continue;
     }
     if (v.is_null() && !spec->required()) continue;
-    given.set(name, std::move(value));
+    given.set(name, std::move(value), mark);
   }
   if (!problems.empty()) throw InputError(std::move(problems));
-  return complete(schema, std::move(given));
+  try {
+    return complete(schema, std::move(given), key_prefix);
+  } catch (const InputError& e) {
+    // Values out of bounds, missing required keys: located in the file they came from.
+    std::vector<Diagnostic> located = e.diagnostics();
+    for (auto& d : located)
+      if (d.mark.file.empty()) d.mark = mark;
+    throw InputError(std::move(located));
+  }
 }
 
 }  // namespace simtune

@@ -10,8 +10,10 @@ namespace simtune {
 
 SIMTUNE_API nlohmann::json to_json(const Value& value);
 SIMTUNE_API nlohmann::json to_json(const Parameters& params);
-// Reads values back with the schema's types; throws InputError naming `origin` and the key.
+// Reads values back with the schema's types; throws InputError naming `origin` (the file) and
+// the key path, `key_prefix` + the parameter's name ("sets.tuned[0].parameters.kp").
 SIMTUNE_API Parameters parameters_from_json(const nlohmann::json& object, const Schema& schema,
-                                            const std::string& origin);
+                                            const std::string& origin,
+                                            const std::string& key_prefix = "");
 
 }  // namespace simtune

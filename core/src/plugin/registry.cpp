@@ -1,12 +1,17 @@
 #include "plugin/registry.hpp"
 
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <boost/dll/runtime_symbol_info.hpp>
 #include <boost/dll/shared_library.hpp>
+#include <cerrno>
+#include <cmath>
+#include <csignal>
 #include <cstdlib>
+#include <cstring>
 #include <sstream>
 
 namespace simtune {
@@ -41,6 +46,43 @@ std::string describe_load_error(const std::string& reason, const std::string& re
 }
 }  // namespace
 
+namespace {
+
+constexpr std::uint32_t kMaxEntries = 10000;
+constexpr std::size_t kMaxNameLength = 200;
+
+// Why `name` cannot name a plugin or a parameter, or "": names appear in specs, tables and file
+// names, so they are printable ASCII without spaces.
+std::string name_problem(const char* name) {
+  const std::size_t length = std::strlen(name);
+  if (length == 0) return "it is empty";
+  if (length > kMaxNameLength) return "it is longer than 200 characters";
+  for (std::size_t i = 0; i < length; ++i) {
+    const auto c = static_cast<unsigned char>(name[i]);
+    if (c <= 0x20 || c >= 0x7f)
+      return "character " + std::to_string(i) + " (code " + std::to_string(c) +
+             ") is not printable ASCII";
+  }
+  return "";
+}
+
+}  // namespace
+
+std::string plugin_name_problem(const char* name) { return name_problem(name); }
+
+std::string schema_problem(const Schema& schema) {
+  for (const auto& p : schema.params()) {
+    if (const std::string why = name_problem(p.name.c_str()); !why.empty())
+      return "a parameter name is invalid: " + why;
+    if ((p.min && std::isnan(*p.min)) || (p.max && std::isnan(*p.max)) ||
+        (p.min && p.max && *p.min > *p.max))
+      return "parameter '" + p.name + "' has bounds that contain no value";
+    if (p.type == ParamType::kEnum && p.allowed.empty())
+      return "choice parameter '" + p.name + "' allows no value";
+  }
+  return "";
+}
+
 PluginLoadError::PluginLoadError(std::string reason_, std::string requested_, std::string file_,
                                  std::string available_)
     : std::runtime_error(describe_load_error(reason_, requested_, file_, available_)),
@@ -63,8 +105,13 @@ std::vector<SearchDir> Registry::search_dirs() const {
     if (const char* env = std::getenv("SIMTUNE_PLUGIN_PATH")) {
       std::stringstream in(env);
       std::string part;
-      while (std::getline(in, part, ':'))
-        if (!part.empty()) dirs.push_back({fs::path(part), "SIMTUNE_PLUGIN_PATH"});
+      while (std::getline(in, part, ':')) {
+        if (part.empty()) continue;
+        // A relative entry would depend on the current folder ("." runs whatever library the
+        // current folder holds): refused, see check_environment().
+        if (fs::path(part).is_relative()) continue;
+        dirs.push_back({fs::path(part), "SIMTUNE_PLUGIN_PATH"});
+      }
     }
   }
   if (options_.use_default_dirs) {
@@ -87,26 +134,74 @@ std::vector<SearchDir> Registry::search_dirs() const {
   return dirs;
 }
 
+namespace {
+
+// Why `p` (one component of a plugin's path) lets someone else replace the code, or "".
+std::string unsafe_component(const fs::path& p) {
+  struct stat st {};
+  if (::lstat(p.c_str(), &st) != 0) return "";
+  if (S_ISLNK(st.st_mode)) {
+    // A symlink's own mode means nothing; who owns it does (only its owner can re-point it).
+  } else if ((st.st_mode & S_IWOTH) && !(S_ISDIR(st.st_mode) && (st.st_mode & S_ISVTX))) {
+    // A sticky world-writable folder (/tmp) lets nobody replace what they do not own; the next
+    // component's owner is checked next.
+    return "'" + p.string() +
+           "' is world-writable (anyone could replace the code); fix its permissions (chmod o-w) "
+           "or pass --allow-unsafe-plugins";
+  }
+  if (st.st_uid != ::getuid() && st.st_uid != 0)
+    return "'" + p.string() + "' is owned by user id " + std::to_string(st.st_uid) +
+           ", not by you or root; pass --allow-unsafe-plugins to accept it";
+  return "";
+}
+
+// Every folder from the root down to `path`, and `path` itself.
+std::vector<fs::path> chain_of(const fs::path& path) {
+  std::vector<fs::path> out;
+  fs::path prefix;
+  for (const auto& part : path) {
+    prefix /= part;
+    out.push_back(prefix);
+  }
+  return out;
+}
+
+}  // namespace
+
 void Registry::check_file_safety(const fs::path& file) const {
   if (options_.allow_unsafe) return;
-  for (const fs::path& p : {file, file.parent_path()}) {
-    struct stat st {};
-    if (::stat(p.c_str(), &st) != 0) continue;
-    if (st.st_mode & S_IWOTH)
-      throw PluginLoadError(
-          "refusing to load: '" + p.string() +
-              "' is world-writable (anyone could replace the code); fix its permissions "
-              "(chmod o-w) or pass --allow-unsafe-plugins",
-          "", file.string(), "");
-    if (st.st_uid != ::getuid() && st.st_uid != 0)
-      throw PluginLoadError("refusing to load: '" + p.string() + "' is owned by user id " +
-                                std::to_string(st.st_uid) +
-                                ", not by you or root; pass --allow-unsafe-plugins to accept it",
-                            "", file.string(), "");
+  std::error_code ec;
+  // The path as found (through any symlinks) and the file it resolves to: every component of
+  // both, so a symlink in a world-writable folder, or a link to such a place, is refused.
+  const fs::path as_found = fs::absolute(file, ec).lexically_normal();
+  const fs::path resolved = fs::canonical(file, ec);
+  std::vector<fs::path> components = chain_of(as_found);
+  if (!ec)
+    for (const auto& p : chain_of(resolved)) components.push_back(p);
+  for (const auto& p : components) {
+    const std::string why = unsafe_component(p);
+    if (!why.empty()) throw PluginLoadError("refusing to load: " + why, "", file.string(), "");
+  }
+}
+
+void Registry::check_environment() const {
+  if (!options_.use_environment) return;
+  const char* env = std::getenv("SIMTUNE_PLUGIN_PATH");
+  if (env == nullptr) return;
+  std::stringstream in(env);
+  std::string part;
+  while (std::getline(in, part, ':')) {
+    if (!part.empty() && fs::path(part).is_relative())
+      throw PluginLoadError("SIMTUNE_PLUGIN_PATH entry '" + part +
+                                "' is a relative folder; it would load whatever the current "
+                                "folder holds. Give absolute folders (e.g. \"$PWD/" +
+                                part + "\") or use --plugin-path",
+                            "", "", "");
   }
 }
 
 void Registry::discover() {
+  check_environment();
   for (const auto& dir : search_dirs()) {
     std::error_code ec;
     if (!fs::is_directory(dir.path, ec)) continue;
@@ -119,6 +214,7 @@ void Registry::discover() {
     std::sort(files.begin(), files.end());
     for (const auto& f : files) {
       try {
+        if (options_.probe_in_child) probe_in_child(f);
         load_file(f);
       } catch (const PluginLoadError& e) {
         if (e.reason.rfind("duplicate", 0) == 0) throw;
@@ -134,8 +230,8 @@ void Registry::load_file(const fs::path& file_in) {
     throw PluginLoadError("plugin file does not exist", "", file_in.string(), "");
   const fs::path file = fs::canonical(file_in, ec);
   if (std::find(loaded_files_.begin(), loaded_files_.end(), file.string()) != loaded_files_.end())
-    return;  // the same library reached through two search paths
-  check_file_safety(file);
+    return;                    // the same library reached through two search paths
+  check_file_safety(file_in);  // the path as found, symlinks included, and what it resolves to
 
   auto lib = std::make_shared<boost::dll::shared_library>();
   try {
@@ -171,13 +267,26 @@ void Registry::load_file(const fs::path& file_in) {
         "", file.string(), "");
   if (m->entry_count > 0 && m->entries == nullptr)
     throw PluginLoadError("manifest lists entries but gives no table", "", file.string(), "");
+  if (m->entry_count > kMaxEntries)
+    throw PluginLoadError("manifest lists " + std::to_string(m->entry_count) +
+                              " entries; at most " + std::to_string(kMaxEntries) +
+                              " are accepted (a garbage manifest?)",
+                          "", file.string(), "");
 
   std::vector<PluginRecord> fresh;
   for (std::uint32_t i = 0; i < m->entry_count; ++i) {
     const simtune_entry_v1& e = m->entries[i];
+    const std::string entry = "manifest entry " + std::to_string(i);
     if (e.name == nullptr || e.create == nullptr || e.destroy == nullptr || e.schema == nullptr)
-      throw PluginLoadError("manifest entry " + std::to_string(i) + " is incomplete", "",
+      throw PluginLoadError(entry + " is incomplete (a null name, schema, create or destroy)", "",
                             file.string(), "");
+    if (e.kind < SIMTUNE_KIND_PLANT || e.kind > SIMTUNE_KIND_PROBLEM)
+      throw PluginLoadError(entry + " has kind " + std::to_string(e.kind) +
+                                "; allowed: 1 plant, 2 controller, 3 objective, 4 optimizer, "
+                                "5 problem",
+                            "", file.string(), "");
+    if (const std::string why = plugin_name_problem(e.name); !why.empty())
+      throw PluginLoadError(entry + " has an invalid name: " + why, "", file.string(), "");
     PluginRecord r;
     r.kind = e.kind;
     r.name = e.name;
@@ -192,6 +301,9 @@ void Registry::load_file(const fs::path& file_in) {
       throw PluginLoadError(std::string("the schema of '") + r.name + "' threw: " + ex.what(),
                             r.name, file.string(), "");
     }
+    if (const std::string why = schema_problem(r.schema); !why.empty())
+      throw PluginLoadError("the schema of '" + r.name + "' is invalid: " + why, r.name,
+                            file.string(), "");
     for (const auto& other : records_) {
       if (other.kind == r.kind && other.name == r.name)
         throw PluginLoadError("duplicate " + std::string(kind_name(r.kind)) + " plugin name '" +
@@ -204,6 +316,31 @@ void Registry::load_file(const fs::path& file_in) {
   libraries_.push_back(std::move(lib));
   loaded_files_.push_back(file.string());
   for (auto& r : fresh) records_.push_back(std::move(r));
+}
+
+void Registry::probe_in_child(const fs::path& file) const {
+  // Load the library in a child first: a manifest or schema function that crashes ends only the
+  // child, and the library is refused instead of taking the process down (`run --isolate`).
+  const pid_t pid = ::fork();
+  if (pid < 0) return;  // no child: load in-process as without isolation
+  if (pid == 0) {
+    try {
+      Registry probe(options_);
+      probe.load_file(file);
+    } catch (...) {
+      // A refusal: the parent loads the file again and records the reason.
+    }
+    ::_exit(0);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFSIGNALED(status))
+    throw PluginLoadError(std::string("refusing to load: the library crashed while it was being "
+                                      "loaded and checked in a child process (signal ") +
+                              std::to_string(WTERMSIG(status)) + ", " +
+                              ::strsignal(WTERMSIG(status)) + ")",
+                          "", file.string(), "");
 }
 
 const PluginRecord* Registry::find_any(const std::string& name) const {
@@ -226,8 +363,14 @@ const PluginRecord& Registry::find(std::uint32_t kind, const std::string& name) 
   for (const auto& d : search_dirs())
     searched += "\n    " + d.path.string() + " (" + d.origin + ")";
   if (!searched.empty()) reason += "\n  searched:" + searched;
-  for (const auto& p : problems_) reason += "\n  could not load " + p.file + ": " + p.reason;
+  reason += refused_libraries();
   throw PluginLoadError(reason, name, "", available);
+}
+
+std::string Registry::refused_libraries() const {
+  std::string out;
+  for (const auto& p : problems_) out += "\n  could not load " + p.file + ": " + p.reason;
+  return out;
 }
 
 }  // namespace simtune

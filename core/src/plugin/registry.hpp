@@ -49,7 +49,13 @@ struct RegistryOptions {
   bool use_environment = true;            // SIMTUNE_PLUGIN_PATH (colon-separated)
   bool use_default_dirs = true;           // build tree / install prefix next to the binary
   bool allow_unsafe = false;              // accept world-writable or foreign-owned plugin files
+  bool probe_in_child = false;            // load each library in a child first (run --isolate)
 };
+
+// Why a name from a plugin's manifest cannot be used (empty, too long, not printable ASCII), or "".
+SIMTUNE_API std::string plugin_name_problem(const char* name);
+// Why a schema from a plugin cannot be used (unusable parameter names, empty bounds), or "".
+SIMTUNE_API std::string schema_problem(const Schema& schema);
 
 class SIMTUNE_API Registry {
  public:
@@ -73,14 +79,22 @@ class SIMTUNE_API Registry {
   [[nodiscard]] const PluginRecord& find(std::uint32_t kind, const std::string& name) const;
   [[nodiscard]] const PluginRecord* find_any(const std::string& name) const;
 
+  // Lines naming each library that was refused and why ("" when none): for lookup errors.
+  [[nodiscard]] std::string refused_libraries() const;
+
   template <class T>
   [[nodiscard]] Instance<T> create(const PluginRecord& record, const Parameters& params) const {
     void* raw = record.entry->create(&params);
+    if (raw == nullptr)
+      throw std::runtime_error("plugin '" + record.name + "' (" + record.library +
+                               ") returned no object from create()");
     return Instance<T>(static_cast<T*>(raw), PluginDeleter{record.entry->destroy});
   }
 
  private:
   void check_file_safety(const std::filesystem::path& file) const;
+  void check_environment() const;  // throws on a relative SIMTUNE_PLUGIN_PATH entry
+  void probe_in_child(const std::filesystem::path& file) const;
   RegistryOptions options_;
   std::vector<std::shared_ptr<boost::dll::shared_library>> libraries_;  // never unloaded early
   std::vector<PluginRecord> records_;

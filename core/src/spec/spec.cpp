@@ -4,6 +4,8 @@
 #include <set>
 #include <sstream>
 
+#include "spec/file_names.hpp"
+
 namespace simtune {
 
 namespace fs = std::filesystem;
@@ -227,6 +229,9 @@ Spec load_spec(const fs::path& file_in) {
                   std::to_string(kSpecVersion));
   }
   spec.name = r.scalar(root, "name", "", false).value_or(spec.file.stem().string());
+  if (const std::string why = file_name_problem(spec.name); !why.empty())
+    r.error(root["name"].IsDefined() ? root["name"] : root, "name",
+            file_name_error("a spec's name (the spec file's name when 'name' is not given)", why));
   spec.description = r.scalar(root, "description", "", false).value_or("");
   if (auto s = r.number<std::uint64_t>(root, "seed", "", false, "a non-negative integer"))
     spec.seed = *s;
@@ -272,6 +277,8 @@ Spec load_spec(const fs::path& file_in) {
       set.name = it->first.Scalar();
       set.mark = mark_of(it->first, file);
       const std::string path = "controllers." + set.name;
+      if (const std::string why = file_name_problem(set.name); !why.empty())
+        r.error(it->first, path, file_name_error("a controller set's name", why));
       YAML::Node list = it->second;
       if (list.IsMap()) {  // a single controller without a list
         YAML::Node seq(YAML::NodeType::Sequence);
@@ -358,6 +365,9 @@ Spec load_spec(const fs::path& file_in) {
           check_set(s["from"], path + ".from", st.from);
         }
         st.output = r.scalar(s, "as", path, false).value_or("tuned");
+        if (const std::string why = file_name_problem(st.output); !why.empty())
+          r.error(s["as"].IsDefined() ? s["as"] : s, path + ".as",
+                  file_name_error("a controller set's name", why));
         if (known_sets.count(st.output) && st.output != st.from)
           r.error(
               s["as"].IsDefined() ? s["as"] : s, path + ".as",
@@ -507,12 +517,16 @@ Parameters read_parameters(const ComponentSpec& component, const Schema& schema,
         fs::path p = node.Scalar();
         if (!p.empty() && p.is_relative()) p = (base_dir / p).lexically_normal();
         std::error_code ec;
-        if (!node.Scalar().empty() && !fs::exists(p, ec)) {
+        if (!node.Scalar().empty() && !fs::exists(fs::status(p, ec))) {
+          // ec says why when there is more to say than "not there" (a symlink loop, no access).
+          const std::string why = ec && ec != std::errc::no_such_file_or_directory
+                                      ? "cannot use " + p.string() + ": " + ec.message()
+                                      : "file not found: " + p.string();
           problems.push_back({mark, prefix + name,
-                              "file not found: " + p.string() +
-                                  " (relative paths are resolved against "
-                                  "the spec file's folder " +
+                              why +
+                                  " (relative paths are resolved against the spec file's folder " +
                                   base_dir.string() + ")"});
+          given.set(name, p.string(), mark);  // reported: not "required parameter is missing" too
           continue;
         }
         value = node.Scalar().empty() ? std::string() : p.string();
@@ -584,7 +598,7 @@ void validate_component(ComponentSpec& c, std::uint32_t kind, const Registry& re
   } catch (const PluginLoadError& e) {
     problems.push_back({c.mark, c.key_path + ".plugin",
                         "unknown " + std::string(kind_name(kind)) + " plugin '" + c.plugin +
-                            "'; available: " + e.available});
+                            "'; available: " + e.available + registry.refused_libraries()});
     return;
   }
   c.params = read_parameters(c, c.record->schema, base_dir, problems);

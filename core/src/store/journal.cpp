@@ -1,8 +1,18 @@
 #include "store/journal.hpp"
 
+#include <fcntl.h>
 #include <sqlite3.h>
+#include <sys/file.h>
+#include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "plugin/registry.hpp"
 #include "simtune/error.hpp"
+#include "spec/spec.hpp"
 
 namespace simtune {
 
@@ -10,7 +20,8 @@ namespace fs = std::filesystem;
 
 namespace {
 constexpr const char* kFormat = "simtune-journal";
-constexpr const char* kFormatVersion = "1";
+// 2: the meta table records the input fingerprints ("inputs").
+constexpr const char* kFormatVersion = "2";
 
 [[noreturn]] void fail(const fs::path& file, const std::string& what) {
   throw RuntimeFailure("journal " + file.string() + ": " + what);
@@ -52,7 +63,19 @@ sqlite3* open_db(const fs::path& file, int flags) {
   return db;
 }
 
-TrialRecord read_trial(Statement& s) {
+// A JSON column of a row; a value that does not parse (a corrupted journal) is refused naming
+// the file, the column and the row, instead of surfacing later as a raw JSON exception.
+nlohmann::json parse_column(Statement& s, int column, const char* name, const fs::path& file) {
+  nlohmann::json value = nlohmann::json::parse(s.column_text(column), nullptr, false);
+  if (value.is_discarded())
+    fail(file, std::string("is corrupted: the ") + name + " of a recorded trial (stage " +
+                   std::to_string(sqlite3_column_int64(s.get(), 0)) + ", trial " +
+                   std::to_string(sqlite3_column_int64(s.get(), 2)) +
+                   ") is not valid JSON; refusing to use it (start a new run)");
+  return value;
+}
+
+TrialRecord read_trial(Statement& s, const fs::path& file) {
   TrialRecord r;
   r.stage_index = sqlite3_column_int64(s.get(), 0);
   r.stage = s.column_text(1);
@@ -60,12 +83,12 @@ TrialRecord read_trial(Statement& s) {
   r.joint = s.column_text(3);
   r.controller_set = s.column_text(4);
   r.case_name = s.column_text(5);
-  r.parameters = nlohmann::json::parse(s.column_text(6), nullptr, false);
+  r.parameters = parse_column(s, 6, "parameters", file);
   r.ok = sqlite3_column_int64(s.get(), 7) != 0;
   r.cost = sqlite3_column_double(s.get(), 8);
   r.reason = s.column_text(9);
   r.message = s.column_text(10);
-  r.metrics = nlohmann::json::parse(s.column_text(11), nullptr, false);
+  r.metrics = parse_column(s, 11, "metrics", file);
   r.wall_seconds = sqlite3_column_double(s.get(), 12);
   return r;
 }
@@ -73,7 +96,87 @@ TrialRecord read_trial(Statement& s) {
 constexpr const char* kTrialColumns =
     "stage_index, stage, trial, joint, controller_set, case_name, parameters, ok, cost, reason, "
     "message, metrics, wall_seconds";
+// Refuses to resume when a recorded input differs from today's: a file or plugin library that
+// changed, one the run did not use, one it used that the spec no longer names.
+void check_inputs(const fs::path& file, const nlohmann::json& recorded,
+                  const nlohmann::json& current) {
+  if (!recorded.is_object())
+    fail(file, "is corrupted: its record of the input files is not valid JSON");
+  const auto describe = [](const std::string& label, const nlohmann::json& v) {
+    return label + " (" + v.value("file", std::string("?")) + ")";
+  };
+  for (const auto& [label, now] : current.items()) {
+    if (!recorded.contains(label))
+      fail(file, "was written by a run that did not use " + describe(label, now) +
+                     "; resume with the spec the run started with, or start a new run");
+    const auto& then = recorded[label];
+    if (then != now) {
+      std::string what =
+          then.value("file", std::string()) != now.value("file", std::string())
+              ? "now names another file (the run used " + then.value("file", std::string("?")) + ")"
+              : "changed since the run started";
+      fail(file, describe(label, now) + " " + what +
+                     "; the recorded trials came from the old one and would not match new "
+                     "ones. Restore it, or start a new run (without --resume or with another "
+                     "--out)");
+    }
+  }
+  for (const auto& [label, then] : recorded.items())
+    if (!current.contains(label))
+      fail(file, "was written by a run that also used " + describe(label, then) +
+                     ", which this spec no longer names; resume with the spec the run started "
+                     "with, or start a new run");
+}
+
+std::string file_hash(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return "unreadable";
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return fnv1a_hex(bytes.str());
+}
+
 }  // namespace
+
+nlohmann::json input_fingerprints(const std::vector<InputComponent>& components) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const InputComponent& c : components) {
+    if (c.record == nullptr || c.params == nullptr) continue;
+    const PluginRecord& r = *c.record;
+    out["plugin " + r.name] = {
+        {"file", r.library}, {"version", r.version}, {"hash", file_hash(r.library)}};
+    for (const auto& [name, entry] : c.params->entries()) {
+      const ParamSpec* p = r.schema.find(name);
+      if (p == nullptr || p->type != ParamType::kPath) continue;
+      const auto* value = std::get_if<std::string>(&entry.value);
+      if (value == nullptr || value->empty()) continue;
+      out[c.key_path + "." + name] = {{"file", *value}, {"hash", file_hash(*value)}};
+    }
+  }
+  return out;
+}
+
+RunFolderLock::RunFolderLock(const fs::path& dir) {
+  const fs::path file = dir / ".simtune.lock";
+  fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0)
+    throw RuntimeFailure("cannot open the run folder's lock " + file.string() + ": " +
+                         std::strerror(errno));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int error = errno;
+    ::close(fd_);
+    fd_ = -1;
+    if (error == EWOULDBLOCK)
+      throw RuntimeFailure("another simtune process is writing into " + dir.string() +
+                           " (it holds " + file.string() +
+                           "); wait for it to finish, or use another --out folder");
+    throw RuntimeFailure("cannot lock " + file.string() + ": " + std::strerror(error));
+  }
+}
+
+RunFolderLock::~RunFolderLock() {
+  if (fd_ >= 0) ::close(fd_);  // releases the lock
+}
 
 Journal::Journal(fs::path file, sqlite3* db) : file_(std::move(file)), db_(db) {}
 Journal::Journal(Journal&& other) noexcept : file_(std::move(other.file_)), db_(other.db_) {
@@ -93,7 +196,7 @@ void Journal::exec(const std::string& sql) const {
 }
 
 Journal Journal::create(const fs::path& file, const std::string& spec_hash, std::uint64_t seed,
-                        const std::string& kind) {
+                        const std::string& kind, const nlohmann::json& inputs) {
   std::error_code ec;
   if (fs::exists(file, ec))
     fail(file,
@@ -120,11 +223,10 @@ Journal Journal::create(const fs::path& file, const std::string& spec_hash, std:
         "entry));");
     {
       Statement s(j.db_, "INSERT INTO meta(key, value) VALUES (?, ?)", partial);
-      const std::pair<std::string, std::string> meta[] = {{"format", kFormat},
-                                                          {"format_version", kFormatVersion},
-                                                          {"spec_hash", spec_hash},
-                                                          {"seed", std::to_string(seed)},
-                                                          {"kind", kind}};
+      const std::pair<std::string, std::string> meta[] = {
+          {"format", kFormat},      {"format_version", kFormatVersion},
+          {"spec_hash", spec_hash}, {"seed", std::to_string(seed)},
+          {"kind", kind},           {"inputs", inputs.dump()}};
       for (const auto& [k, v] : meta) {
         sqlite3_reset(s.get());
         s.text(1, k);
@@ -142,10 +244,17 @@ Journal Journal::create(const fs::path& file, const std::string& spec_hash, std:
 }
 
 Journal Journal::resume(const fs::path& file, const std::string& spec_hash, std::uint64_t seed,
-                        const std::string& kind) {
+                        const std::string& kind, const nlohmann::json& inputs) {
   std::error_code ec;
   if (!fs::exists(file, ec))
     fail(file, "does not exist; nothing to resume (start without --resume)");
+  // SQLite opens a read-only file and only fails at the first read, with a message that would
+  // make the journal look foreign: say what it is.
+  for (const fs::path& p : {file, file.parent_path()})
+    if (::access(p.c_str(), W_OK) != 0)
+      fail(file, "cannot be resumed: '" + p.string() + "' is not writable (" +
+                     std::strerror(errno) +
+                     "); --resume writes into the run folder: make it writable or copy the run");
   Journal j(file, open_db(file, SQLITE_OPEN_READWRITE));
   std::map<std::string, std::string> meta;
   {
@@ -174,6 +283,7 @@ Journal Journal::resume(const fs::path& file, const std::string& spec_hash, std:
                    spec_hash + "); resume with the same spec file or start a new run");
   if (meta["seed"] != std::to_string(seed))
     fail(file, "was written with seed " + meta["seed"] + ", not " + std::to_string(seed));
+  check_inputs(file, nlohmann::json::parse(meta["inputs"], nullptr, false), inputs);
   j.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
   return j;
 }
@@ -222,7 +332,7 @@ std::optional<TrialRecord> Journal::find(std::int64_t stage_index, const std::st
   s.integer(3, trial);
   s.text(4, case_name);
   s.text(5, controller_set);
-  if (sqlite3_step(s.get()) == SQLITE_ROW) return read_trial(s);
+  if (sqlite3_step(s.get()) == SQLITE_ROW) return read_trial(s, file_);
   return std::nullopt;
 }
 
@@ -231,7 +341,7 @@ std::vector<TrialRecord> Journal::trials() const {
   const std::string sql = std::string("SELECT ") + kTrialColumns + " FROM trials ORDER BY id";
   Statement s(db_, sql.c_str(), file_);
   std::vector<TrialRecord> out;
-  while (sqlite3_step(s.get()) == SQLITE_ROW) out.push_back(read_trial(s));
+  while (sqlite3_step(s.get()) == SQLITE_ROW) out.push_back(read_trial(s, file_));
   return out;
 }
 
@@ -267,8 +377,14 @@ std::optional<nlohmann::json> Journal::find_calibration(std::int64_t stage_index
   s.integer(1, stage_index);
   s.text(2, controller_set);
   s.integer(3, entry);
-  if (sqlite3_step(s.get()) == SQLITE_ROW)
-    return nlohmann::json::parse(s.column_text(0), nullptr, false);
+  if (sqlite3_step(s.get()) == SQLITE_ROW) {
+    nlohmann::json result = nlohmann::json::parse(s.column_text(0), nullptr, false);
+    if (result.is_discarded())
+      fail(file_, "is corrupted: the calibration of set '" + controller_set + "' (stage " +
+                      std::to_string(stage_index) +
+                      ") is not valid JSON; refusing to use it (start a new run)");
+    return result;
+  }
   return std::nullopt;
 }
 

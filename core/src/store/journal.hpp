@@ -32,15 +32,48 @@ struct TrialRecord {
   double wall_seconds = 0;
 };
 
+struct PluginRecord;
+class Parameters;
+
+// A component of a run as the fingerprints see it: where it is in the spec, its plugin, its
+// validated parameters.
+struct InputComponent {
+  std::string key_path;
+  const PluginRecord* record = nullptr;
+  const Parameters* params = nullptr;
+};
+
+// Fingerprints of what determines a result besides the spec or suite text: every file that a
+// component's parameters name (the plant's model and scenario, ...) and every plugin library a
+// component comes from (name, version, file), each by content hash. Recorded in the journal,
+// compared on resume.
+SIMTUNE_API nlohmann::json input_fingerprints(const std::vector<InputComponent>& components);
+
+// An exclusive lock (flock) on a run folder, held while a run or bench writes into it, so that a
+// second process (a concurrent run or --resume into the same folder) is refused, not interleaved.
+class SIMTUNE_API RunFolderLock {
+ public:
+  explicit RunFolderLock(const std::filesystem::path& dir);  // throws RuntimeFailure if held
+  ~RunFolderLock();
+  RunFolderLock(const RunFolderLock&) = delete;
+  RunFolderLock& operator=(const RunFolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 class SIMTUNE_API Journal {
  public:
-  // Creates a new journal; refuses to touch an existing file.
+  // Creates a new journal; refuses to touch an existing file. `inputs` is input_fingerprints().
   static Journal create(const std::filesystem::path& file, const std::string& spec_hash,
-                        std::uint64_t seed, const std::string& kind);
+                        std::uint64_t seed, const std::string& kind,
+                        const nlohmann::json& inputs = nlohmann::json::object());
   // Opens an existing journal to continue a run; checks that it is a simtune journal of the same
-  // spec and seed. A corrupted or foreign file is refused with a clear message, never modified.
+  // spec, seed and inputs (a changed scenario, model or plugin library is refused naming it). A
+  // corrupted, foreign or read-only file is refused with a clear message, never modified.
   static Journal resume(const std::filesystem::path& file, const std::string& spec_hash,
-                        std::uint64_t seed, const std::string& kind);
+                        std::uint64_t seed, const std::string& kind,
+                        const nlohmann::json& inputs = nlohmann::json::object());
   Journal(Journal&& other) noexcept;
   Journal& operator=(Journal&&) = delete;
   Journal(const Journal&) = delete;

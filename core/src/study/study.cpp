@@ -34,17 +34,23 @@ double seconds_since(Clock::time_point t0) {
 
 // A Plant that owns a plugin instance: lets a calibrating plugin own plants created by another
 // library while deletion still runs in the library that created them.
+// Counts its episodes (resets), so that a study can say how many episodes a calibration ran.
 class OwnedPlant final : public Plant {
  public:
-  explicit OwnedPlant(Instance<Plant> inner) : inner_(std::move(inner)) {}
+  OwnedPlant(Instance<Plant> inner, std::int64_t* episodes)
+      : inner_(std::move(inner)), episodes_(episodes) {}
   const PlantInfo& info() const override { return inner_->info(); }
-  void reset(std::uint64_t seed) override { inner_->reset(seed); }
+  void reset(std::uint64_t seed) override {
+    ++*episodes_;
+    inner_->reset(seed);
+  }
   void observe(Observation& out) const override { inner_->observe(out); }
   StepStatus step(std::span<const double> effort) override { return inner_->step(effort); }
   nlohmann::json episode_stats() const override { return inner_->episode_stats(); }
 
  private:
   Instance<Plant> inner_;
+  std::int64_t* episodes_;
 };
 
 class StudyExperiment final : public Experiment {
@@ -52,13 +58,15 @@ class StudyExperiment final : public Experiment {
   StudyExperiment(const TrialFactory& factory, std::uint64_t seed)
       : factory_(factory), seed_(seed) {}
   std::unique_ptr<Plant> make_plant() override {
-    return std::make_unique<OwnedPlant>(factory_.make_plant());
+    return std::make_unique<OwnedPlant>(factory_.make_plant(), &episodes_);
   }
   std::uint64_t seed() const override { return seed_; }
+  [[nodiscard]] std::int64_t episodes() const { return episodes_; }
 
  private:
   const TrialFactory& factory_;
   std::uint64_t seed_;
+  std::int64_t episodes_ = 0;
 };
 
 std::string fmt_cost(double v) {
@@ -239,10 +247,24 @@ nlohmann::json Study::run() {
   std::error_code ec;
   fs::create_directories(options_.out_dir, ec);
   if (ec) throw RuntimeFailure("cannot create " + options_.out_dir.string() + ": " + ec.message());
+  lock_ = std::make_unique<RunFolderLock>(options_.out_dir);
   const fs::path journal_file = options_.out_dir / "journal.sqlite";
+  std::vector<InputComponent> components;
+  const auto add = [&](const ComponentSpec& c) {
+    components.push_back({c.key_path, c.record, &c.params});
+  };
+  add(spec_.plant);
+  add(spec_.objective);
+  for (const auto& set : spec_.controllers)
+    for (const auto& e : set.entries) add(e.component);
+  for (const auto& st : spec_.study) {
+    add(st.candidate);
+    add(st.optimizer);
+  }
+  const nlohmann::json inputs = input_fingerprints(components);
   journal_ = std::make_unique<Journal>(
-      options_.resume ? Journal::resume(journal_file, spec_.hash, spec_.seed, "run")
-                      : Journal::create(journal_file, spec_.hash, spec_.seed, "run"));
+      options_.resume ? Journal::resume(journal_file, spec_.hash, spec_.seed, "run", inputs)
+                      : Journal::create(journal_file, spec_.hash, spec_.seed, "run", inputs));
   if (options_.write_traces) fs::create_directories(options_.out_dir / "traces", ec);
   executor_ = options_.make_executor ? options_.make_executor({&factory_}, options_.jobs)
                                      : make_local_executor({&factory_}, options_.jobs);
@@ -276,17 +298,29 @@ nlohmann::json Study::run() {
   for (std::size_t i = 0; i < spec_.study.size(); ++i) {
     const auto& st = spec_.study[i];
     nlohmann::json result;
-    switch (st.kind) {
-      case StageKind::kCalibrate:
-        result = run_calibrate(i, st);
-        break;
-      case StageKind::kTune:
-      case StageKind::kTuneSequential:
-        result = run_tune(i, st);
-        break;
-      case StageKind::kCompare:
-        result = run_compare(i, st);
-        break;
+    try {
+      switch (st.kind) {
+        case StageKind::kCalibrate:
+          result = run_calibrate(i, st);
+          break;
+        case StageKind::kTune:
+        case StageKind::kTuneSequential:
+          result = run_tune(i, st);
+          break;
+        case StageKind::kCompare:
+          result = run_compare(i, st);
+          break;
+      }
+    } catch (const RuntimeFailure& e) {
+      // The run stops, but its summary says how far it got and why (the journal keeps the rest).
+      summary["stages"].push_back(
+          {{"index", i}, {"stage", to_string(st.kind)}, {"failed", true}, {"error", e.what()}});
+      summary["failed"] = true;
+      summary["trials"] = journal_->count();
+      summary["calibration_episodes"] = calibration_episodes_;
+      summary["wall_seconds"] = seconds_since(t0);
+      write_summary(summary);
+      throw;
     }
     result["index"] = i;
     result["stage"] = to_string(st.kind);
@@ -302,6 +336,7 @@ nlohmann::json Study::run() {
   summary["failed"] = had_failures_;
   summary["wall_seconds"] = seconds_since(t0);
   summary["trials"] = journal_->count();
+  summary["calibration_episodes"] = calibration_episodes_;
   write_summary(summary);
   return summary;
 }
@@ -334,22 +369,39 @@ nlohmann::json Study::run_calibrate(std::size_t index, const StageSpec& stage) {
                      " ...",
                  true);
         Calibration cal;
+        std::string failure;
         try {
           cal = calibrate_controller(factory_, member, calibration_seed(spec_, index, name, m));
         } catch (const std::exception& e) {
-          throw RuntimeFailure("calibration of " + name + "[" + std::to_string(m) + "] (" +
-                               member.record->name + ") failed: " + e.what());
+          failure = e.what();
         } catch (...) {
-          throw RuntimeFailure("calibration of " + name + "[" + std::to_string(m) + "] (" +
-                               member.record->name +
-                               ") failed: it threw an exception not derived from std::exception");
+          failure = "it threw an exception not derived from std::exception";
         }
-        result = {{"parameters", to_json(cal.parameters)},
-                  {"report", cal.report},
-                  {"wall_seconds", seconds_since(t0)}};
+        calibration_episodes_ += experiment.episodes();
+        if (!failure.empty()) {
+          // Journaled as well: the failure and its episode count stay with the run, and a
+          // --resume reports the same failure instead of repeating the experiments.
+          result = {{"failed", true},
+                    {"error", "calibration of " + name + "[" + std::to_string(m) + "] (" +
+                                  member.record->name + ") failed: " + failure},
+                    {"episodes", experiment.episodes()},
+                    {"wall_seconds", seconds_since(t0)}};
+        } else {
+          result = {{"parameters", to_json(cal.parameters)},
+                    {"report", cal.report},
+                    {"episodes", experiment.episodes()},
+                    {"wall_seconds", seconds_since(t0)}};
+        }
         journal_->record_calibration(static_cast<std::int64_t>(index), name,
                                      static_cast<std::int64_t>(m), result);
       }
+      if (result.value("failed", false))
+        throw RuntimeFailure(result.value("error", std::string("calibration failed")) + " (after " +
+                             std::to_string(result.value("episodes", std::int64_t{0})) +
+                             " calibration episodes)");
+      if (result.at("report").is_object() && result.at("report").contains("warnings"))
+        for (const auto& w : result.at("report").at("warnings"))
+          std::cerr << "warning: " << (w.is_string() ? w.get<std::string>() : w.dump()) << '\n';
       member.params = parameters_from_json(result.at("parameters"), member.record->schema,
                                            "calibration of " + name);
       member.calibration = result.at("report");
@@ -359,6 +411,7 @@ nlohmann::json Study::run_calibrate(std::size_t index, const StageSpec& stage) {
                              {"plugin", member.record->name},
                              {"report", result.at("report")},
                              {"parameters", result.at("parameters")},
+                             {"episodes", result.value("episodes", std::int64_t{0})},
                              {"wall_seconds", result.value("wall_seconds", 0.0)}});
     }
     reports[name] = set_reports;

@@ -83,6 +83,8 @@ class SIMTUNE_API Study {
   const Registry& registry_;
   RunOptions options_;
   TrialFactory factory_;
+  std::int64_t calibration_episodes_ = 0;  // episodes run by calibrations (not journal trials)
+  std::unique_ptr<RunFolderLock> lock_;    // held while the run writes; released after the journal
   std::unique_ptr<Journal> journal_;
   std::unique_ptr<TrialExecutor> executor_;
   std::map<std::string, ResolvedSet> sets_;

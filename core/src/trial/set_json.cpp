@@ -32,7 +32,8 @@ ResolvedSet set_from_json(const std::string& name, const nlohmann::json& members
     ResolvedController rc;
     try {
       rc.record = &registry.find(SIMTUNE_KIND_CONTROLLER, m.at("plugin").get<std::string>());
-      rc.params = parameters_from_json(m.at("parameters"), rc.record->schema, origin);
+      rc.params = parameters_from_json(m.at("parameters"), rc.record->schema, origin,
+                                       path + ".parameters.");
       for (const auto& j : m.at("joints")) {
         const auto jn = j.get<std::string>();
         std::size_t c = 0;

@@ -88,7 +88,17 @@ int ticks_of(double delay, double period, const std::string& key) {
 }
 
 StateSpace build_model(const Parameters& p, std::string& formula, double& preset_dead_time) {
-  const auto& preset = p.string("preset.name");
+  // A model written out (num/den or A, B, C, D) selects itself: it used to be ignored unless
+  // preset.name: none was given too, and the default preset ran instead.
+  const char* written = nullptr;
+  for (const char* key : {"num", "den", "A", "B", "C", "D"})
+    if (!p.entry(key).defaulted && written == nullptr) written = key;
+  const bool preset_given = !p.entry("preset.name").defaulted;
+  const std::string preset = written && !preset_given ? "none" : p.string("preset.name");
+  if (written && preset != "none")
+    throw ParameterError(written, std::string(written) + " is given together with preset.name '" +
+                                      preset +
+                                      "'; give one model: a preset, or num/den, or A, B, C (, D)");
   preset_dead_time = 0;
   if (preset != "none") {
     PresetSettings settings;
@@ -121,6 +131,10 @@ StateSpace build_model(const Parameters& p, std::string& formula, double& preset
   if (p.reals("den").empty())
     throw ParameterError("preset.name",
                          "preset 'none' needs a model: num and den, or A, B, C (, D)");
+  if (p.reals("den").front() == 0.0)
+    throw ParameterError("den",
+                         "den's first (highest-power) coefficient is 0; the polynomial's "
+                         "degree is the list's length - 1, so leave out leading zeros");
   try {
     formula = "num(s)/den(s)";
     return from_transfer_function(p.reals("num"), p.reals("den"));

@@ -110,6 +110,38 @@ TEST(LtiProcess, DeadTimeDelaysTheInputByWholeSamples) {
   for (std::size_t k = 50; k < 300; ++k) EXPECT_NEAR(b[k], a[k - 50], 1e-14);
 }
 
+// Issue 16, item 16: num/den were ignored unless preset.name: none was given too (the default
+// 1/(s+1)^3 ran); den: [0, 1, 1] was accepted.
+TEST(LtiProcess, WrittenTransferFunctionSelectsItself) {
+  auto plant = make_process({{"num", std::vector<double>{2.0}},
+                             {"den", std::vector<double>{1.0, 1.0}},
+                             {"integrator.method", std::string("exact_zoh")}});
+  const auto y = open_loop(plant, 1.0, 101);
+  EXPECT_NEAR(y[100], 2.0 * (1.0 - std::exp(-1.0)), 1e-9);  // 2/(s+1): y(1) = 2 (1 - 1/e)
+}
+
+TEST(LtiProcess, WrittenModelWithAnExplicitPresetIsAnError) {
+  try {
+    make_process({{"preset.name", std::string("lag")},
+                  {"num", std::vector<double>{1.0}},
+                  {"den", std::vector<double>{1.0, 1.0}}});
+    FAIL() << "two models were accepted";
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.key(), "num");
+    EXPECT_NE(std::string(e.what()).find("preset.name 'lag'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(LtiProcess, LeadingZeroOfTheDenominatorIsAnError) {
+  try {
+    make_process({{"num", std::vector<double>{1.0}}, {"den", std::vector<double>{0.0, 1.0, 1.0}}});
+    FAIL() << "den: [0, 1, 1] was accepted";
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.key(), "den");
+    EXPECT_NE(std::string(e.what()).find("leading zeros"), std::string::npos) << e.what();
+  }
+}
+
 TEST(LtiProcess, DeadTimeThatIsNotAMultipleOfThePeriodIsRejected) {
   try {
     make_process({{"dead_time", 0.015}});

@@ -28,6 +28,12 @@ const char* const kWhatToEnable =
     "model what makes the real loop oscillate (on simbody.mobile_manipulator: "
     "sensor.delay_ticks, actuator.lag; on lti.process: dead_time, sensor.delay_ticks, "
     "actuator.lag), or widen tuning.gain_max";
+// The same for the relay experiment, which has no gain range.
+const char* const kWhatToEnableRelay =
+    "A delay-free rigid joint or a first- or second-order lag gives no relay limit cycle with a "
+    "measurable period: model what makes the real loop oscillate (on "
+    "simbody.mobile_manipulator: sensor.delay_ticks, actuator.lag; on lti.process: dead_time, "
+    "sensor.delay_ticks, actuator.lag), or lengthen tuning.max_duration";
 
 }  // namespace
 
@@ -276,11 +282,18 @@ RelayResult JointExperiment::relay() {
   double d_applied = 0;
   Trace& trace = result.trace;
   constexpr std::size_t kWarmupPeriods = 2, kCompare = 3;
+  bool switched = false;  // the relay changed state at least once
+  double first_error = std::numeric_limits<double>::quiet_NaN(), last_error = 0;
   for (std::int64_t k = 0; k < ticks; ++k) {
     plant_.observe(obs_);
     hold_others(obs_, effort_, false);
     const double e = operating_point_[c] - obs_.q[c];
-    if (state > 0 && e < -eps) state = -1;
+    if (std::isnan(first_error)) first_error = e;
+    last_error = e;
+    if (state > 0 && e < -eps) {
+      state = -1;
+      switched = true;
+    }
     if (state < 0 && e > eps) {
       state = +1;
       // An upward switch closes a period.
@@ -301,7 +314,10 @@ RelayResult JointExperiment::relay() {
           converged = converged && std::abs(periods[i] - periods[n - 1]) <= 0.01 * periods[n - 1] &&
                       std::abs(amplitudes[i] - amplitudes[n - 1]) <= 0.01 * amplitudes[n - 1];
         }
-        if (converged) break;
+        if (converged) {
+          result.converged = true;
+          break;
+        }
       }
     }
     const double d = std::min(config_.relay_amplitude, limit_ - std::abs(bias));
@@ -321,13 +337,34 @@ RelayResult JointExperiment::relay() {
     trace.q.push_back(obs_.q[c]);
     trace.u.push_back(u);
     const auto status = plant_.step(effort_);
-    if (!status.ok())
-      fail(std::string("the plant stopped during the relay experiment: ") + status.detail);
+    if (!status.ok()) {
+      if (!switched) break;  // the output ran away before the first switch: diagnosed below
+      fail(std::string("the plant stopped during the relay experiment: ") + status.detail +
+           "; an output that runs away under relay feedback comes from an open-loop unstable "
+           "process, which the relay experiment does not identify");
+    }
   }
   const std::size_t n = periods.size();
+  if (!switched && std::isfinite(last_error) &&
+      std::abs(last_error) > std::abs(first_error) + eps) {
+    // The relay never switched back: the output moved away from the set point under an effort
+    // that should have brought it there.
+    const double moved = first_error - last_error;  // change of the output
+    if (moved * state < 0)
+      fail("the output moved against the effort (by " + number(moved) +
+           " under a relay effort of " + number(state * d_applied) + " for " +
+           number(config_.max_duration) +
+           " s): the process gain on this channel is negative; Ziegler-Nichols assumes a positive "
+           "gain: reverse the sign of the channel (or of the controller's output)");
+    fail("the output ran away from the set point (error from " + number(first_error) + " to " +
+         number(last_error) +
+         ") and the relay never switched back: the open-loop process is unstable, and the relay "
+         "experiment identifies stable processes only");
+  }
   if (n < kWarmupPeriods + kCompare)
     fail("the relay produced no sustained oscillation within tuning.max_duration = " +
-         number(config_.max_duration) + " s (" + std::to_string(n) + " periods). " + kWhatToEnable);
+         number(config_.max_duration) + " s (" + std::to_string(n) + " periods). " +
+         kWhatToEnableRelay);
   double period = 0, amplitude = 0;
   for (std::size_t i = n - kCompare; i < n; ++i) {
     period += periods[i] / kCompare;
@@ -337,7 +374,7 @@ RelayResult JointExperiment::relay() {
     fail("the relay limit cycle has a period of " + number(period) + " s, only " +
          number(period / period_) +
          " control periods: it comes from the sample-and-hold, not from the plant. " +
-         kWhatToEnable);
+         kWhatToEnableRelay);
   if (!(amplitude > 0)) fail("the relay limit cycle has zero amplitude");
   result.amplitude = amplitude;
   result.relay_amplitude = d_applied;

@@ -54,6 +54,9 @@ struct RelayResult {
   double relay_amplitude = 0;  // d actually applied
   double bias = 0;             // final relay bias
   int periods = 0;
+  // The last periods agreed within 1 % before tuning.max_duration ran out; when false, Ku and
+  // Tu come from a limit cycle still changing (reported as a warning).
+  bool converged = false;
   Trace trace;
 };
 

@@ -151,6 +151,7 @@ Calibration ZieglerNicholsTuner::run(Experiment& experiment) {
 
   std::vector<double> kp(n), ki(n), kd(n);
   nlohmann::json joints = nlohmann::json::array();
+  std::vector<std::string> warnings;
   for (std::size_t j = 0; j < n; ++j) {
     auto plant = experiment.make_plant();
     const PlantInfo& info = plant->info();
@@ -192,7 +193,15 @@ Calibration ZieglerNicholsTuner::run(Experiment& experiment) {
                         {"hysteresis", cfg.relay_hysteresis},
                         {"output_amplitude_a", r.amplitude},
                         {"final_bias", r.bias},
-                        {"periods", r.periods}};
+                        {"periods", r.periods},
+                        {"converged", r.converged}};
+      if (!r.converged)
+        warnings.push_back("Ziegler-Nichols on joint '" + info.channels[c].name +
+                           "': the relay limit cycle had not settled (its last periods and "
+                           "amplitudes differ by more than 1 %) when tuning.max_duration = " +
+                           std::to_string(cfg.max_duration) +
+                           " s ran out; Ku and Tu are from an unsettled cycle: lengthen "
+                           "tuning.max_duration");
       entry["trace"] = r.trace.decimated(cfg.trace_points);
     } else {
       const auto r = experiment_run.ultimate_gain();
@@ -233,6 +242,7 @@ Calibration ZieglerNicholsTuner::run(Experiment& experiment) {
                 {"rule", rule_name},
                 {"rule_source", rule.source},
                 {"joints", std::move(joints)}};
+  if (!warnings.empty()) out.report["warnings"] = warnings;  // printed by the study
   return out;
 }
 

@@ -306,6 +306,38 @@ TEST(ZieglerNichols, FirstOrderLagHasNoUltimateGainAndTheErrorSaysWhatToEnable) 
   }
 }
 
+// Issue 16, item 16: the relay on a negative-gain process ran to tuning.max_duration and blamed
+// a missing lag; on an open-loop unstable one it suggested widening tuning.gain_max, which the
+// relay does not use.
+std::string relay_error(const Settings& plant) {
+  try {
+    tune(plant, {{"tuning.experiment", std::string("relay")}});
+  } catch (const RuntimeFailure& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "the relay experiment succeeded";
+  return "";
+}
+
+TEST(ZieglerNichols, RelayOnANegativeGainProcessNamesTheSign) {
+  const std::string what = relay_error({{"num", std::vector<double>{-1.0}},
+                                        {"den", std::vector<double>{1.0, 3.0, 3.0, 1.0}},
+                                        {"integrator.method", std::string("exact_zoh")},
+                                        {"duration", 30.0}});
+  EXPECT_NE(what.find("gain on this channel is negative"), std::string::npos) << what;
+  EXPECT_EQ(what.find("lag"), std::string::npos) << what;
+}
+
+TEST(ZieglerNichols, RelayOnAnUnstableProcessCallsItUnstable) {
+  // 1/((s - 1)(s + 1)^2): a pole at +1.
+  const std::string what = relay_error({{"num", std::vector<double>{1.0}},
+                                        {"den", std::vector<double>{1.0, 1.0, -1.0, -1.0}},
+                                        {"integrator.method", std::string("exact_zoh")},
+                                        {"duration", 30.0}});
+  EXPECT_NE(what.find("unstable"), std::string::npos) << what;
+  EXPECT_EQ(what.find("gain_max"), std::string::npos) << what;
+}
+
 TEST(ZieglerNichols, NoOscillationInTheGainRangeIsAClearError) {
   try {
     tune({{"preset.name", std::string("lag")},

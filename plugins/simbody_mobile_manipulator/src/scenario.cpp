@@ -346,7 +346,7 @@ BaseTrajectory read_base(Reader& r, const YAML::Node& node, const MotionLimits& 
 }
 
 std::vector<JointReference> read_joints(Reader& r, const YAML::Node& node,
-                                        const std::vector<ChannelInfo>& channels,
+                                        const std::vector<ChannelInfo>& channels, double duration,
                                         std::vector<double>& initial,
                                         std::vector<PlantEvent>& events) {
   const std::size_t n = channels.size();
@@ -424,6 +424,12 @@ std::vector<JointReference> read_joints(Reader& r, const YAML::Node& node,
     if (shape == MoveShape::kStep && length != 0) {
       r.error(m["duration"], path + ".duration",
               "a step move has no duration (found " + format_number(length) + " s); omit it");
+    }
+    if (time + length > duration + 1e-9) {
+      r.error(m["time"], path + ".time",
+              "the move ends at " + format_number(time + length) +
+                  " s, after the scenario's end (duration " + format_number(duration) +
+                  " s); no episode would reach it");
     }
     const std::string label = r.text(m, "event", path, std::string());
     if (!label.empty()) events.push_back({time, label});
@@ -509,7 +515,7 @@ Scenario load_scenario(const std::string& path, const std::vector<ChannelInfo>& 
     s.payload.size = r.triple(p, "size", "payload");
   }
   s.base = read_base(r, root["base"], s.limits, s.duration, s.events);
-  s.joints = read_joints(r, root["joints"], channels, s.initial_pose, s.events);
+  s.joints = read_joints(r, root["joints"], channels, s.duration, s.initial_pose, s.events);
   if (const YAML::Node ev = root["events"]; ev.IsDefined()) {
     if (!ev.IsSequence()) r.error(ev, "events", "expected a list of {time, label}");
     for (std::size_t i = 0; ev.IsSequence() && i < ev.size(); ++i) {

@@ -82,6 +82,22 @@ joints:
   EXPECT_TRUE(has_problem(p, "joints.moves[1].time", 7, "must not decrease")) << dump(p);
 }
 
+// Issue 16, item 15: a move after the scenario's end was accepted silently.
+TEST(ScenarioFile, RejectsAMoveThatEndsAfterTheScenario) {
+  const auto p = problems_of(R"(scenario_version: 1
+name: late_move
+duration: 10
+joints:
+  moves:
+    - {time: 2.0, duration: 1.0, target: {elbow: 1.0}}
+    - {time: 9.5, duration: 1.0, target: {shoulder_pan: 0.5}}
+    - {time: 12.0, shape: step, target: {wrist_1: 0.5}}
+)");
+  EXPECT_TRUE(has_problem(p, "joints.moves[1].time", 7, "after the scenario's end")) << dump(p);
+  EXPECT_TRUE(has_problem(p, "joints.moves[2].time", 8, "ends at 12 s")) << dump(p);
+  EXPECT_FALSE(has_problem(p, "joints.moves[0].time", 6, "after the scenario's end")) << dump(p);
+}
+
 TEST(ScenarioFile, RejectsUnknownSegmentTypeNamingTheAllowedOnes) {
   const auto p = problems_of(R"(scenario_version: 1
 name: bad_type
