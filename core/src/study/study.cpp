@@ -121,10 +121,18 @@ std::uint64_t episode_seed(const Spec& spec) {
 }
 
 Calibration calibrate_controller(const TrialFactory& factory, const ResolvedController& member,
-                                 std::uint64_t seed) {
+                                 std::uint64_t seed, std::int64_t* episodes) {
   auto controller = factory.registry().create<Controller>(*member.record, member.params);
   controller->bind(factory.plant_info(), member.channels);
   StudyExperiment experiment(factory, seed);
+  // Counted also when the calibration throws: a failed one says how many episodes it ran.
+  struct Count {
+    const StudyExperiment& experiment;
+    std::int64_t* out;
+    ~Count() {
+      if (out) *out = experiment.episodes();
+    }
+  } count{experiment, episodes};
   return controller->calibrate(experiment);
 }
 
@@ -370,26 +378,28 @@ nlohmann::json Study::run_calibrate(std::size_t index, const StageSpec& stage) {
                  true);
         Calibration cal;
         std::string failure;
+        std::int64_t episodes = 0;
         try {
-          cal = calibrate_controller(factory_, member, calibration_seed(spec_, index, name, m));
+          cal = calibrate_controller(factory_, member, calibration_seed(spec_, index, name, m),
+                                     &episodes);
         } catch (const std::exception& e) {
           failure = e.what();
         } catch (...) {
           failure = "it threw an exception not derived from std::exception";
         }
-        calibration_episodes_ += experiment.episodes();
+        calibration_episodes_ += episodes;
         if (!failure.empty()) {
           // Journaled as well: the failure and its episode count stay with the run, and a
           // --resume reports the same failure instead of repeating the experiments.
           result = {{"failed", true},
                     {"error", "calibration of " + name + "[" + std::to_string(m) + "] (" +
                                   member.record->name + ") failed: " + failure},
-                    {"episodes", experiment.episodes()},
+                    {"episodes", episodes},
                     {"wall_seconds", seconds_since(t0)}};
         } else {
           result = {{"parameters", to_json(cal.parameters)},
                     {"report", cal.report},
-                    {"episodes", experiment.episodes()},
+                    {"episodes", episodes},
                     {"wall_seconds", seconds_since(t0)}};
         }
         journal_->record_calibration(static_cast<std::int64_t>(index), name,

@@ -35,9 +35,11 @@ SIMTUNE_API std::uint64_t episode_seed(const Spec& spec);
 SIMTUNE_API std::uint64_t calibration_seed(const Spec& spec, std::size_t stage_index,
                                            const std::string& set_name, std::size_t member);
 // Calibrates one controller on fresh plants of the factory (what a calibrate stage does per
-// member); throws what the controller throws.
+// member); throws what the controller throws. `episodes`, if given, receives the number of
+// experiment episodes run (also when it throws).
 SIMTUNE_API Calibration calibrate_controller(const TrialFactory& factory,
-                                             const ResolvedController& member, std::uint64_t seed);
+                                             const ResolvedController& member, std::uint64_t seed,
+                                             std::int64_t* episodes = nullptr);
 
 // One joint group of a tune stage as the study evaluates it: the candidate's parameters seeded
 // from the controller it replaces (init.kp/ki/kd from its linear gains), the search space with
