@@ -4,8 +4,8 @@
 // acceleration is a trapezoid: it ramps linearly from zero to the segment's level in `ramp`
 // seconds, holds, and ramps back to zero before the segment ends. Acceleration is therefore
 // continuous (jerk-limited) and zero at every segment boundary, so integrator stages never straddle
-// an acceleration step (each stage would pick one side of it), and position, velocity and acceleration have closed
-// forms at any time.
+// an acceleration step (each stage would pick one side of it), and position, velocity and
+// acceleration have closed forms at any time.
 #include <vector>
 
 namespace simtune::mobile_manipulator {
