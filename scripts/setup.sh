@@ -10,7 +10,8 @@ PACKAGES=(
   libsundials-dev libfcl-dev libccd-dev libyaml-cpp-dev liburdfdom-dev liburdfdom-headers-dev
   libnlopt-cxx-dev libnlopt-dev libsqlite3-dev sqlite3 libspdlog-dev libfmt-dev libcli11-dev
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev liblapack-dev libblas-dev patchelf
-  python3 python3-matplotlib python3-numpy python3-pil python3-websocket
+  python3 python3-matplotlib python3-numpy python3-pil python3-websocket python3-jsonschema
+  python3-yaml
   chromium libjs-three
   libopenmpi-dev openmpi-bin libboost-mpi-dev
 )
