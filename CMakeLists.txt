@@ -26,6 +26,7 @@ if(SIMTUNE_BUILD_TESTS)
 endif()
 
 add_subdirectory(core)
+add_subdirectory(libs)
 add_subdirectory(plugins)
 if(SIMTUNE_BUILD_TESTS)
   add_subdirectory(tests)

@@ -28,7 +28,3 @@ target_link_libraries(simtune_lti_process_impl
 
 simtune_add_plugin(NAME lti_process SOURCES src/plugin.cpp LIBRARIES simtune_lti_process_impl)
 target_link_options(simtune_plugin_lti_process PRIVATE -Wl,--exclude-libs,ALL)
-
-if(SIMTUNE_BUILD_TESTS)
-  add_subdirectory(tests)
-endif()

@@ -12,7 +12,3 @@ target_include_directories(simtune_objectives_impl PUBLIC ${CMAKE_CURRENT_SOURCE
 target_link_libraries(simtune_objectives_impl PUBLIC simtune::core PRIVATE simtune::build_options)
 
 simtune_add_plugin(NAME objectives SOURCES src/plugin.cpp LIBRARIES simtune_objectives_impl)
-
-if(SIMTUNE_BUILD_TESTS)
-  add_subdirectory(tests)
-endif()

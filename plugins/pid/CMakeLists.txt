@@ -1,11 +1,5 @@
-# pid: the PID law shared with nonlinear_pid (simtune_pid_law), the `pid` controller with
-# Ziegler-Nichols tuning (simtune_pid_impl), and the plugin module.
-add_library(simtune_pid_law STATIC law/law_settings.cpp law/pid_law.cpp)
-set_target_properties(simtune_pid_law PROPERTIES POSITION_INDEPENDENT_CODE ON
-  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-target_include_directories(simtune_pid_law PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/law)
-target_link_libraries(simtune_pid_law PUBLIC simtune::core PRIVATE simtune::build_options)
-
+# pid: the `pid` controller with Ziegler-Nichols tuning (simtune_pid_impl) on the shared PID law
+# of libs/pid_law, and the plugin module.
 add_library(simtune_pid_impl STATIC
   src/oscillation_analysis.cpp
   src/pid_controller.cpp
@@ -19,7 +13,3 @@ target_link_libraries(simtune_pid_impl PUBLIC simtune_pid_law simtune::core
   PRIVATE simtune::build_options)
 
 simtune_add_plugin(NAME pid SOURCES src/plugin.cpp LIBRARIES simtune_pid_impl)
-
-if(SIMTUNE_BUILD_TESTS)
-  add_subdirectory(tests)
-endif()

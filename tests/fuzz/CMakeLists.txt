@@ -6,6 +6,9 @@
 #    corpus. Build them with `cmake --build --preset fuzz --target simtune_fuzz_all`, run with
 #    `ctest --preset fuzz`. New corpus entries accumulate in build/<dir>/tests/fuzz/corpus/.
 include(GoogleTest)
+if(NOT TARGET simtune_mobile_manipulator_impl)
+  return()  # the harness reads scenarios and URDFs with the plant's code (SIMTUNE_ONLY_PLUGINS)
+endif()
 
 set(fuzz_source_root ${CMAKE_CURRENT_SOURCE_DIR})
 

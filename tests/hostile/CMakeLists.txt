@@ -1,5 +1,10 @@
 # Hostile trials (docs/reliability.md): wild pid / nonlinear_pid parameters on the Simbody plant.
 include(GoogleTest)
+foreach(needed simbody_mobile_manipulator pid nonlinear_pid objectives)
+  if(NOT TARGET simtune_plugin_${needed})
+    return()  # a plugin it runs is not part of this build (SIMTUNE_ONLY_PLUGINS)
+  endif()
+endforeach()
 
 # 1,000 trials take about two minutes in Release; the sanitizer build runs fewer (each trial is
 # several times slower there) so that CI stays within its budget.

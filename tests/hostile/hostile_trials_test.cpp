@@ -54,7 +54,7 @@ class Draw {
   std::mt19937_64 rng_;
 };
 
-// The options both controllers share (plugins/pid/law): derivative filter, output limit,
+// The options both controllers share (libs/pid_law): derivative filter, output limit,
 // anti-windup, integral bounds, feed-forward.
 void draw_law(Draw& d, std::size_t n, Parameters& p) {
   p.set("derivative.on", d.pick<std::string>({"error", "measurement"}));

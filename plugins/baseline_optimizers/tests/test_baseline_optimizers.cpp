@@ -11,7 +11,7 @@
 #include "simtune/error.hpp"
 #include "sobol_search.hpp"
 
-namespace simtune::optim {
+namespace simtune::baseline_optimizers {
 namespace {
 
 template <class T>
@@ -153,4 +153,4 @@ TEST(BaselineOptimizers, RejectBadInputs) {
 }
 
 }  // namespace
-}  // namespace simtune::optim
+}  // namespace simtune::baseline_optimizers

@@ -9,7 +9,7 @@
 #include "gaussian_process.hpp"
 #include "hyperparameter_fit.hpp"
 
-namespace simtune::gp {
+namespace simtune::gp_ei {
 namespace {
 
 TEST(GaussianProcess, PosteriorMatchesHandComputedTwoPointCase) {
@@ -163,4 +163,4 @@ TEST(HyperparameterFit, ImprovesOnTheStartAndStaysInBounds) {
 }
 
 }  // namespace
-}  // namespace simtune::gp
+}  // namespace simtune::gp_ei

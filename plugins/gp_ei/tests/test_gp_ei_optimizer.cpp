@@ -11,7 +11,7 @@
 #include "simtune/error.hpp"
 #include "synthetic_functions.hpp"
 
-namespace simtune::gp {
+namespace simtune::gp_ei {
 namespace {
 
 std::unique_ptr<GpEiOptimizer> make(Parameters given = {}) {
@@ -23,15 +23,15 @@ struct RunResult {
   double best = INFINITY;
 };
 
-RunResult run_on(Optimizer& opt, synthetic::Function function, std::size_t evaluations,
+RunResult run_on(Optimizer& opt, problems_synthetic::Function function, std::size_t evaluations,
                  std::uint64_t seed) {
-  const auto& info = synthetic::function_info(function);
+  const auto& info = problems_synthetic::function_info(function);
   const SearchSpace space(info.box);
   opt.begin(space, evaluations, seed);
   RunResult result;
   for (std::size_t k = 0; k < evaluations; ++k) {
     auto u = opt.ask();
-    const double f = synthetic::evaluate(function, space.to_physical(u));
+    const double f = problems_synthetic::evaluate(function, space.to_physical(u));
     result.best = std::min(result.best, f);
     opt.tell(u, Outcome::success(f));
     result.asks.push_back(std::move(u));
@@ -41,22 +41,22 @@ RunResult run_on(Optimizer& opt, synthetic::Function function, std::size_t evalu
 
 TEST(GpEi, BitIdenticalAsksForASeed) {
   auto opt = make();
-  const auto a = run_on(*opt, synthetic::Function::kBranin, 14, 3);
-  const auto b = run_on(*opt, synthetic::Function::kBranin, 14, 3);
+  const auto a = run_on(*opt, problems_synthetic::Function::kBranin, 14, 3);
+  const auto b = run_on(*opt, problems_synthetic::Function::kBranin, 14, 3);
   EXPECT_EQ(a.asks, b.asks);
   auto other = make();
-  EXPECT_EQ(run_on(*other, synthetic::Function::kBranin, 14, 3).asks, a.asks);
-  EXPECT_NE(run_on(*other, synthetic::Function::kBranin, 14, 4).asks, a.asks);
+  EXPECT_EQ(run_on(*other, problems_synthetic::Function::kBranin, 14, 3).asks, a.asks);
+  EXPECT_NE(run_on(*other, problems_synthetic::Function::kBranin, 14, 4).asks, a.asks);
 }
 
 TEST(GpEi, BeatsRandomSearchOnBranin) {
   std::vector<double> gp_regret, random_regret;
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     auto gp = make();
-    optim::RandomSearch random(complete(optim::RandomSearch::schema(), {}));
-    const double minimum = synthetic::function_info(synthetic::Function::kBranin).minimum;
-    gp_regret.push_back(run_on(*gp, synthetic::Function::kBranin, 25, seed).best - minimum);
-    random_regret.push_back(run_on(random, synthetic::Function::kBranin, 25, seed).best - minimum);
+    baseline_optimizers::RandomSearch random(complete(baseline_optimizers::RandomSearch::schema(), {}));
+    const double minimum = problems_synthetic::function_info(problems_synthetic::Function::kBranin).minimum;
+    gp_regret.push_back(run_on(*gp, problems_synthetic::Function::kBranin, 25, seed).best - minimum);
+    random_regret.push_back(run_on(random, problems_synthetic::Function::kBranin, 25, seed).best - minimum);
   }
   std::sort(gp_regret.begin(), gp_regret.end());
   std::sort(random_regret.begin(), random_regret.end());
@@ -132,7 +132,7 @@ TEST_P(GpEiBatch, BatchesOfTwoAreDistinctAndMakeProgress) {
   Parameters p;
   p.set("batch.strategy", GetParam());
   auto opt = make(p);
-  const auto& info = synthetic::function_info(synthetic::Function::kBranin);
+  const auto& info = problems_synthetic::function_info(problems_synthetic::Function::kBranin);
   const SearchSpace space(info.box);
   opt->begin(space, 24, 7);
   double best = INFINITY;
@@ -143,7 +143,7 @@ TEST_P(GpEiBatch, BatchesOfTwoAreDistinctAndMakeProgress) {
               1e-6)
         << GetParam() << " round " << round;
     for (const auto& u : batch) {
-      const double f = synthetic::branin(space.to_physical(u));
+      const double f = problems_synthetic::branin(space.to_physical(u));
       best = std::min(best, f);
       opt->tell(u, Outcome::success(f));
     }
@@ -183,4 +183,4 @@ TEST(GpEi, RejectsBadInputs) {
 }
 
 }  // namespace
-}  // namespace simtune::gp
+}  // namespace simtune::gp_ei

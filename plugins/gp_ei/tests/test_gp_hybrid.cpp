@@ -12,7 +12,7 @@
 #include "simtune/error.hpp"
 #include "synthetic_functions.hpp"
 
-namespace simtune::gp {
+namespace simtune::gp_ei {
 namespace {
 
 GpHybridOptimizer make(Parameters given = {}) {
@@ -98,11 +98,11 @@ Run run(Optimizer& opt, const SearchSpace& space, std::size_t evaluations, std::
 }
 
 Outcome branin_unit(const SearchSpace& space, const std::vector<double>& u) {
-  return Outcome::success(synthetic::branin(space.to_physical(u)));
+  return Outcome::success(problems_synthetic::branin(space.to_physical(u)));
 }
 
 TEST(GpHybrid, BitIdenticalAsksForASeed) {
-  const SearchSpace space(synthetic::function_info("branin").box);
+  const SearchSpace space(problems_synthetic::function_info("branin").box);
   auto f = [&](const std::vector<double>& u) { return branin_unit(space, u); };
   auto a = make();
   auto b = make();
@@ -115,7 +115,7 @@ TEST(GpHybrid, BitIdenticalAsksForASeed) {
 TEST(GpHybrid, RefinesBraninFarBelowPlainGpEi) {
   // GP-EI keeps exploring and stops near 1e-2 regret after 30 evaluations; the local phase
   // converges superlinearly once it sits in one of the three basins.
-  const auto& info = synthetic::function_info("branin");
+  const auto& info = problems_synthetic::function_info("branin");
   const SearchSpace space(info.box);
   auto f = [&](const std::vector<double>& u) { return branin_unit(space, u); };
   std::vector<double> hybrid_regret, gp_regret;
@@ -188,4 +188,4 @@ TEST(GpHybrid, RejectsBadInputs) {
 }
 
 }  // namespace
-}  // namespace simtune::gp
+}  // namespace simtune::gp_ei

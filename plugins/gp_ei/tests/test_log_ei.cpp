@@ -6,7 +6,7 @@
 
 #include "log_ei.hpp"
 
-namespace simtune::gp {
+namespace simtune::gp_ei {
 namespace {
 
 TEST(LogEi, MatchesNaiveFormulaWhereRepresentable) {
@@ -71,4 +71,4 @@ TEST(LogEi, LogNormalCdfInTheTails) {
 }
 
 }  // namespace
-}  // namespace simtune::gp
+}  // namespace simtune::gp_ei

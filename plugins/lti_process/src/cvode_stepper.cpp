@@ -13,7 +13,7 @@
 
 #include "zoh_stepper.hpp"
 
-namespace simtune::lti {
+namespace simtune::lti_process {
 namespace {
 
 class CvodeStepper final : public ZohStepper {
@@ -137,4 +137,4 @@ std::unique_ptr<ZohStepper> make_cvode_stepper(const Eigen::MatrixXd& a, const E
   return std::make_unique<CvodeStepper>(a, b, method, rtol, atol);
 }
 
-}  // namespace simtune::lti
+}  // namespace simtune::lti_process

@@ -3,7 +3,7 @@
 
 #include "zoh_stepper.hpp"
 
-namespace simtune::lti {
+namespace simtune::lti_process {
 namespace {
 
 class ExactZohStepper final : public ZohStepper {
@@ -46,4 +46,4 @@ std::unique_ptr<ZohStepper> make_exact_stepper(const Eigen::MatrixXd& a, const E
   return std::make_unique<ExactZohStepper>(a, b, h);
 }
 
-}  // namespace simtune::lti
+}  // namespace simtune::lti_process

@@ -7,7 +7,7 @@
 #include "presets.hpp"
 #include "simtune/error.hpp"
 
-namespace simtune::lti {
+namespace simtune::lti_process {
 
 Schema LtiProcess::schema() {
   Schema s;
@@ -340,4 +340,4 @@ nlohmann::json LtiProcess::episode_stats() const {
           {"model", formula_}};
 }
 
-}  // namespace simtune::lti
+}  // namespace simtune::lti_process

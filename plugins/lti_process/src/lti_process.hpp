@@ -14,7 +14,7 @@
 #include "state_space.hpp"
 #include "zoh_stepper.hpp"
 
-namespace simtune::lti {
+namespace simtune::lti_process {
 
 class LtiProcess final : public Plant {
  public:
@@ -61,4 +61,4 @@ class LtiProcess final : public Plant {
   std::int64_t steps_at_reset_ = 0, evaluations_at_reset_ = 0;
 };
 
-}  // namespace simtune::lti
+}  // namespace simtune::lti_process

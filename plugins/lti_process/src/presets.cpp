@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-namespace simtune::lti {
+namespace simtune::lti_process {
 
 const std::vector<std::string>& preset_names() {
   static const std::vector<std::string> names{
@@ -60,4 +60,4 @@ PresetModel preset_model(const std::string& name, const PresetSettings& p) {
   return m;
 }
 
-}  // namespace simtune::lti
+}  // namespace simtune::lti_process

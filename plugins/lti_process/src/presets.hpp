@@ -6,7 +6,7 @@
 
 #include "state_space.hpp"
 
-namespace simtune::lti {
+namespace simtune::lti_process {
 
 struct PresetSettings {
   double gain = 1;           // K, static gain (the integrating preset: velocity gain)
@@ -30,4 +30,4 @@ const std::vector<std::string>& preset_names();
 // Throws std::invalid_argument for an unknown name.
 PresetModel preset_model(const std::string& name, const PresetSettings& settings);
 
-}  // namespace simtune::lti
+}  // namespace simtune::lti_process

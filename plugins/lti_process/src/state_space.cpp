@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace simtune::lti {
+namespace simtune::lti_process {
 
 Polynomial multiply(const Polynomial& p, const Polynomial& q) {
   if (p.empty() || q.empty()) return {};
@@ -95,4 +95,4 @@ StateSpace from_lists(std::span<const double> a, std::span<const double> b,
   return ss;
 }
 
-}  // namespace simtune::lti
+}  // namespace simtune::lti_process

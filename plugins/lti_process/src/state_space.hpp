@@ -4,7 +4,7 @@
 #include <span>
 #include <vector>
 
-namespace simtune::lti {
+namespace simtune::lti_process {
 
 struct StateSpace {
   Eigen::MatrixXd a, b, c, d;
@@ -27,4 +27,4 @@ StateSpace from_transfer_function(const Polynomial& num, const Polynomial& den);
 StateSpace from_lists(std::span<const double> a, std::span<const double> b,
                       std::span<const double> c, std::span<const double> d, int inputs);
 
-}  // namespace simtune::lti
+}  // namespace simtune::lti_process

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <memory>
 
-namespace simtune::lti {
+namespace simtune::lti_process {
 
 class ZohStepper {
  public:
@@ -28,4 +28,4 @@ std::unique_ptr<ZohStepper> make_cvode_stepper(const Eigen::MatrixXd& a, const E
 std::unique_ptr<ZohStepper> make_exact_stepper(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
                                                double h);
 
-}  // namespace simtune::lti
+}  // namespace simtune::lti_process

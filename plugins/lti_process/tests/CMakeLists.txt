@@ -1,7 +1,8 @@
 include(GoogleTest)
 
 add_executable(test_lti_process test_lti_process.cpp)
-target_link_libraries(test_lti_process PRIVATE simtune_lti_process_impl simtune::build_options
+target_link_libraries(test_lti_process PRIVATE simtune_lti_process_impl simtune_testing
+  simtune::build_options
   GTest::gtest_main)
 gtest_discover_tests(test_lti_process PROPERTIES LABELS "physics")
 

@@ -5,17 +5,17 @@
 #include <cmath>
 #include <complex>
 
-#include "../../pid/tests/closed_loop.hpp"
+#include "closed_loop.hpp"
 #include "lti_process.hpp"
 #include "presets.hpp"
 #include "simtune/error.hpp"
 #include "state_space.hpp"
 
-namespace simtune::lti {
+namespace simtune::lti_process {
 namespace {
 
-using testing_support::make_parameters;
-using testing_support::Settings;
+using testing::make_parameters;
+using testing::Settings;
 
 LtiProcess make_process(const Settings& s) {
   return LtiProcess(make_parameters(LtiProcess::schema(), s));
@@ -281,4 +281,4 @@ TEST(LtiProcess, PresetsHaveTheirFormulas) {
 }
 
 }  // namespace
-}  // namespace simtune::lti
+}  // namespace simtune::lti_process

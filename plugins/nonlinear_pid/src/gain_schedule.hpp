@@ -4,7 +4,7 @@
 //   Kd(e) = kd_max exp(-tau_d e^2)                      (kd_max at e = 0, -> 0 for large |e|)
 #include <cmath>
 
-namespace simtune::nlpid {
+namespace simtune::nonlinear_pid {
 
 struct GainShape {
   double kp_min = 0, kp_max = 0, tau_p = 0;  // [effort/position], [1/position]
@@ -23,4 +23,4 @@ inline double kp_of(const GainShape& g, double e) {
 
 inline double kd_of(const GainShape& g, double e) { return g.kd_max * std::exp(-g.tau_d * e * e); }
 
-}  // namespace simtune::nlpid
+}  // namespace simtune::nonlinear_pid

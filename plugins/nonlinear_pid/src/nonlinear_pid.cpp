@@ -5,7 +5,7 @@
 #include "law_settings.hpp"
 #include "simtune/error.hpp"
 
-namespace simtune::nlpid {
+namespace simtune::nonlinear_pid {
 
 Schema NonlinearPid::schema() {
   Schema s;
@@ -54,7 +54,7 @@ Schema NonlinearPid::schema() {
       .with_unit("effort*s/position")
       .with_bounds(0.0, std::nullopt);
   s.boolean("relative", false, "kp_min, kp_max are multiples of init.kp and kd_max of init.kd");
-  pid::add_law_parameters(s);
+  pid_law::add_law_parameters(s);
   return s;
 }
 
@@ -79,7 +79,7 @@ NonlinearPid::NonlinearPid(const Parameters& params) : params_(params) { check_o
 
 void NonlinearPid::bind(const PlantInfo& info, std::span<const std::size_t> channels) {
   channels_.assign(channels.begin(), channels.end());
-  names_ = pid::owned_names(info, channels);
+  names_ = pid_law::owned_names(info, channels);
   const std::size_t n = channels_.size();
   check_order(params_, n);
   const auto kp_min = params_.reals_for("kp_min", n);
@@ -114,16 +114,16 @@ void NonlinearPid::bind(const PlantInfo& info, std::span<const std::size_t> chan
     g.ki = ki[j];
     nominal[j] = {g.kp_min, g.ki, g.kd_max};
   }
-  const auto settings = pid::read_law_settings(params_, info, channels_, nominal);
+  const auto settings = pid_law::read_law_settings(params_, info, channels_, nominal);
   laws_.clear();
   for (const auto& s : settings) laws_.emplace_back(s);
-  terms_.assign(n, pid::LawTerms{});
+  terms_.assign(n, pid_law::LawTerms{});
   tick_gains_.assign(n, TickGains{});
 }
 
 void NonlinearPid::reset() {
   for (auto& law : laws_) law.reset();
-  for (auto& t : terms_) t = pid::LawTerms{};
+  for (auto& t : terms_) t = pid_law::LawTerms{};
 }
 
 void NonlinearPid::update(const Observation& obs, std::span<double> effort) {
@@ -132,7 +132,7 @@ void NonlinearPid::update(const Observation& obs, std::span<double> effort) {
     const double e = obs.q_ref[c] - obs.q[c];
     const GainShape& g = shapes_[j];
     tick_gains_[j] = {kp_of(g, e), kd_of(g, e)};
-    const pid::ChannelSignals signals{obs.q[c], obs.qd[c], obs.q_ref[c], obs.qd_ref[c]};
+    const pid_law::ChannelSignals signals{obs.q[c], obs.qd[c], obs.q_ref[c], obs.qd_ref[c]};
     terms_[j] = laws_[j].step(signals, tick_gains_[j].kp, g.ki, tick_gains_[j].kd);
     effort[c] = terms_[j].u;
   }
@@ -167,4 +167,4 @@ std::optional<LinearGains> NonlinearPid::linear_gains(const std::string& channel
   return std::nullopt;
 }
 
-}  // namespace simtune::nlpid
+}  // namespace simtune::nonlinear_pid

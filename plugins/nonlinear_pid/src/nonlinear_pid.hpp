@@ -1,6 +1,6 @@
 #pragma once
 // `nonlinear_pid`: u = Kp(e) e + Ki int e + Kd(e) de/dt per owned joint (gain_schedule.hpp), with
-// the derivative filter, limits and anti-windup of the `pid` law (plugins/pid/law).
+// the derivative filter, limits and anti-windup of the `pid` law (libs/pid_law).
 #include <string>
 #include <vector>
 
@@ -9,7 +9,7 @@
 #include "simtune/controller.hpp"
 #include "simtune/parameters.hpp"
 
-namespace simtune::nlpid {
+namespace simtune::nonlinear_pid {
 
 class NonlinearPid final : public Controller {
  public:
@@ -36,9 +36,9 @@ class NonlinearPid final : public Controller {
   std::vector<std::size_t> channels_;
   std::vector<std::string> names_;
   std::vector<GainShape> shapes_;
-  std::vector<pid::PidLaw> laws_;
-  std::vector<pid::LawTerms> terms_;
+  std::vector<pid_law::PidLaw> laws_;
+  std::vector<pid_law::LawTerms> terms_;
   std::vector<TickGains> tick_gains_;
 };
 
-}  // namespace simtune::nlpid
+}  // namespace simtune::nonlinear_pid

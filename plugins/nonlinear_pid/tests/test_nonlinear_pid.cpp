@@ -1,21 +1,18 @@
-// nonlinear_pid: the gain shapes at known points, equivalence with `pid` when the shapes are flat,
-// telemetry, relative gains and parameter errors.
+// nonlinear_pid: the gain shapes at known points, telemetry, relative gains and parameter errors.
+// Equivalence with `pid` is in test_nonlinear_pid_vs_pid.cpp.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "../../pid/tests/closed_loop.hpp"
-#include "lti_process.hpp"
+#include "make_parameters.hpp"
 #include "nonlinear_pid.hpp"
-#include "pid_controller.hpp"
 #include "simtune/error.hpp"
 
-namespace simtune::nlpid {
+namespace simtune::nonlinear_pid {
 namespace {
 
-using testing_support::make_parameters;
-using testing_support::run_closed_loop;
-using testing_support::Settings;
+using testing::make_parameters;
+using testing::Settings;
 
 PlantInfo one_joint(double limit = 100.0) {
   PlantInfo info;
@@ -51,37 +48,6 @@ TEST(GainSchedule, ShapesAtSamplePoints) {
   EXPECT_NEAR(kd_of(g, kd_half), 1.5, 1e-12);
   EXPECT_NEAR(kd_of(g, -0.2), 3.0 * std::exp(-0.2), 1e-12);
   EXPECT_DOUBLE_EQ(kd_of(g, 1e3), 0.0);
-}
-
-TEST(NonlinearPid, FlatShapesReproducePidExactly) {
-  const Settings law{{"ki", 1.5},
-                     {"derivative.time_constant", 0.02},
-                     {"antiwindup.method", std::string("back_calculation")},
-                     {"derivative.on", std::string("measurement")}};
-  Settings pid_settings{{"kp", 6.0}, {"kd", 0.8}};
-  pid_settings.insert(pid_settings.end(), law.begin(), law.end());
-  Settings nl_settings{
-      {"kp_min", 6.0}, {"kp_max", 6.0}, {"tau_p", 3.0}, {"kd_max", 0.8}, {"tau_d", 0.0}};
-  nl_settings.insert(nl_settings.end(), law.begin(), law.end());
-  const Settings plant_settings{{"preset.name", std::string("lag")},
-                                {"actuator.limit", 2.0},  // saturates: exercises the anti-windup
-                                {"load.time", 8.0},
-                                {"load.size", -0.3},
-                                {"integrator.method", std::string("exact_zoh")}};
-  lti::LtiProcess plant_a(make_parameters(lti::LtiProcess::schema(), plant_settings));
-  lti::LtiProcess plant_b(make_parameters(lti::LtiProcess::schema(), plant_settings));
-  pid::PidController pid(make_parameters(pid::PidController::schema(), pid_settings));
-  NonlinearPid nl(make_parameters(NonlinearPid::schema(), nl_settings));
-  const auto a = run_closed_loop(plant_a, pid, 2000);
-  const auto b = run_closed_loop(plant_b, nl, 2000);
-  ASSERT_EQ(a.size(), b.size());
-  bool saturated = false;
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    ASSERT_EQ(a[k].effort[0], b[k].effort[0]) << "tick " << k;
-    ASSERT_EQ(a[k].q[0], b[k].q[0]) << "tick " << k;
-    saturated = saturated || std::abs(a[k].effort[0]) >= 2.0;
-  }
-  EXPECT_TRUE(saturated);
 }
 
 TEST(NonlinearPid, TelemetryShowsTheScheduledGainsAndTerms) {
@@ -166,4 +132,4 @@ TEST(NonlinearPid, SchemaMarksTheFiveShapeParametersTunable) {
 }
 
 }  // namespace
-}  // namespace simtune::nlpid
+}  // namespace simtune::nonlinear_pid

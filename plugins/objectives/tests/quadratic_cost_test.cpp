@@ -6,14 +6,14 @@
 #include <cmath>
 #include <limits>
 
-#include "objective_params.hpp"
+#include "make_parameters.hpp"
 #include "simtune/error.hpp"
 #include "synthetic_trace.hpp"
 
 namespace simtune::objectives {
 namespace {
 
-using simtune::testing::make_params;
+using simtune::testing::make_parameters;
 using simtune::testing::synthetic_trace;
 
 // Joint "ramp": error a t, effort b; joint "still": error c, effort d. Over T = 24.6 s with
@@ -38,7 +38,7 @@ double ramp_cost(double p, double q) {
 double still_cost(double p, double q) { return (kN + 1) * (p * kC * kC + q * kD * kD); }
 
 TEST(QuadraticCost, StudyDefaultsSumOverNPlusOnePoints) {
-  const QuadraticCost objective(make_params(QuadraticCost::schema(), {}));
+  const QuadraticCost objective(make_parameters(QuadraticCost::schema(), {}));
   const Score score = objective.evaluate(study_trace());
   const double expected = ramp_cost(1, 0.5) + still_cost(1, 0.5);
   EXPECT_NEAR(score.cost, expected, 1e-9 * expected);
@@ -53,7 +53,7 @@ TEST(QuadraticCost, StudyDefaultsSumOverNPlusOnePoints) {
 }
 
 TEST(QuadraticCost, WeightsAndSampleCountAreHonoured) {
-  const QuadraticCost objective(make_params(
+  const QuadraticCost objective(make_parameters(
       QuadraticCost::schema(), {{"p", std::vector<double>{2.0, 10.0}},
                                 {"q", std::vector<double>{0.1, 0.0}},
                                 {"joints", std::vector<std::string>{"ramp", "still"}}}));
@@ -62,7 +62,7 @@ TEST(QuadraticCost, WeightsAndSampleCountAreHonoured) {
 
   // N = 123: t_k = 0.2 k, sum (0.2 k)^2 = 0.04 N (N + 1) (2N + 1) / 6.
   const QuadraticCost coarse(
-      make_params(QuadraticCost::schema(),
+      make_parameters(QuadraticCost::schema(),
                   {{"samples", std::int64_t{123}}, {"joints", std::vector<std::string>{"ramp"}}}));
   const double n = 123;
   const double expected = kA * kA * 0.04 * n * (n + 1) * (2 * n + 1) / 6 + (n + 1) * 0.5 * kB * kB;
@@ -71,21 +71,21 @@ TEST(QuadraticCost, WeightsAndSampleCountAreHonoured) {
 
 TEST(QuadraticCost, JointSelectionScoresOnlyTheListedJoints) {
   const QuadraticCost objective(
-      make_params(QuadraticCost::schema(), {{"joints", std::vector<std::string>{"still"}}}));
+      make_parameters(QuadraticCost::schema(), {{"joints", std::vector<std::string>{"still"}}}));
   const Score score = objective.evaluate(study_trace());
   EXPECT_NEAR(score.cost, still_cost(1, 0.5), 1e-9 * score.cost);
   EXPECT_EQ(score.metrics.count("cost.ramp"), 0u);
   // "all" is the same as the empty default.
   const QuadraticCost all(
-      make_params(QuadraticCost::schema(), {{"joints", std::vector<std::string>{"all"}}}));
+      make_parameters(QuadraticCost::schema(), {{"joints", std::vector<std::string>{"all"}}}));
   EXPECT_DOUBLE_EQ(
       all.evaluate(study_trace()).cost,
-      QuadraticCost(make_params(QuadraticCost::schema(), {})).evaluate(study_trace()).cost);
+      QuadraticCost(make_parameters(QuadraticCost::schema(), {})).evaluate(study_trace()).cost);
 }
 
 TEST(QuadraticCost, NormaliseDividesByAngleScaleAndEffortLimit) {
   const QuadraticCost objective(
-      make_params(QuadraticCost::schema(), {{"normalise", true},
+      make_parameters(QuadraticCost::schema(), {{"normalise", true},
                                             {"angle_scale", std::vector<double>{0.01}},
                                             {"joints", std::vector<std::string>{"still"}}}));
   // still: error 0.05 / 0.01 = 5, effort 7 / 28 = 0.25.
@@ -96,7 +96,7 @@ TEST(QuadraticCost, NormaliseDividesByAngleScaleAndEffortLimit) {
 TEST(QuadraticCost, NonFiniteCostIsARuntimeFailureNamingTheJoint) {
   Trace trace = study_trace();
   trace.effort[1][12300] = std::numeric_limits<double>::quiet_NaN();  // t = 12.3 s, a point
-  const QuadraticCost objective(make_params(QuadraticCost::schema(), {}));
+  const QuadraticCost objective(make_parameters(QuadraticCost::schema(), {}));
   try {
     (void)objective.evaluate(trace);
     FAIL() << "expected RuntimeFailure";
@@ -109,7 +109,7 @@ TEST(QuadraticCost, NonFiniteCostIsARuntimeFailureNamingTheJoint) {
 
 TEST(QuadraticCost, MissingJointAndBadParametersAreClearErrors) {
   const QuadraticCost objective(
-      make_params(QuadraticCost::schema(), {{"joints", std::vector<std::string>{"elbow"}}}));
+      make_parameters(QuadraticCost::schema(), {{"joints", std::vector<std::string>{"elbow"}}}));
   try {
     (void)objective.evaluate(study_trace());
     FAIL() << "expected RuntimeFailure";
@@ -118,16 +118,16 @@ TEST(QuadraticCost, MissingJointAndBadParametersAreClearErrors) {
     EXPECT_NE(what.find("'elbow'"), std::string::npos) << what;
     EXPECT_NE(what.find("ramp, still"), std::string::npos) << what;
   }
-  EXPECT_THROW(QuadraticCost(make_params(QuadraticCost::schema(),
+  EXPECT_THROW(QuadraticCost(make_parameters(QuadraticCost::schema(),
                                          {{"joints", std::vector<std::string>{"a", "a"}}})),
                ParameterError);
-  EXPECT_THROW(QuadraticCost(make_params(QuadraticCost::schema(),
+  EXPECT_THROW(QuadraticCost(make_parameters(QuadraticCost::schema(),
                                          {{"joints", std::vector<std::string>{"a", "b", "c"}},
                                           {"p", std::vector<double>{1, 2}}})),
                ParameterError);
   // With joints: all the length is checked against the trace.
   const QuadraticCost all(
-      make_params(QuadraticCost::schema(), {{"q", std::vector<double>{1, 2, 3}}}));
+      make_parameters(QuadraticCost::schema(), {{"q", std::vector<double>{1, 2, 3}}}));
   EXPECT_THROW((void)all.evaluate(study_trace()), RuntimeFailure);
   EXPECT_THROW((void)all.evaluate(Trace{}), RuntimeFailure);
 }

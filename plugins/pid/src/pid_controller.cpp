@@ -21,7 +21,7 @@ Schema PidController::schema() {
       .with_unit("effort*s/position")
       .with_bounds(0.0, std::nullopt)
       .make_tunable(Scale::kLog);
-  add_law_parameters(s);
+  pid_law::add_law_parameters(s);
   add_tuning_parameters(s);
   return s;
 }
@@ -37,7 +37,7 @@ PidController::PidController(const Parameters& params) : params_(params) {
 void PidController::bind(const PlantInfo& info, std::span<const std::size_t> channels) {
   info_ = info;
   channels_.assign(channels.begin(), channels.end());
-  names_ = owned_names(info, channels);
+  names_ = pid_law::owned_names(info, channels);
   const std::size_t n = channels_.size();
   const auto kp = params_.reals_for("kp", n);
   const auto ki = params_.reals_for("ki", n);
@@ -51,22 +51,22 @@ void PidController::bind(const PlantInfo& info, std::span<const std::size_t> cha
   if (needs_calibration())
     for (auto& g : law_gains)
       if (!(g.kp > 0)) g = {1.0, 0.0, 1.0};
-  const auto settings = read_law_settings(params_, info, channels_, law_gains);
+  const auto settings = pid_law::read_law_settings(params_, info, channels_, law_gains);
   laws_.clear();
   for (const auto& s : settings) laws_.emplace_back(s);
-  terms_.assign(n, LawTerms{});
+  terms_.assign(n, pid_law::LawTerms{});
   bound_ = true;
 }
 
 void PidController::reset() {
   for (auto& law : laws_) law.reset();
-  for (auto& t : terms_) t = LawTerms{};
+  for (auto& t : terms_) t = pid_law::LawTerms{};
 }
 
 void PidController::update(const Observation& obs, std::span<double> effort) {
   for (std::size_t j = 0; j < channels_.size(); ++j) {
     const std::size_t c = channels_[j];
-    const ChannelSignals signals{obs.q[c], obs.qd[c], obs.q_ref[c], obs.qd_ref[c]};
+    const pid_law::ChannelSignals signals{obs.q[c], obs.qd[c], obs.q_ref[c], obs.qd_ref[c]};
     terms_[j] = laws_[j].step(signals, gains_[j].kp, gains_[j].ki, gains_[j].kd);
     effort[c] = terms_[j].u;
   }

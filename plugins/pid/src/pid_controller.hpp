@@ -34,8 +34,8 @@ class PidController final : public Controller {
   std::vector<std::size_t> channels_;
   std::vector<std::string> names_;
   std::vector<LinearGains> gains_;
-  std::vector<PidLaw> laws_;
-  std::vector<LawTerms> terms_;
+  std::vector<pid_law::PidLaw> laws_;
+  std::vector<pid_law::LawTerms> terms_;
   bool bound_ = false;
 };
 

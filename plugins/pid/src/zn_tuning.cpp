@@ -90,15 +90,15 @@ ExperimentConfig ZieglerNicholsTuner::config_for(std::size_t j, const PlantInfo&
   const double limit = info.channels.at(c).effort_limit;
   ExperimentConfig cfg;
   cfg.channel = c;
-  cfg.gain_min = optional_reals_for(params_, "tuning.gain_min", n, 1e-3 * limit)[j];
-  cfg.gain_max = optional_reals_for(params_, "tuning.gain_max", n, 1e6 * limit)[j];
-  cfg.gain_start = optional_reals_for(params_, "tuning.gain_start", n, limit)[j];
+  cfg.gain_min = pid_law::optional_reals_for(params_, "tuning.gain_min", n, 1e-3 * limit)[j];
+  cfg.gain_max = pid_law::optional_reals_for(params_, "tuning.gain_max", n, 1e6 * limit)[j];
+  cfg.gain_start = pid_law::optional_reals_for(params_, "tuning.gain_start", n, limit)[j];
   if (!(cfg.gain_min > 0) || !(cfg.gain_min <= cfg.gain_start && cfg.gain_start <= cfg.gain_max))
     throw ParameterError("tuning.gain_start",
                          "needs 0 < tuning.gain_min <= tuning.gain_start <= tuning.gain_max for "
                          "joint '" +
                              info.channels[c].name + "'");
-  cfg.excitation = optional_reals_for(params_, "tuning.excitation", n, 0.05 * limit)[j];
+  cfg.excitation = pid_law::optional_reals_for(params_, "tuning.excitation", n, 0.05 * limit)[j];
   const double duration = params_.real("tuning.max_duration");
   cfg.max_duration = duration > 0 ? duration : info.duration;
   if (!(cfg.max_duration > 0))
@@ -126,11 +126,11 @@ ExperimentConfig ZieglerNicholsTuner::config_for(std::size_t j, const PlantInfo&
   cfg.noise_band = params_.reals_for("tuning.noise_band", n)[j];
   cfg.tolerance = params_.real("tuning.tolerance");
   cfg.max_trials = static_cast<int>(params_.integer("tuning.max_trials"));
-  cfg.relay_amplitude = optional_reals_for(params_, "tuning.relay.amplitude", n, 0.05 * limit)[j];
+  cfg.relay_amplitude = pid_law::optional_reals_for(params_, "tuning.relay.amplitude", n, 0.05 * limit)[j];
   cfg.relay_hysteresis = params_.reals_for("tuning.relay.hysteresis", n)[j];
   cfg.relay_adapt_bias = params_.boolean("tuning.relay.adapt_bias");
-  cfg.hold_kp = optional_reals_for(params_, "tuning.hold.kp", all, -1.0);
-  cfg.hold_kd = optional_reals_for(params_, "tuning.hold.kd", all, -1.0);
+  cfg.hold_kp = pid_law::optional_reals_for(params_, "tuning.hold.kp", all, -1.0);
+  cfg.hold_kd = pid_law::optional_reals_for(params_, "tuning.hold.kd", all, -1.0);
   for (std::size_t k = 0; k < all; ++k) {
     if (cfg.hold_kp[k] < 0) cfg.hold_kp[k] = 5.0 * info.channels[k].effort_limit;
     if (cfg.hold_kd[k] < 0) cfg.hold_kd[k] = 0.2 * info.channels[k].effort_limit;
@@ -147,7 +147,7 @@ Calibration ZieglerNicholsTuner::run(Experiment& experiment) {
   const auto& rule = ultimate_rule(rule_name);
   const double settle_time = params_.real("tuning.settle_time");
   const auto given_bias =
-      optional_reals_for(params_, "tuning.bias", n, std::numeric_limits<double>::quiet_NaN());
+      pid_law::optional_reals_for(params_, "tuning.bias", n, std::numeric_limits<double>::quiet_NaN());
 
   std::vector<double> kp(n), ki(n), kd(n);
   nlohmann::json joints = nlohmann::json::array();

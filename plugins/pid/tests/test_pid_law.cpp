@@ -12,20 +12,20 @@
 namespace simtune::pid {
 namespace {
 
-using testing_support::make_parameters;
-using testing_support::Settings;
+using testing::make_parameters;
+using testing::Settings;
 
 constexpr double kH = 0.01;
 
-LawSettings base() {
-  LawSettings s;
+pid_law::LawSettings base() {
+  pid_law::LawSettings s;
   s.period = kH;
   return s;
 }
 
 TEST(PidLaw, ProportionalAndForwardEulerIntegral) {
-  PidLaw law(base());
-  const ChannelSignals s{0.0, 0.0, 1.0, 0.0};  // e = 1
+  pid_law::PidLaw law(base());
+  const pid_law::ChannelSignals s{0.0, 0.0, 1.0, 0.0};  // e = 1
   // I_k = h ki e (k times) is applied at tick k: the integral reacts one tick later.
   for (int k = 0; k < 5; ++k) {
     const auto t = law.step(s, 3.0, 2.0, 0.0);
@@ -36,13 +36,13 @@ TEST(PidLaw, ProportionalAndForwardEulerIntegral) {
 }
 
 TEST(PidLaw, DerivativeOnErrorKicksOnSetPointStepsAndOnMeasurementDoesNot) {
-  for (auto on : {DerivativeOn::kError, DerivativeOn::kMeasurement}) {
+  for (auto on : {pid_law::DerivativeOn::kError, pid_law::DerivativeOn::kMeasurement}) {
     auto settings = base();
     settings.derivative_on = on;
-    PidLaw law(settings);
+    pid_law::PidLaw law(settings);
     law.step({0.0, 0.0, 0.0, 0.0}, 0.0, 0.0, 1.0);
     const auto t = law.step({0.0, 0.0, 1.0, 0.0}, 0.0, 0.0, 1.0);  // reference jumps by 1
-    EXPECT_DOUBLE_EQ(t.d, on == DerivativeOn::kError ? 1.0 / kH : 0.0);
+    EXPECT_DOUBLE_EQ(t.d, on == pid_law::DerivativeOn::kError ? 1.0 / kH : 0.0);
     const auto m = law.step({0.5, 0.0, 1.0, 0.0}, 0.0, 0.0, 1.0);  // measurement moves by 0.5
     EXPECT_DOUBLE_EQ(m.d, -0.5 / kH);
   }
@@ -52,7 +52,7 @@ TEST(PidLaw, FirstOrderDerivativeFilterIsBackwardEuler) {
   auto settings = base();
   settings.filter_time = 0.04;
   const double a = 0.04 / (0.04 + kH);
-  PidLaw law(settings);
+  pid_law::PidLaw law(settings);
   law.step({0.0, 0.0, 0.0, 0.0}, 0.0, 0.0, 1.0);
   double expected = (1 - a) * (1.0 / kH);  // the error steps from 0 to 1
   EXPECT_NEAR(law.step({0.0, 0.0, 1.0, 0.0}, 0.0, 0.0, 1.0).d, expected, 1e-12);
@@ -64,13 +64,13 @@ TEST(PidLaw, FirstOrderDerivativeFilterIsBackwardEuler) {
 
 TEST(PidLaw, BumplessResetHasNoDerivativeSpikeOnTheFirstTick) {
   auto settings = base();
-  PidLaw bumpless(settings);
+  pid_law::PidLaw bumpless(settings);
   EXPECT_EQ(bumpless.step({5.0, 0.0, 0.0, 0.0}, 0.0, 0.0, 1.0).d, 0.0);
   settings.derivative_kick_free = false;
-  PidLaw textbook(settings);
+  pid_law::PidLaw textbook(settings);
   EXPECT_DOUBLE_EQ(textbook.step({5.0, 0.0, 0.0, 0.0}, 0.0, 0.0, 1.0).d, -5.0 / kH);
   settings.integral_initial = 0.7;
-  PidLaw started(settings);
+  pid_law::PidLaw started(settings);
   EXPECT_DOUBLE_EQ(started.step({0.0, 0.0, 0.0, 0.0}, 0.0, 1.0, 0.0).i, 0.7);
   started.step({0.0, 0.0, 1.0, 0.0}, 0.0, 1.0, 0.0);
   started.reset();
@@ -79,11 +79,11 @@ TEST(PidLaw, BumplessResetHasNoDerivativeSpikeOnTheFirstTick) {
 
 TEST(PidLaw, MeasuredRateSource) {
   auto settings = base();
-  settings.derivative_source = DerivativeSource::kMeasuredRate;
-  PidLaw law(settings);
+  settings.derivative_source = pid_law::DerivativeSource::kMeasuredRate;
+  pid_law::PidLaw law(settings);
   EXPECT_DOUBLE_EQ(law.step({0.0, 2.0, 0.0, 0.5}, 0.0, 0.0, 3.0).d, 3.0 * (0.5 - 2.0));
-  settings.derivative_on = DerivativeOn::kMeasurement;
-  PidLaw on_measurement(settings);
+  settings.derivative_on = pid_law::DerivativeOn::kMeasurement;
+  pid_law::PidLaw on_measurement(settings);
   EXPECT_DOUBLE_EQ(on_measurement.step({0.0, 2.0, 0.0, 0.5}, 0.0, 0.0, 3.0).d, -6.0);
 }
 
@@ -93,31 +93,31 @@ TEST(PidLaw, OutputAndIntegralLimitsAndFeedForward) {
   settings.integral_limit = 0.05;
   settings.feed_forward_constant = 0.25;
   settings.feed_forward_velocity = 2.0;
-  PidLaw law(settings);
+  pid_law::PidLaw law(settings);
   const auto t = law.step({0.0, 0.0, 0.1, 0.5}, 1.0, 0.0, 0.0);
   EXPECT_DOUBLE_EQ(t.feed_forward, 0.25 + 2.0 * 0.5);
   EXPECT_DOUBLE_EQ(t.u, 0.1 + 1.25);
   EXPECT_DOUBLE_EQ(law.step({0.0, 0.0, 10.0, 0.0}, 1.0, 0.0, 0.0).u, 2.0);
-  PidLaw integrating(settings);
+  pid_law::PidLaw integrating(settings);
   for (int k = 0; k < 200; ++k) integrating.step({0.0, 0.0, 1.0, 0.0}, 0.0, 1.0, 0.0);
   EXPECT_DOUBLE_EQ(integrating.integral(), 0.05);
 }
 
 TEST(PidLaw, AntiWindupUnderSaturation) {
   // Constant error 1 with output limit 1 and kp = 2: saturated from the first tick.
-  auto run = [](AntiWindup aw) {
+  auto run = [](pid_law::AntiWindup aw) {
     auto settings = base();
     settings.output_limit = 1.0;
     settings.anti_windup = aw;
     settings.tracking_time = 0.1;
-    PidLaw law(settings);
+    pid_law::PidLaw law(settings);
     for (int k = 0; k < 100; ++k) law.step({0.0, 0.0, 1.0, 0.0}, 2.0, 1.0, 0.0);
     return law.integral();
   };
-  EXPECT_NEAR(run(AntiWindup::kNone), 100 * kH, 1e-12);  // winds up without bound
-  EXPECT_EQ(run(AntiWindup::kClamping), 0.0);            // never integrates while pushing out
+  EXPECT_NEAR(run(pid_law::AntiWindup::kNone), 100 * kH, 1e-12);  // winds up without bound
+  EXPECT_EQ(run(pid_law::AntiWindup::kClamping), 0.0);            // never integrates while pushing out
   // Back-calculation settles where h ki e + (h/Tt)(u - v) = 0: I = Tt ki e + (limit - kp e).
-  EXPECT_NEAR(run(AntiWindup::kBackCalculation), 0.1 * 1.0 + (1.0 - 2.0), 1e-3);
+  EXPECT_NEAR(run(pid_law::AntiWindup::kBackCalculation), 0.1 * 1.0 + (1.0 - 2.0), 1e-3);
 }
 
 TEST(PidController, DefaultsAreAPlainPidSaturatedAtTheEffortLimit) {

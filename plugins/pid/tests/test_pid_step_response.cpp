@@ -15,9 +15,9 @@
 namespace simtune::pid {
 namespace {
 
-using testing_support::make_parameters;
-using testing_support::run_closed_loop;
-using testing_support::Settings;
+using testing::make_parameters;
+using testing::run_closed_loop;
+using testing::Settings;
 
 // y_k = (c^T s_k) for s+ = M s + N r from s_0 = 0.
 std::vector<double> modal_response(const Eigen::MatrixXd& m, const Eigen::VectorXd& n_r,
@@ -49,8 +49,8 @@ Settings tight_plant(Settings s) {
 
 TEST(PidStepResponse, PiOnFirstOrderProcessMatchesTheSampledDataSolution) {
   const double K = 2.0, tau = 0.5, h = 0.01, kp = 1.5, ki = 2.0;
-  lti::LtiProcess plant(
-      make_parameters(lti::LtiProcess::schema(), tight_plant({{"preset.name", std::string("lag")},
+  lti_process::LtiProcess plant(
+      make_parameters(lti_process::LtiProcess::schema(), tight_plant({{"preset.name", std::string("lag")},
                                                               {"preset.order", std::int64_t{1}},
                                                               {"preset.gain", K},
                                                               {"preset.time_constant", tau},
@@ -79,7 +79,7 @@ TEST(PidStepResponse, PiOnFirstOrderProcessMatchesTheSampledDataSolution) {
 TEST(PidStepResponse, FilteredPidOnSecondOrderProcessMatchesTheSampledDataSolution) {
   // 1/((s+1)(s+2)) = 1/(s+1) - 1/(s+2): two modes with exact ZOH steps.
   const double h = 0.01, kp = 4.0, ki = 3.0, kd = 0.5, tf = 0.05;
-  lti::LtiProcess plant(make_parameters(lti::LtiProcess::schema(),
+  lti_process::LtiProcess plant(make_parameters(lti_process::LtiProcess::schema(),
                                         tight_plant({{"preset.name", std::string("none")},
                                                      {"num", std::vector<double>{1.0}},
                                                      {"den", std::vector<double>{1.0, 3.0, 2.0}},
@@ -128,7 +128,7 @@ TEST(PidStepResponse, FilteredPidOnSecondOrderProcessMatchesTheSampledDataSoluti
 TEST(PidAntiWindup, BackCalculationReducesOvershootUnderSaturation) {
   // 1/(1+s)^2 with the actuator at 1.5 (the steady effort is 1) and an aggressive PI.
   auto overshoot = [](const char* method) {
-    lti::LtiProcess plant(make_parameters(lti::LtiProcess::schema(),
+    lti_process::LtiProcess plant(make_parameters(lti_process::LtiProcess::schema(),
                                           {{"preset.name", std::string("lag")},
                                            {"preset.order", std::int64_t{2}},
                                            {"actuator.limit", 1.5},

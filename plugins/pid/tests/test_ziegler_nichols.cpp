@@ -18,9 +18,9 @@
 namespace simtune::pid {
 namespace {
 
-using testing_support::FactoryExperiment;
-using testing_support::make_parameters;
-using testing_support::Settings;
+using testing::FactoryExperiment;
+using testing::make_parameters;
+using testing::Settings;
 constexpr double kPi = std::numbers::pi;
 
 struct Ultimate {
@@ -41,13 +41,13 @@ Ultimate analytic_ultimate(const std::function<double(double)>& phase,
 }
 
 Calibration tune(const Settings& plant_settings, const Settings& pid_settings) {
-  const auto plant_params = make_parameters(lti::LtiProcess::schema(), plant_settings);
+  const auto plant_params = make_parameters(lti_process::LtiProcess::schema(), plant_settings);
   FactoryExperiment experiment(
-      [plant_params] { return std::make_unique<lti::LtiProcess>(plant_params); }, 11);
+      [plant_params] { return std::make_unique<lti_process::LtiProcess>(plant_params); }, 11);
   Settings s{{"tuning.method", std::string("ziegler_nichols")}};
   s.insert(s.end(), pid_settings.begin(), pid_settings.end());
   PidController pid(make_parameters(PidController::schema(), s));
-  lti::LtiProcess plant(plant_params);
+  lti_process::LtiProcess plant(plant_params);
   const std::size_t channel = 0;
   pid.bind(plant.info(), std::span<const std::size_t>(&channel, 1));
   EXPECT_TRUE(pid.needs_calibration());
@@ -180,7 +180,7 @@ INSTANTIATE_TEST_SUITE_P(Presets, UltimateGainOnPresets, ::testing::Range<std::s
 struct RelayCycle {
   double period, amplitude;
 };
-RelayCycle exact_relay_cycle(const lti::StateSpace& ss, double d) {
+RelayCycle exact_relay_cycle(const lti_process::StateSpace& ss, double d) {
   const Eigen::Index n = ss.states();
   auto half_period_state = [&](double tau) {
     Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n + 1, n + 1);
@@ -216,7 +216,7 @@ RelayCycle exact_relay_cycle(const lti::StateSpace& ss, double d) {
 
 TEST(ZieglerNichols, RelayOnThirdOrderLagIsWithinItsDescribingFunctionError) {
   const double d = 5.0;  // the default: 5 % of the actuator limit 100
-  const auto cycle = exact_relay_cycle(lti::from_transfer_function({1.0}, {1.0, 3.0, 3.0, 1.0}), d);
+  const auto cycle = exact_relay_cycle(lti_process::from_transfer_function({1.0}, {1.0, 3.0, 3.0, 1.0}), d);
   const double ku_df = 4 * d / (kPi * cycle.amplitude);
   const double df_error = std::abs(ku_df - 8.0) / 8.0;
   const auto c =
@@ -267,8 +267,8 @@ TEST(ZieglerNichols, DerivativeFilterByNWorksWithTunedGains) {
   EXPECT_NEAR(reported(c, "Ku"), 8.0, 0.01 * 8.0);
   EXPECT_EQ(c.parameters.reals("derivative.n").at(0), 10.0);
   PidController tuned(c.parameters);
-  lti::LtiProcess plant(make_parameters(
-      lti::LtiProcess::schema(),
+  lti_process::LtiProcess plant(make_parameters(
+      lti_process::LtiProcess::schema(),
       {{"preset.name", std::string("lag")}, {"control_period", 0.002}, {"duration", 60.0}}));
   const std::size_t channel = 0;
   EXPECT_NO_THROW(tuned.bind(plant.info(), std::span<const std::size_t>(&channel, 1)));
@@ -355,7 +355,7 @@ TEST(ZieglerNichols, NoOscillationInTheGainRangeIsAClearError) {
 
 // The ultimate point of the sampled loop K G_zoh(z), G_zoh(z) = C (zI - Phi)^{-1} Gamma: the first
 // frequency below Nyquist where G_zoh(e^{jwh}) crosses the negative real axis.
-Ultimate sampled_ultimate(const lti::StateSpace& ss, double h) {
+Ultimate sampled_ultimate(const lti_process::StateSpace& ss, double h) {
   const Eigen::Index n = ss.states();
   Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n + 1, n + 1);
   m.topLeftCorner(n, n) = ss.a * h;
@@ -388,7 +388,7 @@ TEST(ZieglerNichols, SecondOrderLagOscillatesThroughTheSampleAndHoldAtTheSampled
   // 1/(s+1)^2 never reaches -180 degrees in continuous time; the ZOH's lag of w h / 2 makes the
   // sampled loop oscillate at w ~ 2/sqrt(h). The experiment finds that point of the sampled loop.
   const double h = 0.01;
-  const auto expected = sampled_ultimate(lti::from_transfer_function({1.0}, {1.0, 2.0, 1.0}), h);
+  const auto expected = sampled_ultimate(lti_process::from_transfer_function({1.0}, {1.0, 2.0, 1.0}), h);
   const auto c = tune({{"preset.name", std::string("lag")},
                        {"preset.order", std::int64_t{2}},
                        {"control_period", h},
@@ -406,7 +406,7 @@ TEST(ZieglerNichols, ThirdOrderLagMatchesTheSampledUltimatePointClosely) {
   // The headline case again, against the sampled-data value (which is what a ZOH loop has).
   const double h = 0.01;
   const auto expected =
-      sampled_ultimate(lti::from_transfer_function({1.0}, {1.0, 3.0, 3.0, 1.0}), h);
+      sampled_ultimate(lti_process::from_transfer_function({1.0}, {1.0, 3.0, 3.0, 1.0}), h);
   const auto c = tune({{"preset.name", std::string("lag")},
                        {"control_period", h},
                        {"integrator.method", std::string("exact_zoh")},

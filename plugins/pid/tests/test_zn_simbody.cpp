@@ -17,9 +17,9 @@ namespace simtune::pid {
 namespace {
 
 using mobile_manipulator::MobileManipulatorPlant;
-using testing_support::FactoryExperiment;
-using testing_support::make_parameters;
-using testing_support::run_closed_loop;
+using testing::FactoryExperiment;
+using testing::make_parameters;
+using testing::run_closed_loop;
 
 Parameters plant_parameters() {
   const std::string models = std::string(SIMTUNE_SOURCE_ROOT) + "/models/";

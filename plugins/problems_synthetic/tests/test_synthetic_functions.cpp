@@ -7,7 +7,7 @@
 #include "synthetic_functions.hpp"
 #include "synthetic_problem.hpp"
 
-namespace simtune::synthetic {
+namespace simtune::problems_synthetic {
 namespace {
 
 SyntheticProblem make_problem(const std::string& function) {
@@ -140,4 +140,4 @@ TEST(SyntheticProblem, DefaultIsBraninAndBoxesMatch) {
 }
 
 }  // namespace
-}  // namespace simtune::synthetic
+}  // namespace simtune::problems_synthetic
