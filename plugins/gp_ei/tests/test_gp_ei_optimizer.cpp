@@ -64,17 +64,43 @@ TEST(GpEi, BeatsRandomSearchOnBranin) {
   EXPECT_LT(gp_regret[2], 0.05);  // random search's median is around 1 after 25 evaluations
 }
 
-TEST(GpEi, InitialGuessesThenDesignThenModel) {
+// The asks come in three phases: the initial guesses as given, then the space-filling design,
+// then model-based points. The first two phases do not depend on the costs told; the third does,
+// so two runs told different costs agree on the first 2 + 3 asks and differ on the sixth.
+TEST(GpEi, AsksTheInitialGuessesThenTheDesignThenModelPoints) {
   std::vector<Dimension> dims{{"a", 0, 1}, {"b", 0, 1}, {"c", 0, 1}};
   SearchSpace space(dims);
   space.initial_guesses = {{0.1, 0.2, 0.3}, {0.9, 0.8, 0.7}};
-  Parameters p;
-  p.set("initial_design", std::int64_t{3});
-  auto opt = make(p);
-  opt->begin(space, 10, 1);
-  EXPECT_EQ(opt->design_size(), 5u);
-  EXPECT_EQ(opt->ask(), space.initial_guesses[0]);
-  EXPECT_EQ(opt->ask(), space.initial_guesses[1]);
+  auto asks_told = [&](const std::vector<double>& minimiser) {
+    Parameters p;
+    p.set("initial_design", std::int64_t{3});
+    auto opt = make(p);
+    opt->begin(space, 10, 1);
+    EXPECT_EQ(opt->design_size(), 5u);
+    std::vector<std::vector<double>> asks;
+    for (int k = 0; k < 6; ++k) {
+      auto u = opt->ask();
+      double f = 0;
+      for (std::size_t i = 0; i < u.size(); ++i) f += (u[i] - minimiser[i]) * (u[i] - minimiser[i]);
+      opt->tell(u, Outcome::success(f));
+      asks.push_back(std::move(u));
+    }
+    return asks;
+  };
+  const auto a = asks_told({0.2, 0.2, 0.2});
+  const auto b = asks_told({0.8, 0.3, 0.9});
+  EXPECT_EQ(a[0], space.initial_guesses[0]);
+  EXPECT_EQ(a[1], space.initial_guesses[1]);
+  for (int k = 2; k < 5; ++k) {
+    EXPECT_EQ(a[k], b[k]) << "design point " << k << " depends on the costs told";
+    EXPECT_NE(a[k], a[0]);
+    EXPECT_NE(a[k], a[1]);
+    for (double x : a[k]) {
+      EXPECT_GE(x, 0.0);
+      EXPECT_LE(x, 1.0);
+    }
+  }
+  EXPECT_NE(a[5], b[5]) << "the first model point ignores the costs told";
 }
 
 // f has its unconstrained minimum at u0 = 0.85, inside the region u0 > 0.6 where trials fail;

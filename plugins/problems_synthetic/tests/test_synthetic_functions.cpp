@@ -128,15 +128,23 @@ TEST(SyntheticProblem, EvaluatesThroughTheProblemInterface) {
   EXPECT_EQ(wrong.reason, FailureReason::kInvalidParameters);
 }
 
-TEST(SyntheticProblem, DefaultIsBraninAndBoxesMatch) {
-  auto problem = make_problem("branin");
-  const auto& dims = problem.space().dimensions();
-  ASSERT_EQ(dims.size(), 2u);
-  EXPECT_DOUBLE_EQ(dims[0].lower, -5.0);
-  EXPECT_DOUBLE_EQ(dims[1].upper, 15.0);
-  auto ackley_problem = make_problem("ackley5");
-  EXPECT_DOUBLE_EQ(ackley_problem.space().dimensions()[3].lower, -3.0);
-  EXPECT_DOUBLE_EQ(ackley_problem.space().dimensions()[3].upper, 7.0);
+// Without a `function` parameter the problem is Branin; and every problem's search space is its
+// function's box, dimension by dimension (bounds and log scale).
+TEST(SyntheticProblem, DefaultIsBraninAndEveryProblemHasItsFunctionsBox) {
+  auto expect_box = [](const SyntheticProblem& problem, const FunctionInfo& info) {
+    const auto& dims = problem.space().dimensions();
+    ASSERT_EQ(dims.size(), info.box.size()) << info.name;
+    for (std::size_t i = 0; i < dims.size(); ++i) {
+      EXPECT_EQ(dims[i].lower, info.box[i].lower) << info.name << " dimension " << i;
+      EXPECT_EQ(dims[i].upper, info.box[i].upper) << info.name << " dimension " << i;
+      EXPECT_EQ(dims[i].log, info.box[i].log) << info.name << " dimension " << i;
+    }
+  };
+  const SyntheticProblem by_default(complete(SyntheticProblem::schema(), {}));
+  expect_box(by_default, function_info(Function::kBranin));
+  EXPECT_DOUBLE_EQ(by_default.space().dimensions()[0].lower, -5.0);
+  EXPECT_DOUBLE_EQ(by_default.space().dimensions()[1].upper, 15.0);
+  for (const auto& info : all_functions()) expect_box(make_problem(info.name), info);
 }
 
 }  // namespace
