@@ -15,7 +15,8 @@ target_link_libraries(simtune_not_a_plugin PRIVATE simtune::build_options)
 
 file(GLOB core_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(core_tests ${core_test_sources})
-target_link_libraries(core_tests PRIVATE simtune::core simtune::build_options GTest::gtest_main
+target_link_libraries(core_tests PRIVATE simtune::core simtune_testing simtune::build_options
+  GTest::gtest_main
   yaml-cpp SQLite::SQLite3)
 target_include_directories(core_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 target_compile_definitions(core_tests PRIVATE

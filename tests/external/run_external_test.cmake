@@ -307,7 +307,7 @@ expect_refusal("${listing}" ${broken}/simtune_broken_layout_mismatch.so "layout 
 expect_refusal("${listing}" ${broken}/simtune_broken_null_manifest.so "returned null")
 expect_refusal("${listing}" ${broken}/simtune_broken_missing_table.so "no table")
 expect_refusal("${listing}" ${broken}/simtune_broken_incomplete_entry.so "incomplete")
-expect_refusal("${listing}" ${broken}/simtune_broken_throwing_schema.so "threw")
+expect_refusal("${listing}" ${broken}/simtune_broken_throwing_schema.so "threw: duplicate parameter .kp.")
 expect_refusal("${listing}" ${broken}/simtune_broken_undefined_symbol.so "undefined symbol")
 expect_refusal("${listing}" ${broken}/simtune_broken_no_manifest.so "not a simtune plugin")
 string(FIND "${listing}" "could not be loaded" problems_at)

@@ -79,6 +79,8 @@ struct ParamSpec {
   }
 };
 
+// Each builder adds one parameter; a name declared twice throws std::logic_error("duplicate
+// parameter 'name'"), which the loader reports as the schema's failure.
 class SIMTUNE_API Schema {
  public:
   ParamSpec& real(std::string name, std::optional<double> def, std::string doc);

@@ -1,5 +1,6 @@
 #include "simtune/parameters.hpp"
 
+#include <stdexcept>
 #include <cmath>
 #include <sstream>
 
@@ -58,12 +59,10 @@ std::string to_string(const Value& value) {
 }
 
 ParamSpec& Schema::add(ParamSpec spec) {
-  for (auto& p : params_) {
-    if (p.name == spec.name) {
-      p = std::move(spec);
-      return p;
-    }
-  }
+  // Two declarations of one name are a bug in the plugin (a copied line, a shared block declared
+  // twice): refuse it instead of letting the second silently replace the first.
+  for (const auto& p : params_)
+    if (p.name == spec.name) throw std::logic_error("duplicate parameter '" + spec.name + "'");
   params_.push_back(std::move(spec));
   return params_.back();
 }
