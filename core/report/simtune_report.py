@@ -30,7 +30,7 @@ import sys
 
 EXIT_OK, EXIT_PARTIAL, EXIT_BAD_INPUT, EXIT_NO_MATPLOTLIB = 0, 1, 2, 3
 
-# The study's load-bearing joints (DESIGN.md section 2): the paper plots these three.
+# The study's load-bearing joints ([STUDY] in docs/sources.md): the paper plots these three.
 STUDY_JOINTS = ["shoulder_pan", "shoulder_lift", "elbow"]
 TUNE_STAGES = ("tune", "tune_sequential")
 # Lines longer than this are reduced to a min/max envelope before plotting: keeps peaks, keeps the

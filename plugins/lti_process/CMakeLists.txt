@@ -1,7 +1,7 @@
 # lti.process: linear processes on SUNDIALS CVODE. SUNDIALS is linked statically and its symbols
 # are kept out of the plugin's dynamic symbol table (--exclude-libs,ALL): libSimTKmath exports an
 # old copy of the N_Vector API, and a dynamic SUNDIALS in the same process as the Simbody plugin
-# would bind to the wrong functions (DESIGN.md section 9). tests/ checks both plugins side by side.
+# would bind to the wrong functions (docs/architecture.md). tests/ checks both plugins side by side.
 set(simtune_sundials_static "")
 foreach(component cvode nvecserial sunlinsoldense sunmatrixdense sunnonlinsolfixedpoint
                   sunnonlinsolnewton generic)

@@ -5,7 +5,7 @@
 //
 // Priors are normal in log space (i.e. log-normal on the positive values):
 //   length-scales   LogNormal(sqrt(2) + ln(d)/2, sqrt(3))   (BoTorch >= 0.12, Hvarfner et al. 2024;
-//                                                           FACTS 6.3)
+//                                                           docs/sources.md [BOTORCH], [HVARFNER])
 //   noise variance  LogNormal(-4, 1)                         (BoTorch's default likelihood)
 //   signal variance LogNormal(0, 1)                          (targets are standardised)
 #include <Eigen/Dense>

@@ -1,5 +1,5 @@
 #pragma once
-// The study's gain shapes (arXiv:2207.04866; shared/FACTS.md section 4), e = q_ref - q:
+// The study's gain shapes (arXiv:2207.04866, docs/sources.md [STUDY]), e = q_ref - q:
 //   Kp(e) = kp_max - (kp_max - kp_min) sech(tau_p e)   (kp_min at e = 0, -> kp_max for large |e|)
 //   Kd(e) = kd_max exp(-tau_d e^2)                      (kd_max at e = 0, -> 0 for large |e|)
 #include <cmath>

@@ -5,8 +5,8 @@
 namespace simtune::pid {
 
 const std::vector<UltimateRule>& ultimate_rules() {
-  // Rows of shared/FACTS.md table 5.1 (Ziegler & Nichols 1942; Pessen and the overshoot variants
-  // after McCormack & Godfrey 1998; Tyreus & Luyben 1992).
+  // Ziegler & Nichols 1942; Pessen and the overshoot variants after McCormack & Godfrey 1998;
+  // Tyreus-Luyben and Ciancone-Marlin as in the Arduino relay autotuner (docs/sources.md).
   static const std::vector<UltimateRule> rules{
       {"classic", 0.60, 0.50, 0.125, "Ziegler-Nichols PID"},
       {"pi", 0.45, 1.0 / 1.2, 0.0, "Ziegler-Nichols PI"},

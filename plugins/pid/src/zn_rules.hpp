@@ -1,5 +1,5 @@
 #pragma once
-// Ziegler-Nichols-type tuning rules from the ultimate gain Ku and period Tu (shared/FACTS.md 5.1).
+// Ziegler-Nichols-type tuning rules from the ultimate gain Ku and period Tu (docs/sources.md).
 // Controller form u = Kp [e + (1/Ti) int e + Td de/dt], so Ki = Kp / Ti and Kd = Kp Td.
 #include <string>
 #include <vector>

@@ -16,7 +16,7 @@ void add_tuning_parameters(Schema& s) {
   s.choice("tuning.experiment", "ultimate_gain", {"ultimate_gain", "relay"},
            "P-only ultimate-gain search, or the Astrom-Hagglund relay experiment");
   s.choice("tuning.rule", "classic", ultimate_rule_names(),
-           "rule from Ku, Tu to gains (shared/FACTS.md table 5.1)");
+           "rule from Ku, Tu to gains (table in docs/controllers.md)");
   s.real_list("tuning.gain_min", std::vector<double>{},
               "lowest Kp tried; empty = 1e-3 x the joint's effort limit per unit position")
       .with_unit("effort/position")

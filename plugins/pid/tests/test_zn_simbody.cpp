@@ -1,7 +1,7 @@
 // Ziegler-Nichols on the study's plant (simbody.mobile_manipulator, UR5 + MiR100 + BH282 + 3.5 kg
 // drill): every joint gets a finite Ku, Tu and gains, and the ZN-tuned PID keeps the grab-and-go
 // episode stable. The plant's sensor delay, torque lag and sample-and-hold are what make the
-// joints oscillate (DESIGN.md section 9).
+// joints oscillate (docs/plant.md: a joint with no lag has no finite Ku).
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,7 +1,7 @@
 spec_versionsion: 1
 name: light_payload
 description: >-
-  grab_and_go with a 1 kg payload ( Bring the loada small cordless drill; FACTS 3).
+  grab_and_go with a 1 kg payload ( Bring the loada small cordless drill; docs/sources.md).
 duration: 25.0
 payload: {mass: 1.0}
 base:

@@ -1,10 +1,10 @@
 <?xml version="1.0"?>
 <!--
   MiR100 mobile base + UR5 (CB3) arm + Barrett BH8-282 hand + power drill payload, as one robot.
-  Units: m, kg, kg*m^2, rad, N*m, rad/s. Every number is from shared/FACTS.md (section in brackets).
+  Units: m, kg, kg*m^2, rad, N*m, rad/s. Every number is from a source in docs/sources.md.
 
   Frames follow the ROS2 UR description (UniversalRobots/Universal_Robots_ROS2_Description,
-  config/ur5/default_kinematics.yaml and physical_parameters.yaml; FACTS 1.2, 1.3(a), 1.4):
+  config/ur5/default_kinematics.yaml and physical_parameters.yaml; docs/sources.md):
   every UR joint rotates about the z axis of its child link. Joint names are the simtune channel
   names (shoulder_pan ... wrist_0), without ROS's "_joint" suffix.
 
@@ -15,7 +15,7 @@
 -->
 <robot name="mir100_ur5_bh282">
 
-  <!-- MiR100 base (FACTS 2): 77 kg box inertial of the MiR simulation model, CoM at
+  <!-- MiR100 base (docs/sources.md): 77 kg box inertial of the MiR simulation model, CoM at
        x = -0.05 + 0.0376, z = 0.15; inertia from the 0.50 x 0.30 x 0.20 m box. Collision box =
        the 0.900 x 0.586 m navigation footprint (x in [-1.412, 0.488]) up to the 0.352 m top plate,
        with 0.05 m ground clearance. -->
@@ -32,14 +32,14 @@
   </link>
 
   <!-- UR5 mounted flat on the top plate, forward of centre and to one side, as on the MuR205
-       (FACTS 2, "Where a UR5 goes on the MiR"); z = 0.352 m top-surface height. -->
+       (docs/sources.md); z = 0.352 m top-surface height. -->
   <joint name="arm_mount" type="fixed">
     <parent link="mir_base"/>
     <child link="base_link"/>
     <origin xyz="0.215 0.10 0.352" rpy="0 0 0"/>
   </joint>
 
-  <!-- UR base: 4.0 kg ("might be incorrect" in both UR repos), cylinder r 0.06 l 0.05 (FACTS 1.3). -->
+  <!-- UR base: 4.0 kg ("might be incorrect" in both UR repos), cylinder r 0.06 l 0.05 (docs/sources.md). -->
   <link name="base_link">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
