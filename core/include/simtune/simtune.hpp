@@ -2,6 +2,7 @@
 // Everything a plugin needs.
 #include "simtune/controller.hpp"
 #include "simtune/error.hpp"
+#include "simtune/input.hpp"
 #include "simtune/log.hpp"
 #include "simtune/objective.hpp"
 #include "simtune/optimizer.hpp"

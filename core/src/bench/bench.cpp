@@ -12,6 +12,7 @@
 #include "exec/executor.hpp"
 #include "exec/parallel.hpp"
 #include "params/params_json.hpp"
+#include "simtune/input.hpp"
 #include "simtune/version.hpp"
 #include "spec/file_names.hpp"
 #include "store/journal.hpp"
@@ -89,13 +90,13 @@ Suite load_suite(const fs::path& file_in, const Registry& registry) {
   if (!fs::exists(file_in, ec)) throw InputError({{{file, 0, 0}, "", "suite file does not exist"}});
   suite.file = fs::absolute(file_in).lexically_normal();
   suite.dir = suite.file.parent_path();
-  std::ifstream in(suite.file, std::ios::binary);
-  std::stringstream buf;
-  buf << in.rdbuf();
-  suite.hash = fnv1a_hex(buf.str());
+  const std::string text = read_input_file(file, "suite");
+  suite.hash = fnv1a_hex(text);
+  if (auto problems = check_yaml_text(text, file); !problems.empty())
+    throw InputError(std::move(problems));
   YAML::Node root;
   try {
-    root = YAML::Load(buf.str());
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(
         {{{file, e.mark.line + 1, e.mark.column + 1}, "", "YAML syntax error: " + e.msg}});
@@ -142,24 +143,9 @@ Suite load_suite(const fs::path& file_in, const Registry& registry) {
     suite.objective = component_of(root["objective"], "objective", file, problems);
   else
     problems.push_back({{file, 1, 1}, "objective", "required key 'objective' is missing"});
-  if (const YAML::Node ep = root["episode"]; ep.IsDefined() && !ep.IsMap()) {
-    // Indexing a scalar or list would throw YAML::BadSubscript (found by tests/fuzz).
-    problems.push_back(
-        {mark_of(ep, file), "episode", "expected a map of episode settings, found " + render(ep)});
-  } else if (ep.IsDefined()) {
-    auto read = [&](const char* key, double& target) {
-      if (ep[key].IsDefined() && !YAML::convert<double>::decode(ep[key], target))
-        problems.push_back(
-            {mark_of(ep[key], file), std::string("episode.") + key, "expected a number"});
-    };
-    read("max_saturation_time", suite.episode.max_saturation_time);
-    read("divergence_margin", suite.episode.divergence_margin);
-    read("trial_timeout", suite.episode.trial_timeout);
-    if (ep["record_every"].IsDefined() &&
-        !YAML::convert<std::int64_t>::decode(ep["record_every"], suite.episode.record_every))
-      problems.push_back(
-          {mark_of(ep["record_every"], file), "episode.record_every", "expected an integer"});
-  }
+  // The same reader as a spec's episode block: unknown keys and out-of-range values are errors.
+  if (const YAML::Node ep = root["episode"]; ep.IsDefined())
+    read_episode_settings(ep, file, suite.episode, problems);
 
   // Cases: the grid's every combination, then the explicit list.
   if (const YAML::Node grid = root["grid"]; grid.IsDefined()) {
@@ -198,9 +184,15 @@ Suite load_suite(const fs::path& file_in, const Registry& registry) {
         const std::string path = "cases[" + std::to_string(i) + "]";
         SuiteCase c;
         c.mark = mark_of(list[i], file);
-        if (!list[i].IsMap() || !list[i]["name"].IsDefined()) {
+        if (!list[i].IsMap() || !list[i]["name"].IsDefined() || !list[i]["name"].IsScalar()) {
           problems.push_back({c.mark, path, "expected {name: ..., plant: {parameter: value}}"});
           continue;
+        }
+        for (auto it = list[i].begin(); it != list[i].end(); ++it) {
+          const std::string key = it->first.Scalar();
+          if (key != "name" && key != "plant")
+            problems.push_back({mark_of(it->first, file), path + "." + key,
+                                "unknown key '" + key + "' in a case; allowed: name, plant"});
         }
         c.name = list[i]["name"].Scalar();
         if (list[i]["plant"].IsDefined()) {
@@ -214,6 +206,16 @@ Suite load_suite(const fs::path& file_in, const Registry& registry) {
       }
     }
   }
+  // Case names key the journal and the results: two cases of one name would overwrite each other.
+  for (std::size_t i = 0; i < suite.cases.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (suite.cases[j].name == suite.cases[i].name) {
+        problems.push_back({suite.cases[i].mark, "cases",
+                            "duplicate case name '" + suite.cases[i].name + "' (first at line " +
+                                std::to_string(suite.cases[j].mark.line) +
+                                "); every case needs its own name"});
+        break;
+      }
   if (suite.cases.empty() && problems.empty()) {
     SuiteCase c;
     c.name = "base";

@@ -4,6 +4,7 @@
 #include <set>
 #include <sstream>
 
+#include "simtune/input.hpp"
 #include "spec/file_names.hpp"
 
 namespace simtune {
@@ -188,6 +189,35 @@ class SpecReader {
 
 }  // namespace
 
+void read_episode_settings(const YAML::Node& ep, const std::string& file, EpisodeSettings& out,
+                           std::vector<Diagnostic>& problems) {
+  SpecReader r(file);
+  if (r.expect_map(ep, "episode", "episode settings")) {
+    r.check_keys(ep, "episode",
+                 {"record_every", "max_saturation_time", "divergence_margin", "trial_timeout"});
+    if (auto v = r.number<std::int64_t>(ep, "record_every", "episode", false, "an integer")) {
+      if (*v < 1)
+        r.error(ep["record_every"], "episode.record_every",
+                "value " + std::to_string(*v) + " is out of range; allowed: >= 1");
+      else
+        out.record_every = *v;
+    }
+    auto positive = [&](const char* key, double& target) {
+      if (auto v = r.number<double>(ep, key, "episode", false, "a number")) {
+        if (!(*v >= 0))
+          r.error(ep[key], std::string("episode.") + key,
+                  "value " + std::to_string(*v) + " is out of range; allowed: >= 0 s");
+        else
+          target = *v;
+      }
+    };
+    positive("max_saturation_time", out.max_saturation_time);
+    positive("divergence_margin", out.divergence_margin);
+    positive("trial_timeout", out.trial_timeout);
+  }
+  problems.insert(problems.end(), r.problems.begin(), r.problems.end());
+}
+
 Spec load_spec(const fs::path& file_in) {
   Spec spec;
   std::error_code ec;
@@ -197,11 +227,10 @@ Spec load_spec(const fs::path& file_in) {
   spec.dir = spec.file.parent_path();
   const std::string file = file_in.string();
 
-  std::ifstream in(spec.file, std::ios::binary);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
+  const std::string text = read_input_file(file, "spec");
   spec.hash = fnv1a_hex(text);
+  if (auto problems = check_yaml_text(text, file); !problems.empty())
+    throw InputError(std::move(problems));
 
   YAML::Node root;
   try {
@@ -244,30 +273,8 @@ Spec load_spec(const fs::path& file_in) {
   if (root["objective"].IsDefined())
     spec.objective = r.component(root["objective"], "objective", {});
 
-  if (const YAML::Node ep = root["episode"];
-      ep.IsDefined() && r.expect_map(ep, "episode", "episode settings")) {
-    r.check_keys(ep, "episode",
-                 {"record_every", "max_saturation_time", "divergence_margin", "trial_timeout"});
-    if (auto v = r.number<std::int64_t>(ep, "record_every", "episode", false, "an integer")) {
-      if (*v < 1)
-        r.error(ep["record_every"], "episode.record_every",
-                "value " + std::to_string(*v) + " is out of range; allowed: >= 1");
-      else
-        spec.episode.record_every = *v;
-    }
-    auto positive = [&](const char* key, double& target) {
-      if (auto v = r.number<double>(ep, key, "episode", false, "a number")) {
-        if (!(*v >= 0))
-          r.error(ep[key], std::string("episode.") + key,
-                  "value " + std::to_string(*v) + " is out of range; allowed: >= 0 s");
-        else
-          target = *v;
-      }
-    };
-    positive("max_saturation_time", spec.episode.max_saturation_time);
-    positive("divergence_margin", spec.episode.divergence_margin);
-    positive("trial_timeout", spec.episode.trial_timeout);
-  }
+  if (const YAML::Node ep = root["episode"]; ep.IsDefined())
+    read_episode_settings(ep, file, spec.episode, r.problems);
 
   if (const YAML::Node sets = root["controllers"]; !sets.IsDefined()) {
     r.error(root, "controllers", "required key 'controllers' is missing");

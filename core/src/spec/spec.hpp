@@ -94,6 +94,12 @@ struct Spec {
   [[nodiscard]] const ControllerSetSpec* find_set(const std::string& name) const;
 };
 
+// Reads an `episode:` block of a spec or a suite into `out`: a map with record_every (>= 1) and
+// max_saturation_time, divergence_margin, trial_timeout (>= 0 s); anything else, a value out of
+// range or of the wrong type is a diagnostic in `problems` (all of them, not the first).
+SIMTUNE_API void read_episode_settings(const YAML::Node& node, const std::string& file,
+                                       EpisodeSettings& out, std::vector<Diagnostic>& problems);
+
 // Parses and checks the structure; throws InputError with every problem.
 SIMTUNE_API Spec load_spec(const std::filesystem::path& file);
 // Checks plugins exist and parameters against their schemas; fills params/record.
