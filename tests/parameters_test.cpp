@@ -1,10 +1,11 @@
 // Schemas: declarations are unique.
+#include "simtune/parameters.hpp"
+
 #include <gtest/gtest.h>
 
 #include <stdexcept>
 
 #include "expect_throws.hpp"
-#include "simtune/parameters.hpp"
 
 namespace simtune {
 namespace {
@@ -15,8 +16,8 @@ TEST(Schema, RefusesADuplicateParameterName) {
   s.real_list("kd", std::vector<double>{0.0}, "derivative gain");
   SIMTUNE_EXPECT_THROWS_MESSAGE(s.real("kp", 2.0, "again"), std::logic_error,
                                 "^duplicate parameter 'kp'$");
-  SIMTUNE_EXPECT_THROWS_MESSAGE(s.boolean("kd", false, "another type, same name"),
-                                std::logic_error, "duplicate parameter 'kd'");
+  SIMTUNE_EXPECT_THROWS_MESSAGE(s.boolean("kd", false, "another type, same name"), std::logic_error,
+                                "duplicate parameter 'kd'");
   // The first declarations stand unchanged.
   ASSERT_EQ(s.params().size(), 2u);
   EXPECT_EQ(std::get<double>(s.find("kp")->default_value), 1.0);

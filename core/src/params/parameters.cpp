@@ -1,8 +1,8 @@
 #include "simtune/parameters.hpp"
 
-#include <stdexcept>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 namespace simtune {
 

@@ -48,13 +48,13 @@ std::optional<Expected> thrown(Statement&& statement, const std::string& pattern
     return std::nullopt;
   }
   ADD_FAILURE_AT(where.file_name(), static_cast<int>(where.line()))
-      << statement_text << " threw nothing; expected " << typeid(Expected).name()
-      << " matching " << pattern;
+      << statement_text << " threw nothing; expected " << typeid(Expected).name() << " matching "
+      << pattern;
   return std::nullopt;
 }
 
 }  // namespace simtune::testing
 
-#define SIMTUNE_EXPECT_THROWS_MESSAGE(statement, exception_type, pattern)                 \
-  static_cast<void>(::simtune::testing::thrown<exception_type>([&] { statement; }, pattern, \
-                                                               #statement))
+#define SIMTUNE_EXPECT_THROWS_MESSAGE(statement, exception_type, pattern) \
+  static_cast<void>(                                                      \
+      ::simtune::testing::thrown<exception_type>([&] { statement; }, pattern, #statement))

@@ -1,12 +1,13 @@
 #pragma once
 // Expected improvement for minimisation and its numerically stable logarithm.
 //
-// EI(x) = sigma * h(u), h(u) = phi(u) + u * Phi(u), u = (f* - mu - xi) / sigma (BoTorch analytic.py).
-// log h(u) follows Ament et al., "Unexpected Improvements to Expected Improvement for Bayesian
-// Optimization", NeurIPS 2023 (BoTorch logei.py), in an erfc-only form (docs/sources.md, GP expected improvement): exact for
-// u > -1, phi(u) * (1 - |u| Phi(u)/phi(u)) via log1mexp for -25 < u <= -1, and the Mills-ratio
-// asymptotic series below. It stays finite and strictly increasing for every finite u, where the
-// naive form underflows to 0 (and its gradient with it) below u ~ -38.
+// EI(x) = sigma * h(u), h(u) = phi(u) + u * Phi(u), u = (f* - mu - xi) / sigma (BoTorch
+// analytic.py). log h(u) follows Ament et al., "Unexpected Improvements to Expected Improvement for
+// Bayesian Optimization", NeurIPS 2023 (BoTorch logei.py), in an erfc-only form (docs/sources.md,
+// GP expected improvement): exact for u > -1, phi(u) * (1 - |u| Phi(u)/phi(u)) via log1mexp for -25
+// < u <= -1, and the Mills-ratio asymptotic series below. It stays finite and strictly increasing
+// for every finite u, where the naive form underflows to 0 (and its gradient with it) below u ~
+// -38.
 namespace simtune::gp_ei {
 
 double log_normal_pdf(double u);  // log phi(u)

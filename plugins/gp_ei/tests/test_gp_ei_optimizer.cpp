@@ -53,10 +53,14 @@ TEST(GpEi, BeatsRandomSearchOnBranin) {
   std::vector<double> gp_regret, random_regret;
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     auto gp = make();
-    baseline_optimizers::RandomSearch random(complete(baseline_optimizers::RandomSearch::schema(), {}));
-    const double minimum = problems_synthetic::function_info(problems_synthetic::Function::kBranin).minimum;
-    gp_regret.push_back(run_on(*gp, problems_synthetic::Function::kBranin, 25, seed).best - minimum);
-    random_regret.push_back(run_on(random, problems_synthetic::Function::kBranin, 25, seed).best - minimum);
+    baseline_optimizers::RandomSearch random(
+        complete(baseline_optimizers::RandomSearch::schema(), {}));
+    const double minimum =
+        problems_synthetic::function_info(problems_synthetic::Function::kBranin).minimum;
+    gp_regret.push_back(run_on(*gp, problems_synthetic::Function::kBranin, 25, seed).best -
+                        minimum);
+    random_regret.push_back(run_on(random, problems_synthetic::Function::kBranin, 25, seed).best -
+                            minimum);
   }
   std::sort(gp_regret.begin(), gp_regret.end());
   std::sort(random_regret.begin(), random_regret.end());

@@ -1,6 +1,7 @@
 // The only translation unit that includes SUNDIALS. SUNDIALS is linked statically into this plugin
 // with its symbols kept local (-Wl,--exclude-libs,ALL), because libSimTKmath exports its own old
-// N_Vector functions and would otherwise capture our calls (docs/architecture.md, "SUNDIALS next to Simbody").
+// N_Vector functions and would otherwise capture our calls (docs/architecture.md, "SUNDIALS next to
+// Simbody").
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>

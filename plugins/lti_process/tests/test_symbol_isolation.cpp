@@ -1,7 +1,8 @@
-// docs/architecture.md, "SUNDIALS next to Simbody": libSimTKmath exports an old copy of SUNDIALS' N_Vector functions. This
-// executable links libSimTKmath (so those symbols are in the global scope, as when the Simbody
-// plugin is loaded), then loads the lti_process plugin and integrates with CVODE. If the plugin
-// bound to SimTKmath's N_Vector functions, CVODE would crash or give wrong numbers.
+// docs/architecture.md, "SUNDIALS next to Simbody": libSimTKmath exports an old copy of SUNDIALS'
+// N_Vector functions. This executable links libSimTKmath (so those symbols are in the global scope,
+// as when the Simbody plugin is loaded), then loads the lti_process plugin and integrates with
+// CVODE. If the plugin bound to SimTKmath's N_Vector functions, CVODE would crash or give wrong
+// numbers.
 #include <dlfcn.h>
 #include <gtest/gtest.h>
 
@@ -51,8 +52,8 @@ TEST(SymbolIsolation, CvodeInThePluginIgnoresSimTKmathsNVector) {
   const double t = 2.0;
   EXPECT_NEAR(obs.q[0], 1.0 - std::exp(-t) * (1.0 + t + 0.5 * t * t), 1e-8);
   entry->destroy(plant);
-  // Never unload a plugin library while objects from it may live (docs/architecture.md, the plugin ABI); the
-  // process ends here anyway.
+  // Never unload a plugin library while objects from it may live (docs/architecture.md, the plugin
+  // ABI); the process ends here anyway.
 }
 
 }  // namespace

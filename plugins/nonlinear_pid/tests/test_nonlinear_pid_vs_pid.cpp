@@ -31,8 +31,10 @@ TEST(NonlinearPid, FlatShapesReproducePidExactly) {
                                 {"load.time", 8.0},
                                 {"load.size", -0.3},
                                 {"integrator.method", std::string("exact_zoh")}};
-  lti_process::LtiProcess plant_a(make_parameters(lti_process::LtiProcess::schema(), plant_settings));
-  lti_process::LtiProcess plant_b(make_parameters(lti_process::LtiProcess::schema(), plant_settings));
+  lti_process::LtiProcess plant_a(
+      make_parameters(lti_process::LtiProcess::schema(), plant_settings));
+  lti_process::LtiProcess plant_b(
+      make_parameters(lti_process::LtiProcess::schema(), plant_settings));
   pid::PidController pid(make_parameters(pid::PidController::schema(), pid_settings));
   NonlinearPid nl(make_parameters(NonlinearPid::schema(), nl_settings));
   const auto a = run_closed_loop(plant_a, pid, 2000);

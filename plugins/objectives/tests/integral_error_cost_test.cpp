@@ -40,7 +40,8 @@ TEST(IntegralErrorCost, CostsAreWeightedSumsOfClosedForms) {
 TEST(IntegralErrorCost, NonFiniteTraceIsARuntimeFailure) {
   auto trace = decay_trace();
   trace.q[0][5] = std::nan("");
-  EXPECT_THROW((void)IaeCost(make_parameters(IaeCost::schema(), {})).evaluate(trace), RuntimeFailure);
+  EXPECT_THROW((void)IaeCost(make_parameters(IaeCost::schema(), {})).evaluate(trace),
+               RuntimeFailure);
 }
 
 }  // namespace

@@ -61,9 +61,9 @@ TEST(QuadraticCost, WeightsAndSampleCountAreHonoured) {
   EXPECT_NEAR(score.cost, ramp_cost(2, 0.1) + still_cost(10, 0), 1e-9 * score.cost);
 
   // N = 123: t_k = 0.2 k, sum (0.2 k)^2 = 0.04 N (N + 1) (2N + 1) / 6.
-  const QuadraticCost coarse(
-      make_parameters(QuadraticCost::schema(),
-                  {{"samples", std::int64_t{123}}, {"joints", std::vector<std::string>{"ramp"}}}));
+  const QuadraticCost coarse(make_parameters(
+      QuadraticCost::schema(),
+      {{"samples", std::int64_t{123}}, {"joints", std::vector<std::string>{"ramp"}}}));
   const double n = 123;
   const double expected = kA * kA * 0.04 * n * (n + 1) * (2 * n + 1) / 6 + (n + 1) * 0.5 * kB * kB;
   EXPECT_NEAR(coarse.evaluate(study_trace()).cost, expected, 1e-9 * expected);
@@ -86,8 +86,8 @@ TEST(QuadraticCost, JointSelectionScoresOnlyTheListedJoints) {
 TEST(QuadraticCost, NormaliseDividesByAngleScaleAndEffortLimit) {
   const QuadraticCost objective(
       make_parameters(QuadraticCost::schema(), {{"normalise", true},
-                                            {"angle_scale", std::vector<double>{0.01}},
-                                            {"joints", std::vector<std::string>{"still"}}}));
+                                                {"angle_scale", std::vector<double>{0.01}},
+                                                {"joints", std::vector<std::string>{"still"}}}));
   // still: error 0.05 / 0.01 = 5, effort 7 / 28 = 0.25.
   const double expected = (kN + 1) * (25.0 + 0.5 * 0.0625);
   EXPECT_NEAR(objective.evaluate(study_trace()).cost, expected, 1e-9 * expected);
@@ -119,11 +119,11 @@ TEST(QuadraticCost, MissingJointAndBadParametersAreClearErrors) {
     EXPECT_NE(what.find("ramp, still"), std::string::npos) << what;
   }
   EXPECT_THROW(QuadraticCost(make_parameters(QuadraticCost::schema(),
-                                         {{"joints", std::vector<std::string>{"a", "a"}}})),
+                                             {{"joints", std::vector<std::string>{"a", "a"}}})),
                ParameterError);
   EXPECT_THROW(QuadraticCost(make_parameters(QuadraticCost::schema(),
-                                         {{"joints", std::vector<std::string>{"a", "b", "c"}},
-                                          {"p", std::vector<double>{1, 2}}})),
+                                             {{"joints", std::vector<std::string>{"a", "b", "c"}},
+                                              {"p", std::vector<double>{1, 2}}})),
                ParameterError);
   // With joints: all the length is checked against the trace.
   const QuadraticCost all(

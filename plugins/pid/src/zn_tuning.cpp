@@ -126,7 +126,8 @@ ExperimentConfig ZieglerNicholsTuner::config_for(std::size_t j, const PlantInfo&
   cfg.noise_band = params_.reals_for("tuning.noise_band", n)[j];
   cfg.tolerance = params_.real("tuning.tolerance");
   cfg.max_trials = static_cast<int>(params_.integer("tuning.max_trials"));
-  cfg.relay_amplitude = pid_law::optional_reals_for(params_, "tuning.relay.amplitude", n, 0.05 * limit)[j];
+  cfg.relay_amplitude =
+      pid_law::optional_reals_for(params_, "tuning.relay.amplitude", n, 0.05 * limit)[j];
   cfg.relay_hysteresis = params_.reals_for("tuning.relay.hysteresis", n)[j];
   cfg.relay_adapt_bias = params_.boolean("tuning.relay.adapt_bias");
   cfg.hold_kp = pid_law::optional_reals_for(params_, "tuning.hold.kp", all, -1.0);
@@ -146,8 +147,8 @@ Calibration ZieglerNicholsTuner::run(Experiment& experiment) {
   const auto& rule_name = params_.string("tuning.rule");
   const auto& rule = ultimate_rule(rule_name);
   const double settle_time = params_.real("tuning.settle_time");
-  const auto given_bias =
-      pid_law::optional_reals_for(params_, "tuning.bias", n, std::numeric_limits<double>::quiet_NaN());
+  const auto given_bias = pid_law::optional_reals_for(params_, "tuning.bias", n,
+                                                      std::numeric_limits<double>::quiet_NaN());
 
   std::vector<double> kp(n), ki(n), kd(n);
   nlohmann::json joints = nlohmann::json::array();

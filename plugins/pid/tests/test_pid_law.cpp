@@ -115,7 +115,7 @@ TEST(PidLaw, AntiWindupUnderSaturation) {
     return law.integral();
   };
   EXPECT_NEAR(run(pid_law::AntiWindup::kNone), 100 * kH, 1e-12);  // winds up without bound
-  EXPECT_EQ(run(pid_law::AntiWindup::kClamping), 0.0);            // never integrates while pushing out
+  EXPECT_EQ(run(pid_law::AntiWindup::kClamping), 0.0);  // never integrates while pushing out
   // Back-calculation settles where h ki e + (h/Tt)(u - v) = 0: I = Tt ki e + (limit - kp e).
   EXPECT_NEAR(run(pid_law::AntiWindup::kBackCalculation), 0.1 * 1.0 + (1.0 - 2.0), 1e-3);
 }

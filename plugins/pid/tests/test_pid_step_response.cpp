@@ -49,12 +49,12 @@ Settings tight_plant(Settings s) {
 
 TEST(PidStepResponse, PiOnFirstOrderProcessMatchesTheSampledDataSolution) {
   const double K = 2.0, tau = 0.5, h = 0.01, kp = 1.5, ki = 2.0;
-  lti_process::LtiProcess plant(
-      make_parameters(lti_process::LtiProcess::schema(), tight_plant({{"preset.name", std::string("lag")},
-                                                              {"preset.order", std::int64_t{1}},
-                                                              {"preset.gain", K},
-                                                              {"preset.time_constant", tau},
-                                                              {"control_period", h}})));
+  lti_process::LtiProcess plant(make_parameters(lti_process::LtiProcess::schema(),
+                                                tight_plant({{"preset.name", std::string("lag")},
+                                                             {"preset.order", std::int64_t{1}},
+                                                             {"preset.gain", K},
+                                                             {"preset.time_constant", tau},
+                                                             {"control_period", h}})));
   PidController pid(make_parameters(PidController::schema(), {{"kp", kp}, {"ki", ki}}));
   const auto samples = run_closed_loop(plant, pid, 500);
   ASSERT_EQ(samples.size(), 500u);
@@ -79,11 +79,11 @@ TEST(PidStepResponse, PiOnFirstOrderProcessMatchesTheSampledDataSolution) {
 TEST(PidStepResponse, FilteredPidOnSecondOrderProcessMatchesTheSampledDataSolution) {
   // 1/((s+1)(s+2)) = 1/(s+1) - 1/(s+2): two modes with exact ZOH steps.
   const double h = 0.01, kp = 4.0, ki = 3.0, kd = 0.5, tf = 0.05;
-  lti_process::LtiProcess plant(make_parameters(lti_process::LtiProcess::schema(),
-                                        tight_plant({{"preset.name", std::string("none")},
-                                                     {"num", std::vector<double>{1.0}},
-                                                     {"den", std::vector<double>{1.0, 3.0, 2.0}},
-                                                     {"control_period", h}})));
+  lti_process::LtiProcess plant(make_parameters(
+      lti_process::LtiProcess::schema(), tight_plant({{"preset.name", std::string("none")},
+                                                      {"num", std::vector<double>{1.0}},
+                                                      {"den", std::vector<double>{1.0, 3.0, 2.0}},
+                                                      {"control_period", h}})));
   PidController pid(
       make_parameters(PidController::schema(), {{"kp", kp},
                                                 {"ki", ki},
@@ -128,12 +128,12 @@ TEST(PidStepResponse, FilteredPidOnSecondOrderProcessMatchesTheSampledDataSoluti
 TEST(PidAntiWindup, BackCalculationReducesOvershootUnderSaturation) {
   // 1/(1+s)^2 with the actuator at 1.5 (the steady effort is 1) and an aggressive PI.
   auto overshoot = [](const char* method) {
-    lti_process::LtiProcess plant(make_parameters(lti_process::LtiProcess::schema(),
-                                          {{"preset.name", std::string("lag")},
-                                           {"preset.order", std::int64_t{2}},
-                                           {"actuator.limit", 1.5},
-                                           {"reference.step_time", 0.0},
-                                           {"integrator.method", std::string("exact_zoh")}}));
+    lti_process::LtiProcess plant(make_parameters(
+        lti_process::LtiProcess::schema(), {{"preset.name", std::string("lag")},
+                                            {"preset.order", std::int64_t{2}},
+                                            {"actuator.limit", 1.5},
+                                            {"reference.step_time", 0.0},
+                                            {"integrator.method", std::string("exact_zoh")}}));
     PidController pid(
         make_parameters(PidController::schema(),
                         {{"kp", 2.0}, {"ki", 3.0}, {"antiwindup.method", std::string(method)}}));

@@ -216,7 +216,8 @@ RelayCycle exact_relay_cycle(const lti_process::StateSpace& ss, double d) {
 
 TEST(ZieglerNichols, RelayOnThirdOrderLagIsWithinItsDescribingFunctionError) {
   const double d = 5.0;  // the default: 5 % of the actuator limit 100
-  const auto cycle = exact_relay_cycle(lti_process::from_transfer_function({1.0}, {1.0, 3.0, 3.0, 1.0}), d);
+  const auto cycle =
+      exact_relay_cycle(lti_process::from_transfer_function({1.0}, {1.0, 3.0, 3.0, 1.0}), d);
   const double ku_df = 4 * d / (kPi * cycle.amplitude);
   const double df_error = std::abs(ku_df - 8.0) / 8.0;
   const auto c =
@@ -388,7 +389,8 @@ TEST(ZieglerNichols, SecondOrderLagOscillatesThroughTheSampleAndHoldAtTheSampled
   // 1/(s+1)^2 never reaches -180 degrees in continuous time; the ZOH's lag of w h / 2 makes the
   // sampled loop oscillate at w ~ 2/sqrt(h). The experiment finds that point of the sampled loop.
   const double h = 0.01;
-  const auto expected = sampled_ultimate(lti_process::from_transfer_function({1.0}, {1.0, 2.0, 1.0}), h);
+  const auto expected =
+      sampled_ultimate(lti_process::from_transfer_function({1.0}, {1.0, 2.0, 1.0}), h);
   const auto c = tune({{"preset.name", std::string("lag")},
                        {"preset.order", std::int64_t{2}},
                        {"control_period", h},
