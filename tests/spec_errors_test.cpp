@@ -1,6 +1,9 @@
 // A table of bad specs: each must be rejected with the exact key path and line in the message.
 #include <gtest/gtest.h>
 
+#include <set>
+
+#include "expect_throws.hpp"
 #include "spec/spec.hpp"
 #include "study/study.hpp"
 #include "test_support.hpp"
@@ -168,30 +171,39 @@ TEST(Spec, GoodSpecValidatesAndResolvesPathsRelativeToTheSpec) {
   EXPECT_EQ(spec.study[0].output, "tuned");
 }
 
-TEST(Spec, ReportsAllErrorsAtOnce) {
+// Errors come in phases (docs/spec.md): the structure first, then every component's parameters.
+// Within a phase every error is reported together; a later phase runs once the earlier is clean.
+TEST(Spec, ReportsEveryErrorOfAPhaseTogether) {
   testing::TempDir tmp;
   std::string text = replace(kGoodSpec, "stiffness: 4.0", "stiffness: soft");
   text = replace(text, "duration: 2.0", "duration: -1");
   text = replace(text, "stage: compare", "stage: comparee");
+  text = replace(text, "name: good", "name: [good]");
   const auto file = tmp.write("spec.yaml", text);
   auto registry = testing::test_registry();
-  try {
+  auto check = [&] {
     Spec spec = load_spec(file);
     validate_spec(spec, *registry);
-    FAIL();
-  } catch (const InputError& e) {
-    // load_spec reports the structural error; fix it and the two parameter errors come together.
-    EXPECT_EQ(e.diagnostics().size(), 1u);
-  }
+  };
+  // Structure: the listed name and the unknown stage, both; the parameters are not looked at yet.
+  const auto structure = testing::thrown<InputError>(check, "unknown stage 'comparee'");
+  ASSERT_TRUE(structure);
+  ASSERT_EQ(structure->diagnostics().size(), 2u) << structure->what();
+  EXPECT_EQ(structure->diagnostics()[0].key_path, "name");
+  EXPECT_EQ(structure->diagnostics()[0].mark.line, 2);
+  EXPECT_EQ(structure->diagnostics()[1].key_path, "study[1].stage");
+  // Parameters: with the structure fixed, the two bad plant parameters come together.
   text = replace(text, "stage: comparee", "stage: compare");
+  text = replace(text, "name: [good]", "name: good");
   tmp.write("spec.yaml", text);
-  try {
-    Spec spec = load_spec(file);
-    validate_spec(spec, *registry);
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.diagnostics().size(), 2u) << e.what();
-  }
+  const auto parameters = testing::thrown<InputError>(check, "plant\\.stiffness");
+  ASSERT_TRUE(parameters);
+  ASSERT_EQ(parameters->diagnostics().size(), 2u) << parameters->what();
+  std::set<std::pair<std::string, int>> found;
+  for (const auto& d : parameters->diagnostics()) found.insert({d.key_path, d.mark.line});
+  const std::set<std::pair<std::string, int>> expected{{"plant.stiffness", 6},
+                                                       {"plant.duration", 7}};
+  EXPECT_EQ(found, expected);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <complex>
 
 #include "closed_loop.hpp"
+#include "expect_throws.hpp"
 #include "lti_process.hpp"
 #include "presets.hpp"
 #include "simtune/error.hpp"
@@ -143,13 +144,13 @@ TEST(LtiProcess, LeadingZeroOfTheDenominatorIsAnError) {
 }
 
 TEST(LtiProcess, DeadTimeThatIsNotAMultipleOfThePeriodIsRejected) {
-  try {
-    make_process({{"dead_time", 0.015}});
-    FAIL() << "expected ParameterError";
-  } catch (const ParameterError& e) {
-    EXPECT_EQ(e.key(), "dead_time");
-    EXPECT_NE(std::string(e.what()).find("multiple of control_period"), std::string::npos);
-  }
+  const auto e = testing::thrown<ParameterError>(
+      [] {
+        make_process({{"dead_time", 0.015}});
+      },
+      "multiple of control_period");
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->key(), "dead_time");
 }
 
 TEST(LtiProcess, SaturatesTheInputAndReportsTheAppliedEffort) {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "expect_throws.hpp"
 #include "make_parameters.hpp"
 #include "nonlinear_pid.hpp"
 #include "simtune/error.hpp"
@@ -100,18 +101,20 @@ TEST(NonlinearPid, RelativeGainsMultiplyTheInitialLinearGains) {
 }
 
 TEST(NonlinearPid, ParameterErrorsNameTheKey) {
-  try {
-    NonlinearPid c(make_parameters(NonlinearPid::schema(), {{"kp_min", 3.0}, {"kp_max", 2.0}}));
-    FAIL() << "expected ParameterError";
-  } catch (const ParameterError& e) {
-    EXPECT_EQ(e.key(), "kp_min");
-  }
-  try {
-    bound({{"relative", true}}, one_joint());
-    FAIL() << "expected ParameterError";
-  } catch (const ParameterError& e) {
-    EXPECT_EQ(e.key(), "init.kp");
-  }
+  const auto order = testing::thrown<ParameterError>(
+      [] {
+        NonlinearPid(make_parameters(NonlinearPid::schema(), {{"kp_min", 3.0}, {"kp_max", 2.0}}));
+      },
+      "kp_min");
+  ASSERT_TRUE(order);
+  EXPECT_EQ(order->key(), "kp_min");
+  const auto relative = testing::thrown<ParameterError>(
+      [] {
+        bound({{"relative", true}}, one_joint());
+      },
+      "relative gains need init\\.kp > 0 for joint 'shoulder_pan'");
+  ASSERT_TRUE(relative);
+  EXPECT_EQ(relative->key(), "init.kp");
 }
 
 TEST(NonlinearPid, SchemaMarksTheFiveShapeParametersTunable) {

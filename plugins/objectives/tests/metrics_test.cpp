@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "expect_throws.hpp"
 #include "simtune/error.hpp"
 #include "synthetic_trace.hpp"
 
@@ -291,12 +292,8 @@ TEST(TraceShape, InconsistentArraysAreClearErrors) {
   Trace trace =
       synthetic_trace({{"j", [](double) { return 0.0; }, [](double) { return 0.0; }}}, 1e-3, 1);
   trace.q[0].pop_back();
-  try {
-    (void)standard_metrics(trace, MetricOptions{});
-    FAIL() << "expected RuntimeFailure";
-  } catch (const RuntimeFailure& e) {
-    EXPECT_NE(std::string(e.what()).find("j.q"), std::string::npos) << e.what();
-  }
+  SIMTUNE_EXPECT_THROWS_MESSAGE((void)standard_metrics(trace, MetricOptions{}), RuntimeFailure,
+                                "j\\.q");
   EXPECT_TRUE(standard_metrics(Trace{}, MetricOptions{}).empty());
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "expect_throws.hpp"
 #include "make_parameters.hpp"
 #include "simtune/error.hpp"
 #include "synthetic_trace.hpp"
@@ -97,27 +98,15 @@ TEST(QuadraticCost, NonFiniteCostIsARuntimeFailureNamingTheJoint) {
   Trace trace = study_trace();
   trace.effort[1][12300] = std::numeric_limits<double>::quiet_NaN();  // t = 12.3 s, a point
   const QuadraticCost objective(make_parameters(QuadraticCost::schema(), {}));
-  try {
-    (void)objective.evaluate(trace);
-    FAIL() << "expected RuntimeFailure";
-  } catch (const RuntimeFailure& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("not finite"), std::string::npos) << what;
-    EXPECT_NE(what.find("still"), std::string::npos) << what;
-  }
+  SIMTUNE_EXPECT_THROWS_MESSAGE((void)objective.evaluate(trace), RuntimeFailure,
+                                "not finite.*still|still.*not finite");
 }
 
 TEST(QuadraticCost, MissingJointAndBadParametersAreClearErrors) {
   const QuadraticCost objective(
       make_parameters(QuadraticCost::schema(), {{"joints", std::vector<std::string>{"elbow"}}}));
-  try {
-    (void)objective.evaluate(study_trace());
-    FAIL() << "expected RuntimeFailure";
-  } catch (const RuntimeFailure& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("'elbow'"), std::string::npos) << what;
-    EXPECT_NE(what.find("ramp, still"), std::string::npos) << what;
-  }
+  SIMTUNE_EXPECT_THROWS_MESSAGE((void)objective.evaluate(study_trace()), RuntimeFailure,
+                                "'elbow'.*ramp, still|ramp, still.*'elbow'");
   EXPECT_THROW(QuadraticCost(make_parameters(QuadraticCost::schema(),
                                              {{"joints", std::vector<std::string>{"a", "a"}}})),
                ParameterError);
