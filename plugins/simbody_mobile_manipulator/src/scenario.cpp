@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "simtune/error.hpp"
+#include "simtune/input.hpp"
 
 namespace simtune::mobile_manipulator {
 namespace {
@@ -482,11 +483,12 @@ std::vector<JointReference> read_joints(Reader& r, const YAML::Node& node,
 }  // namespace
 
 Scenario load_scenario(const std::string& path, const std::vector<ChannelInfo>& channels) {
+  // The core's input reading: a regular file under the size limit, read once; duplicate keys
+  // and deep nesting are errors with their lines.
+  const std::string text = read_yaml_input(path, "scenario");
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw InputError({{{path, 0, 0}, "scenario", "cannot open scenario file '" + path + "'"}});
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(
         {{{path, e.mark.line + 1, e.mark.column + 1}, "scenario", "malformed YAML: " + e.msg}});

@@ -147,6 +147,22 @@ joints:
   EXPECT_EQ(p.size(), 3u) << dump(p);
 }
 
+// Read through the core's input reading: duplicate keys name both lines, and a device is refused
+// unread (/dev/zero would otherwise grow memory without end).
+TEST(ScenarioFile, DuplicateKeysAndNonRegularFilesAreErrors) {
+  const auto problems = problems_of("scenario_version: 1\nname: a\nduration: 1.0\nname: b\n");
+  EXPECT_TRUE(has_problem(problems, "name", 4, "given twice in one map: first at line 2"))
+      << dump(problems);
+  try {
+    (void)load_scenario("/dev/zero", two_joints());
+    ADD_FAILURE() << "/dev/zero was read as a scenario";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the scenario file is a character device"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(ScenarioFile, ShippedScenariosLoadAndGrabAndGoHasTheStudyEvents) {
   for (const char* name : {"grab_and_go", "no_base_motion", "hard_stop", "fast_turn",
                            "heavy_payload", "light_payload", "static_hold"}) {
