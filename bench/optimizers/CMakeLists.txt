@@ -8,6 +8,9 @@ target_include_directories(bench_optimizers PRIVATE ${PROJECT_SOURCE_DIR}/core/s
 set_target_properties(bench_optimizers PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${SIMTUNE_BIN_DIR}
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 # The plugins are runtime dependencies: build them with the program.
-add_dependencies(bench_optimizers simtune_plugin_gp_ei simtune_plugin_baseline_optimizers
-                 simtune_plugin_problems_synthetic)
+foreach(plugin gp_ei baseline_optimizers problems_synthetic)
+  if(TARGET simtune_plugin_${plugin})  # SIMTUNE_ONLY_PLUGINS may leave some out
+    add_dependencies(bench_optimizers simtune_plugin_${plugin})
+  endif()
+endforeach()
 install(TARGETS bench_optimizers RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
