@@ -8,7 +8,7 @@
 // share one formula; dk/dr2 is finite at r = 0 for both.
 #include <cmath>
 
-namespace simtune::gp {
+namespace simtune::gp_ei {
 
 enum class KernelFamily { kSquaredExponential, kMatern52 };
 
@@ -37,4 +37,4 @@ inline void kernel_value_and_d_r2(KernelFamily family, double r2, double& k, dou
   dk = -(5.0 / 6.0) * (1.0 + s5r) * e;
 }
 
-}  // namespace simtune::gp
+}  // namespace simtune::gp_ei
