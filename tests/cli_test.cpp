@@ -175,71 +175,71 @@ study:
   }
   EXPECT_EQ(compared, 2);
   EXPECT_EQ(out.find("warning"), std::string::npos) << out;
+}
 
-  // Issue 16, item 7: a suite's name becomes out/bench-<name>; it is one safe path component.
-  TEST(Cli, CheckSuiteWhoseNameLeavesTheOutFolderExitsTwo) {
-    testing::TempDir tmp;
-    const auto suite = tmp.write("suite.yaml",
-                                 "suite_version: 1\nname: ../../escaped\nseed: 1\n"
-                                 "plant: {plugin: lti.process, duration: 5.0}\n"
-                                 "objective: {plugin: iae_cost}\ncases:\n  - {name: fine}\n");
-    std::string out;
-    EXPECT_EQ(testing::run_command(std::string(SIMTUNE_BINARY) + " check " + suite.string(), &out),
-              2);
-    EXPECT_NE(out.find(suite.string() + ":2:"), std::string::npos) << out;
-    EXPECT_NE(out.find("the name contains '/'"), std::string::npos) << out;
-  }
+// Issue 16, item 7: a suite's name becomes out/bench-<name>; it is one safe path component.
+TEST(Cli, CheckSuiteWhoseNameLeavesTheOutFolderExitsTwo) {
+  testing::TempDir tmp;
+  const auto suite = tmp.write("suite.yaml",
+                               "suite_version: 1\nname: ../../escaped\nseed: 1\n"
+                               "plant: {plugin: lti.process, duration: 5.0}\n"
+                               "objective: {plugin: iae_cost}\ncases:\n  - {name: fine}\n");
+  std::string out;
+  EXPECT_EQ(testing::run_command(std::string(SIMTUNE_BINARY) + " check " + suite.string(), &out),
+            2);
+  EXPECT_NE(out.find(suite.string() + ":2:"), std::string::npos) << out;
+  EXPECT_NE(out.find("the name contains '/'"), std::string::npos) << out;
+}
 
-  // Issue 16, item 15: a model path that is a symlink loop was "file not found" plus a false
-  // "required parameter is missing".
-  TEST(Cli, ModelPathThatIsASymlinkLoopSaysSo) {
-    testing::TempDir tmp;
-    std::filesystem::create_symlink("loop.urdf", tmp.path() / "loop.urdf");
-    const auto spec = tmp.write("loop.yaml", std::string(R"(spec_version: 1
+// Issue 16, item 15: a model path that is a symlink loop was "file not found" plus a false
+// "required parameter is missing".
+TEST(Cli, ModelPathThatIsASymlinkLoopSaysSo) {
+  testing::TempDir tmp;
+  std::filesystem::create_symlink("loop.urdf", tmp.path() / "loop.urdf");
+  const auto spec = tmp.write("loop.yaml", std::string(R"(spec_version: 1
 plant: {plugin: simbody.mobile_manipulator, model: loop.urdf, scenario: )") +
-                                                 SIMTUNE_SOURCE_ROOT +
-                                                 R"(/models/scenarios/static_hold.yaml}
+                                               SIMTUNE_SOURCE_ROOT +
+                                               R"(/models/scenarios/static_hold.yaml}
 controllers:
   c: [{plugin: pid, joints: all}]
 study:
   - {stage: compare, controllers: [c]}
 objective: {plugin: iae_cost}
 )");
-    std::string out;
-    EXPECT_EQ(testing::run_command(std::string(SIMTUNE_BINARY) + " check " + spec.string(), &out),
-              2)
-        << out;
-    EXPECT_NE(out.find("Too many levels of symbolic links"), std::string::npos) << out;
-    EXPECT_EQ(out.find("required parameter is missing"), std::string::npos) << out;
-    EXPECT_NE(out.find("\n1 error(s)"), std::string::npos) << out;
-  }
+  std::string out;
+  EXPECT_EQ(testing::run_command(std::string(SIMTUNE_BINARY) + " check " + spec.string(), &out), 2)
+      << out;
+  EXPECT_NE(out.find("Too many levels of symbolic links"), std::string::npos) << out;
+  EXPECT_EQ(out.find("required parameter is missing"), std::string::npos) << out;
+  EXPECT_NE(out.find("\n1 error(s)"), std::string::npos) << out;
+}
 
-  TEST(Cli, DescribeShowsUnitsAndBounds) {
-    std::string out;
-    ASSERT_EQ(testing::run_command(simtune_cmd() + " describe test.oscillator --json", &out), 0);
-    const auto j = nlohmann::json::parse(out.substr(out.find('{')));
-    bool found = false;
-    for (const auto& p : j["parameters"])
-      if (p["name"] == "stiffness") {
-        found = true;
-        EXPECT_EQ(p["unit"], "N/m");
-        EXPECT_EQ(p["min"], 0.0);
-      }
-    EXPECT_TRUE(found);
-    EXPECT_EQ(testing::run_command(simtune_cmd() + " describe no.such.plugin", &out), 2);
-  }
-
-  TEST(Cli, HelpOnEveryCommand) {
-    for (const char* cmd : {"plugins", "describe", "check", "run", "bench", "report"}) {
-      std::string out;
-      EXPECT_EQ(testing::run_command(std::string(SIMTUNE_BINARY) + " " + cmd + " --help", &out), 0)
-          << cmd;
-      EXPECT_NE(out.find("Usage"), std::string::npos) << cmd << ": " << out;
+TEST(Cli, DescribeShowsUnitsAndBounds) {
+  std::string out;
+  ASSERT_EQ(testing::run_command(simtune_cmd() + " describe test.oscillator --json", &out), 0);
+  const auto j = nlohmann::json::parse(out.substr(out.find('{')));
+  bool found = false;
+  for (const auto& p : j["parameters"])
+    if (p["name"] == "stiffness") {
+      found = true;
+      EXPECT_EQ(p["unit"], "N/m");
+      EXPECT_EQ(p["min"], 0.0);
     }
-  }
+  EXPECT_TRUE(found);
+  EXPECT_EQ(testing::run_command(simtune_cmd() + " describe no.such.plugin", &out), 2);
+}
 
-  // A study slow enough to be killed mid-way: each trial integrates a stiff-ish oscillator finely.
-  const char* kSlowStudy = R"(spec_version: 1
+TEST(Cli, HelpOnEveryCommand) {
+  for (const char* cmd : {"plugins", "describe", "check", "run", "bench", "report"}) {
+    std::string out;
+    EXPECT_EQ(testing::run_command(std::string(SIMTUNE_BINARY) + " " + cmd + " --help", &out), 0)
+        << cmd;
+    EXPECT_NE(out.find("Usage"), std::string::npos) << cmd << ": " << out;
+  }
+}
+
+// A study slow enough to be killed mid-way: each trial integrates a stiff-ish oscillator finely.
+const char* kSlowStudy = R"(spec_version: 1
 name: kill-and-resume
 seed: 5
 plant: {plugin: test.oscillator, duration: 2.0, substeps: 4000}
@@ -257,114 +257,114 @@ study:
   - {stage: compare, controllers: [baseline, tuned]}
 )";
 
-  std::int64_t journal_trials(const std::filesystem::path& file) {
-    sqlite3* db = nullptr;
-    if (sqlite3_open_v2(file.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-      sqlite3_close(db);
-      return -1;
-    }
-    sqlite3_busy_timeout(db, 1000);
-    sqlite3_stmt* s = nullptr;
-    std::int64_t n = -1;
-    if (sqlite3_prepare_v2(db, "SELECT COUNT(*) FROM trials", -1, &s, nullptr) == SQLITE_OK &&
-        sqlite3_step(s) == SQLITE_ROW)
-      n = sqlite3_column_int64(s, 0);
-    sqlite3_finalize(s);
+std::int64_t journal_trials(const std::filesystem::path& file) {
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(file.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
     sqlite3_close(db);
-    return n;
+    return -1;
   }
+  sqlite3_busy_timeout(db, 1000);
+  sqlite3_stmt* s = nullptr;
+  std::int64_t n = -1;
+  if (sqlite3_prepare_v2(db, "SELECT COUNT(*) FROM trials", -1, &s, nullptr) == SQLITE_OK &&
+      sqlite3_step(s) == SQLITE_ROW)
+    n = sqlite3_column_int64(s, 0);
+  sqlite3_finalize(s);
+  sqlite3_close(db);
+  return n;
+}
 
-  pid_t spawn(const std::vector<std::string>& args) {
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-      std::vector<char*> argv;
-      for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-      argv.push_back(nullptr);
-      const int devnull = ::open("/dev/null", O_WRONLY);
-      ::dup2(devnull, 1);
-      ::dup2(devnull, 2);
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
+pid_t spawn(const std::vector<std::string>& args) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    ::dup2(devnull, 1);
+    ::dup2(devnull, 2);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+nlohmann::json comparable_summary(const std::filesystem::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  auto s = nlohmann::json::parse(in);
+  nlohmann::json out;
+  out["compare_cost"] = {s["compare"]["baseline"]["cost"], s["compare"]["tuned"]["cost"]};
+  for (const auto& st : s["stages"])
+    if (st.contains("joints"))
+      for (const auto& j : st["joints"])
+        out["tuned"].push_back({j["best_cost"], j["best_parameters"], j["history"]});
+  out["sets"] = s["sets"];
+  out["trials"] = s["trials"];
+  return out;
+}
+
+TEST(Cli, KilledStudyResumesToTheUninterruptedResult) {
+  testing::TempDir tmp;
+  const auto spec = tmp.write("study.yaml", kSlowStudy);
+  std::string out;
+  ASSERT_EQ(testing::run_command(simtune_cmd() + " run " + spec.string() + " --jobs 1 --out " +
+                                     (tmp.path() / "ref").string(),
+                                 &out),
+            0)
+      << out;
+  const auto reference = comparable_summary(tmp.path() / "ref");
+
+  const auto dir = tmp.path() / "killed";
+  const auto journal = dir / "journal.sqlite";
+  const std::vector<std::string> base = {SIMTUNE_BINARY,
+                                         "--plugin-path",
+                                         testing::plugin_dir("good").string(),
+                                         "run",
+                                         spec.string(),
+                                         "--jobs",
+                                         "1",
+                                         "--out",
+                                         dir.string()};
+  int kills = 0;
+  bool finished = false;
+  for (int attempt = 0; attempt < 12 && !finished; ++attempt) {
+    auto args = base;
+    if (attempt > 0) args.push_back("--resume");
+    const std::int64_t before = std::max<std::int64_t>(0, journal_trials(journal));
+    const pid_t pid = spawn(args);
+    // Kill once a few more trials have landed (a different point each time).
+    const std::int64_t target = before + 1 + attempt % 3;
+    int status = 0;
+    bool exited = false;
+    for (int i = 0; i < 4000; ++i) {
+      if (::waitpid(pid, &status, WNOHANG) == pid) {
+        exited = true;
+        break;
+      }
+      if (journal_trials(journal) >= target) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
-    return pid;
+    if (!exited) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      ++kills;
+      continue;
+    }
+    ASSERT_TRUE(WIFEXITED(status));
+    ASSERT_EQ(WEXITSTATUS(status), 0);
+    finished = true;
   }
-
-  nlohmann::json comparable_summary(const std::filesystem::path& dir) {
-    std::ifstream in(dir / "summary.json");
-    auto s = nlohmann::json::parse(in);
-    nlohmann::json out;
-    out["compare_cost"] = {s["compare"]["baseline"]["cost"], s["compare"]["tuned"]["cost"]};
-    for (const auto& st : s["stages"])
-      if (st.contains("joints"))
-        for (const auto& j : st["joints"])
-          out["tuned"].push_back({j["best_cost"], j["best_parameters"], j["history"]});
-    out["sets"] = s["sets"];
-    out["trials"] = s["trials"];
-    return out;
-  }
-
-  TEST(Cli, KilledStudyResumesToTheUninterruptedResult) {
-    testing::TempDir tmp;
-    const auto spec = tmp.write("study.yaml", kSlowStudy);
-    std::string out;
-    ASSERT_EQ(testing::run_command(simtune_cmd() + " run " + spec.string() + " --jobs 1 --out " +
-                                       (tmp.path() / "ref").string(),
+  if (!finished) {
+    ASSERT_EQ(testing::run_command(simtune_cmd() + " run " + spec.string() +
+                                       " --jobs 1 --resume --out " + dir.string(),
                                    &out),
               0)
         << out;
-    const auto reference = comparable_summary(tmp.path() / "ref");
-
-    const auto dir = tmp.path() / "killed";
-    const auto journal = dir / "journal.sqlite";
-    const std::vector<std::string> base = {SIMTUNE_BINARY,
-                                           "--plugin-path",
-                                           testing::plugin_dir("good").string(),
-                                           "run",
-                                           spec.string(),
-                                           "--jobs",
-                                           "1",
-                                           "--out",
-                                           dir.string()};
-    int kills = 0;
-    bool finished = false;
-    for (int attempt = 0; attempt < 12 && !finished; ++attempt) {
-      auto args = base;
-      if (attempt > 0) args.push_back("--resume");
-      const std::int64_t before = std::max<std::int64_t>(0, journal_trials(journal));
-      const pid_t pid = spawn(args);
-      // Kill once a few more trials have landed (a different point each time).
-      const std::int64_t target = before + 1 + attempt % 3;
-      int status = 0;
-      bool exited = false;
-      for (int i = 0; i < 4000; ++i) {
-        if (::waitpid(pid, &status, WNOHANG) == pid) {
-          exited = true;
-          break;
-        }
-        if (journal_trials(journal) >= target) break;
-        std::this_thread::sleep_for(std::chrono::milliseconds(2));
-      }
-      if (!exited) {
-        ::kill(pid, SIGKILL);
-        ::waitpid(pid, &status, 0);
-        ++kills;
-        continue;
-      }
-      ASSERT_TRUE(WIFEXITED(status));
-      ASSERT_EQ(WEXITSTATUS(status), 0);
-      finished = true;
-    }
-    if (!finished) {
-      ASSERT_EQ(testing::run_command(simtune_cmd() + " run " + spec.string() +
-                                         " --jobs 1 --resume --out " + dir.string(),
-                                     &out),
-                0)
-          << out;
-    }
-    EXPECT_GE(kills, 3);
-    EXPECT_EQ(comparable_summary(dir), reference);
-    EXPECT_EQ(journal_trials(journal), 32);  // every trial exactly once
   }
+  EXPECT_GE(kills, 3);
+  EXPECT_EQ(comparable_summary(dir), reference);
+  EXPECT_EQ(journal_trials(journal), 32);  // every trial exactly once
+}
 
 }  // namespace
 }  // namespace simtune
