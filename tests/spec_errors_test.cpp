@@ -85,7 +85,7 @@ const std::string g = kGoodSpec;
 INSTANTIATE_TEST_SUITE_P(
     Table, SpecErrors,
     ::testing::Values(
-        BadSpec{"yaml_syntax", replace(g, "seed: 3", "seed: [3"), 4, "", "YAML syntax error"},
+        BadSpec{"yaml_syntax", replace(g, "seed: 3", "seed: [3"), 4, "", "not valid YAML"},
         // Issue 16, item 7: names that become file names are one safe path component.
         BadSpec{"name_escapes_out", replace(g, "name: good", "name: ../../escaped_run"), 2, "name",
                 "the name contains '/'"},
