@@ -347,12 +347,12 @@ else()
   message(STATUS "not root: the foreign-owner refusal is not checked")
 endif()
 
-# Two libraries registering one name: an error naming both files (exit 1).
+# Two libraries registering one name: an input error naming both files (exit 2).
 set(ENV{SIMTUNE_PLUGIN_PATH} ${examples_build}/plugins)
 execute_process(COMMAND ${simtune} --plugin-path ${unsafe} plugins RESULT_VARIABLE rc
                 OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT rc EQUAL 1)
-  expect("a duplicate plugin name stops `simtune plugins` with exit 1 (got ${rc}):\n${out}${err}")
+if(NOT rc EQUAL 2)
+  expect("a duplicate plugin name stops `simtune plugins` with exit 2 (got ${rc}):\n${out}${err}")
 endif()
 string(REGEX MATCH "error: (duplicate [^\n]*)" duplicate_line "${err}")
 set(duplicate_reason "${CMAKE_MATCH_1}")
