@@ -16,6 +16,7 @@
 #include "plugin/registry.hpp"
 #include "spec/spec.hpp"
 #include "store/journal.hpp"
+#include "study/stages.hpp"
 #include "trial/trial.hpp"
 
 namespace simtune {
@@ -72,28 +73,21 @@ class SIMTUNE_API Study {
   // stop the study (e.g. calibration found no oscillation).
   nlohmann::json run();
   // True when something failed (a compare set failed, a tuning stage found no feasible point).
-  [[nodiscard]] bool had_failures() const { return had_failures_; }
+  [[nodiscard]] bool had_failures() const { return state_.had_failures; }
 
  private:
-  nlohmann::json run_calibrate(std::size_t index, const StageSpec& stage);
-  nlohmann::json run_tune(std::size_t index, const StageSpec& stage);
-  nlohmann::json run_compare(std::size_t index, const StageSpec& stage);
-  void progress(const std::string& line, bool final_line = false) const;
-  void write_summary(const nlohmann::json& summary) const;
+  void open_run_directory();
+  [[nodiscard]] nlohmann::json summary_header() const;
+  nlohmann::json run_stage(std::size_t index);
 
   const Spec& spec_;
   const Registry& registry_;
   RunOptions options_;
   TrialFactory factory_;
-  std::int64_t calibration_episodes_ = 0;  // episodes run by calibrations (not journal trials)
-  std::unique_ptr<RunFolderLock> lock_;    // held while the run writes; released after the journal
+  std::unique_ptr<RunFolderLock> lock_;  // held while the run writes; released after the journal
   std::unique_ptr<Journal> journal_;
   std::unique_ptr<TrialExecutor> executor_;
-  std::map<std::string, ResolvedSet> sets_;
-  std::vector<std::string> set_order_;
-  bool had_failures_ = false;
-  std::int64_t trial_count_ = 0;
-  nlohmann::json compare_ = nlohmann::json::object();
+  StudyState state_;
 };
 
 }  // namespace simtune

@@ -1,0 +1,63 @@
+#include "study/stages.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+
+#include "study/seeds.hpp"
+#include "study/study.hpp"
+
+namespace simtune {
+
+void StudyState::put(ResolvedSet set) {
+  if (!sets.count(set.name)) set_order.push_back(set.name);
+  std::string name = set.name;
+  sets[name] = std::move(set);
+}
+
+std::string StageContext::tag(const std::string& detail) const {
+  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "[" + std::string + ...
+  std::string out = "[";
+  out += std::to_string(index + 1);
+  out += '/';
+  out += std::to_string(spec.study.size());
+  out += ' ';
+  out += to_string(stage.kind);
+  if (!detail.empty()) {
+    out += ' ';
+    out += detail;
+  }
+  out += ']';
+  return out;
+}
+
+void StageContext::progress(const std::string& line, bool final_line) const {
+  if (!options.progress) return;
+  static const bool tty = ::isatty(STDERR_FILENO) != 0;
+  if (tty) {
+    std::cerr << '\r' << line << "\x1b[K";
+    if (final_line) std::cerr << '\n';
+  } else {
+    std::cerr << line << '\n';
+  }
+  std::cerr.flush();
+}
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string short_number(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+// Every evaluation episode of a run uses the same seed: the objective is then a deterministic
+// function of the controller parameters, and tuned and baseline sets meet the same noise.
+std::uint64_t episode_seed(const Spec& spec) {
+  return derive_seed(spec.seed, {hash_name("episode")});
+}
+
+}  // namespace simtune

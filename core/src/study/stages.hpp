@@ -1,0 +1,62 @@
+#pragma once
+// The stages of a study, one file each (calibrate_stage.cpp, tune_stage.cpp, compare_stage.cpp),
+// and what they share. Internal to study/: Study (study.cpp) runs them in the spec's order.
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "exec/executor.hpp"
+#include "plugin/registry.hpp"
+#include "spec/spec.hpp"
+#include "store/journal.hpp"
+#include "trial/trial.hpp"
+
+namespace simtune {
+
+struct RunOptions;
+
+// What stages change as a run goes on: the controller sets known so far (in the order they were
+// named or made), whether something failed, and the compare results.
+struct StudyState {
+  std::map<std::string, ResolvedSet> sets;
+  std::vector<std::string> set_order;
+  bool had_failures = false;
+  std::int64_t calibration_episodes = 0;  // episodes run by calibrations (not journal trials)
+  nlohmann::json compare = nlohmann::json::object();
+
+  // Adds a set or replaces the one of that name (keeping its place).
+  void put(ResolvedSet set);
+};
+
+// What a stage reads: the run's spec, plugins, trial factory, journal and executor, and which
+// stage of the spec it is.
+struct StageContext {
+  const Spec& spec;
+  const Registry& registry;
+  const TrialFactory& factory;
+  Journal& journal;
+  TrialExecutor& executor;
+  const RunOptions& options;
+  std::size_t index;
+  const StageSpec& stage;
+
+  // "[2/3 tune]", or "[2/3 tune elbow]" with a detail: where a progress line comes from.
+  [[nodiscard]] std::string tag(const std::string& detail = "") const;
+  // A progress line on stderr (rewritten in place on a terminal), if the run shows progress.
+  void progress(const std::string& line, bool final_line) const;
+};
+
+nlohmann::json run_calibrate_stage(const StageContext& context, StudyState& state);
+nlohmann::json run_tune_stage(const StageContext& context, StudyState& state);
+nlohmann::json run_compare_stage(const StageContext& context, StudyState& state);
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0);
+// A number as six significant digits, for progress lines and messages.
+std::string short_number(double v);
+
+}  // namespace simtune

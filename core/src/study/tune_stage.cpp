@@ -1,0 +1,389 @@
+// The tune and tune_sequential stages. For each group of joints (a tune stage's joints together,
+// tune_sequential's one at a time, each starting from the previous best) the candidate takes the
+// group over from the set being tuned; the optimiser asks in batches, the executor evaluates,
+// every trial is journaled before the optimiser is told, and the best point is kept.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <sstream>
+
+#include "params/params_json.hpp"
+#include "store/trial_record.hpp"
+#include "study/seeds.hpp"
+#include "study/stages.hpp"
+#include "study/study.hpp"
+
+namespace simtune {
+
+namespace {
+
+// A tuned value as the parameter's declared type (a real list holds one broadcast value).
+Value tuned_value(const ParamSpec& spec, double v) {
+  if (spec.type == ParamType::kRealList) return std::vector<double>{v};
+  if (spec.type == ParamType::kInteger) return static_cast<std::int64_t>(std::llround(v));
+  return v;
+}
+
+// A parameter's value as one number, if it has one.
+std::optional<double> scalar_of(const Parameters& p, const std::string& name) {
+  if (!p.has(name)) return std::nullopt;
+  const Value& v = p.entry(name).value;
+  if (const auto* d = std::get_if<double>(&v)) return *d;
+  if (const auto* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
+  if (const auto* l = std::get_if<std::vector<double>>(&v); l && l->size() == 1) return (*l)[0];
+  return std::nullopt;
+}
+
+// Runs one call into an optimizer. An optimizer that throws cannot go on proposing points, so the
+// study stops: with a RuntimeFailure (exit code 1) that names the optimizer and the call; every
+// trial recorded before stays in the journal.
+template <class Call>
+auto call_optimizer(const std::string& name, const char* call, Call&& f) -> decltype(f()) {
+  const std::string who = "optimizer '" + name + "' " + call;
+  const char* kept = "; the journal keeps every trial recorded before";
+  try {
+    return f();
+  } catch (const ParameterError&) {
+    throw;
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw RuntimeFailure(who + " threw: " + e.what() + kept);
+  } catch (...) {
+    throw RuntimeFailure(who + " threw an exception not derived from std::exception" + kept);
+  }
+}
+
+// The joints one optimiser run tunes together.
+std::vector<std::vector<std::string>> tuning_groups(const StageSpec& stage) {
+  std::vector<std::vector<std::string>> groups;
+  if (stage.kind == StageKind::kTune)
+    groups.push_back(stage.joints);
+  else
+    for (const auto& j : stage.joints) groups.push_back({j});
+  return groups;
+}
+
+// One proposed point and what became of it.
+struct Evaluated {
+  std::vector<double> unit;
+  std::vector<double> physical;
+  TrialRecord record;
+};
+
+// The running tally of one group's trials.
+struct Tally {
+  std::vector<double> history;  // cost per trial, NaN when failed
+  double best = std::numeric_limits<double>::infinity();
+  std::int64_t best_trial = -1;
+  std::vector<double> best_x;
+  std::int64_t failures = 0;
+
+  void add(const TrialRecord& r, const std::vector<double>& physical) {
+    history.push_back(r.ok ? r.cost : std::nan(""));
+    if (r.ok && r.cost < best) {
+      best = r.cost;
+      best_trial = r.trial;
+      best_x = physical;
+    }
+    if (!r.ok) ++failures;
+  }
+};
+
+class TuneStage {
+ public:
+  TuneStage(const StageContext& ctx, ResolvedSet start)
+      : ctx_(ctx), stage_(ctx.stage), info_(ctx.factory.plant_info()), current_(std::move(start)) {
+    current_.name = stage_.output;
+    for (const auto& p : stage_.search) dims_.push_back({p.name, p.lower, p.upper, p.log});
+  }
+
+  [[nodiscard]] bool failed() const { return failed_; }
+
+  nlohmann::json run(StudyState& state) {
+    nlohmann::json out;
+    out["from"] = stage_.from;
+    out["as"] = stage_.output;
+    out["candidate"] = stage_.candidate.plugin;
+    out["optimizer"] = stage_.optimizer.plugin;
+    out["evaluations"] = stage_.evaluations;
+    const auto groups = tuning_groups(stage_);
+    total_trials_ = groups.size() * static_cast<std::size_t>(stage_.evaluations);
+    t0_ = Clock::now();
+    nlohmann::json joint_results = nlohmann::json::array();
+    for (const auto& group : groups)
+      joint_results.push_back(tune(prepare_candidate(ctx_.factory, stage_, current_, group)));
+    drop_members_that_drive_nothing();
+    state.put(current_);
+    out["joints"] = joint_results;
+    out["wall_seconds"] = seconds_since(t0_);
+    return out;
+  }
+
+ private:
+  Instance<Optimizer> start_optimizer(const SearchSpace& space, const TuningCandidate& t) const {
+    const std::string& name = stage_.optimizer.plugin;
+    auto optimizer = call_optimizer(name, "could not be built", [&] {
+      return ctx_.registry.create<Optimizer>(*stage_.optimizer.record, stage_.optimizer.params);
+    });
+    try {
+      call_optimizer(name, "begin", [&] {
+        optimizer->begin(space, static_cast<std::size_t>(stage_.evaluations),
+                         derive_seed(ctx_.spec.seed, {ctx_.index, hash_name(t.label), 7}));
+      });
+    } catch (const ParameterError& e) {
+      throw InputError(
+          {{stage_.optimizer.mark, stage_.optimizer.key_path + "." + e.key(), e.what()}});
+    } catch (const InputError& e) {
+      std::vector<Diagnostic> ds;
+      for (auto d : e.diagnostics()) {
+        if (d.mark.line == 0) d.mark = stage_.optimizer.mark;
+        d.key_path = stage_.key_path + "." + d.key_path;
+        ds.push_back(d);
+      }
+      throw InputError(ds);
+    }
+    return optimizer;
+  }
+
+  nlohmann::json tune(const TuningCandidate& target) {
+    const SearchSpace& space = target.space;
+    auto optimizer = start_optimizer(space, target);
+    const std::string& optimizer_name = stage_.optimizer.plugin;
+    Tally tally;
+    for (std::int64_t t = 0; t < stage_.evaluations;) {
+      const auto q =
+          static_cast<std::size_t>(std::min<std::int64_t>(stage_.batch, stage_.evaluations - t));
+      const std::vector<std::vector<double>> asks = call_optimizer(optimizer_name, "ask", [&] {
+        return q == 1 ? std::vector<std::vector<double>>{optimizer->ask()}
+                      : optimizer->ask_batch(q);
+      });
+      std::vector<Evaluated> batch = evaluate(target, space, asks, t);
+      for (const Evaluated& ev : batch) {
+        ctx_.journal.record(ev.record);
+        const Outcome o = outcome_of(ev.record);
+        call_optimizer(optimizer_name, "tell", [&] { optimizer->tell(ev.unit, o); });
+        tally.add(ev.record, ev.physical);
+        report(target, ev.record, tally);
+      }
+      t += static_cast<std::int64_t>(batch.size());
+    }
+    return group_result(target, tally);
+  }
+
+  // Trials already in the journal are taken from it (after checking that the optimiser proposes
+  // the same point again); the rest go to the executor together.
+  std::vector<Evaluated> evaluate(const TuningCandidate& target, const SearchSpace& space,
+                                  const std::vector<std::vector<double>>& asks,
+                                  std::int64_t first_trial) {
+    std::vector<Evaluated> batch(asks.size());
+    std::vector<TrialTask> tasks;
+    std::vector<std::size_t> task_of(batch.size(), batch.size());
+    std::vector<nlohmann::json> batch_params(batch.size());
+    for (std::size_t b = 0; b < batch.size(); ++b) {
+      Evaluated& ev = batch[b];
+      ev.unit = asks[b];
+      ev.physical = space.to_physical(asks[b]);
+      const std::int64_t trial = first_trial + static_cast<std::int64_t>(b);
+      nlohmann::json& params = batch_params[b];
+      params = nlohmann::json::object();
+      for (std::size_t d = 0; d < dims_.size(); ++d) params[dims_[d].name] = ev.physical[d];
+      if (auto saved = replayed(target, trial, ev.physical)) {
+        ev.record = *saved;
+        continue;
+      }
+      std::string invalid;
+      ResolvedController rc = candidate_controller(target, stage_, ev.physical, &invalid);
+      if (!invalid.empty()) {
+        TrialResult res;
+        res.outcome = Outcome::failure(FailureReason::kInvalidParameters, invalid);
+        ev.record = record_of(target, trial, params, res);
+        continue;
+      }
+      task_of[b] = tasks.size();
+      TrialTask& task = tasks.emplace_back();
+      task.set = current_;
+      task.set.members.push_back(std::move(rc));
+      task.seed = episode_seed(ctx_.spec);
+      if (stage_.objective_on_tuned_joints) task.objective_joints = target.joints;
+    }
+    ctx_.executor.evaluate(tasks);
+    for (std::size_t b = 0; b < batch.size(); ++b)
+      if (task_of[b] < batch.size())
+        batch[b].record = record_of(target, first_trial + static_cast<std::int64_t>(b),
+                                    batch_params[b], tasks[task_of[b]].result);
+    return batch;
+  }
+
+  // The journal's record of this trial, if a resumed run has one; refuses a different point.
+  std::optional<TrialRecord> replayed(const TuningCandidate& target, std::int64_t trial,
+                                      const std::vector<double>& physical) const {
+    auto saved = ctx_.journal.find(static_cast<std::int64_t>(ctx_.index), target.label, trial, "",
+                                   stage_.output);
+    if (!saved) return saved;
+    for (std::size_t d = 0; d < dims_.size(); ++d) {
+      const double was = saved->parameters.value(dims_[d].name, std::nan(""));
+      if (!(std::abs(was - physical[d]) <= 1e-12 * std::max(1.0, std::abs(was))))
+        throw RuntimeFailure("cannot resume: trial " + std::to_string(trial) + " of " +
+                             target.label + " in the journal has " + dims_[d].name + " = " +
+                             short_number(was) + " but the optimiser now proposes " +
+                             short_number(physical[d]) +
+                             " (was the journal written by another version?)");
+    }
+    return saved;
+  }
+
+  TrialRecord record_of(const TuningCandidate& target, std::int64_t trial,
+                        const nlohmann::json& params, const TrialResult& res) const {
+    TrialRecord r;
+    r.stage_index = static_cast<std::int64_t>(ctx_.index);
+    r.stage = to_string(stage_.kind);
+    r.trial = trial;
+    r.joint = target.label;
+    r.controller_set = stage_.output;
+    r.parameters = params;
+    fill_result(r, res);
+    return r;
+  }
+
+  void report(const TuningCandidate& target, const TrialRecord& r, const Tally& tally) {
+    ++done_trials_;
+    const double elapsed = seconds_since(t0_);
+    const double eta = elapsed / static_cast<double>(done_trials_) *
+                       static_cast<double>(total_trials_ - done_trials_);
+    std::ostringstream line;
+    line << ctx_.tag(target.label) << " trial " << r.trial + 1 << '/' << stage_.evaluations;
+    if (r.ok)
+      line << " J=" << short_number(r.cost);
+    else
+      line << " failed (" << r.reason << ')';
+    line << "  best " << (tally.best_trial >= 0 ? short_number(tally.best) : std::string("-"))
+         << "  ETA " << static_cast<long>(eta) << " s";
+    ctx_.progress(line.str(), r.trial + 1 == stage_.evaluations);
+  }
+
+  // The group's summary entry; the best candidate joins the set being tuned.
+  nlohmann::json group_result(const TuningCandidate& target, const Tally& tally) {
+    nlohmann::json jr = {{"joint", target.label},
+                         {"trials", stage_.evaluations},
+                         {"failures", tally.failures},
+                         {"seeded_from", target.seeded}};
+    nlohmann::json hist = nlohmann::json::array();
+    for (double h : tally.history) hist.push_back(std::isfinite(h) ? nlohmann::json(h) : nullptr);
+    jr["history"] = hist;
+    if (tally.best_trial < 0) {
+      failed_ = true;
+      jr["best_cost"] = nullptr;
+      jr["note"] = "no feasible candidate; the joint keeps its previous controller";
+      return jr;
+    }
+    ResolvedController rc = candidate_controller(target, stage_, tally.best_x, nullptr);
+    nlohmann::json best_params = nlohmann::json::object();
+    for (std::size_t d = 0; d < dims_.size(); ++d) best_params[dims_[d].name] = tally.best_x[d];
+    jr["best_cost"] = tally.best;
+    jr["best_trial"] = tally.best_trial;
+    jr["best_parameters"] = best_params;
+    jr["parameters"] = to_json(rc.params);
+    current_.members.push_back(std::move(rc));
+    return jr;
+  }
+
+  // Members whose channels were all taken over by candidates leave the set.
+  void drop_members_that_drive_nothing() {
+    std::vector<std::size_t> owner(info_.channels.size(), 0);
+    for (std::size_t m = 0; m < current_.members.size(); ++m)
+      for (std::size_t c : current_.members[m].channels) owner[c] = m;
+    std::vector<ResolvedController> kept;
+    for (std::size_t m = 0; m < current_.members.size(); ++m) {
+      bool drives = false;
+      for (std::size_t c : current_.members[m].channels) drives = drives || owner[c] == m;
+      if (drives) kept.push_back(current_.members[m]);
+    }
+    current_.members = std::move(kept);
+  }
+
+  const StageContext& ctx_;
+  const StageSpec& stage_;
+  const PlantInfo& info_;
+  std::vector<Dimension> dims_;
+  ResolvedSet current_;
+  std::size_t total_trials_ = 0;
+  std::size_t done_trials_ = 0;
+  Clock::time_point t0_;
+  bool failed_ = false;
+};
+
+}  // namespace
+
+TuningCandidate prepare_candidate(const TrialFactory& factory, const StageSpec& stage,
+                                  const ResolvedSet& current,
+                                  const std::vector<std::string>& group) {
+  const PlantInfo& info = factory.plant_info();
+  TuningCandidate tc;
+  tc.joints = group;
+  for (const auto& j : group) {
+    tc.label += (tc.label.empty() ? "" : "+") + j;
+    tc.channels.push_back(factory.channel_index(j));
+  }
+  // Seed the candidate from the linear gains of the controller it replaces (ZN gains).
+  tc.base_params = stage.candidate.params;
+  tc.seeded = nlohmann::json::object();
+  const Schema& schema = stage.candidate.record->schema;
+  if (stage.seed_from_baseline && tc.channels.size() == 1 && schema.find("init.kp")) {
+    const std::size_t c = tc.channels[0];
+    std::size_t owner = current.members.size();
+    for (std::size_t m = 0; m < current.members.size(); ++m)
+      for (std::size_t ch : current.members[m].channels)
+        if (ch == c) owner = m;
+    if (owner < current.members.size()) {
+      const ResolvedController& replaced = current.members[owner];
+      auto ctrl = factory.registry().create<Controller>(*replaced.record, replaced.params);
+      ctrl->bind(info, replaced.channels);
+      if (auto g = ctrl->linear_gains(info.channels[c].name)) {
+        tc.base_params.set("init.kp", g->kp);
+        if (schema.find("init.ki")) tc.base_params.set("init.ki", g->ki);
+        if (schema.find("init.kd")) tc.base_params.set("init.kd", g->kd);
+        tc.seeded = {{"kp", g->kp}, {"ki", g->ki}, {"kd", g->kd}, {"from", replaced.record->name}};
+      }
+    }
+  }
+  for (const auto& p : stage.search) tc.dims.push_back({p.name, p.lower, p.upper, p.log});
+  tc.space = SearchSpace(tc.dims);
+  // First point: the candidate's own values (e.g. the ZN-equivalent point), clamped into the box.
+  std::vector<double> guess;
+  for (const auto& d : tc.dims) {
+    const double v = scalar_of(tc.base_params, d.name).value_or(0.5 * (d.lower + d.upper));
+    guess.push_back(std::clamp(v, d.lower, d.upper));
+  }
+  tc.space.initial_guesses.push_back(tc.space.to_unit(guess));
+  return tc;
+}
+
+ResolvedController candidate_controller(const TuningCandidate& tc, const StageSpec& stage,
+                                        std::span<const double> physical, std::string* invalid) {
+  const Schema& schema = stage.candidate.record->schema;
+  ResolvedController rc;
+  rc.record = stage.candidate.record;
+  rc.params = tc.base_params;
+  rc.channels = tc.channels;
+  for (std::size_t d = 0; d < tc.dims.size(); ++d) {
+    const ParamSpec* ps = schema.find(tc.dims[d].name);
+    Value v = tuned_value(*ps, physical[d]);
+    if (invalid) {
+      const std::string why = check_value(*ps, v);
+      if (!why.empty()) *invalid += tc.dims[d].name + ": " + why + "; ";
+    }
+    rc.params.set(tc.dims[d].name, v);
+  }
+  return rc;
+}
+
+nlohmann::json run_tune_stage(const StageContext& ctx, StudyState& state) {
+  TuneStage stage(ctx, state.sets.at(ctx.stage.from));
+  nlohmann::json out = stage.run(state);
+  if (stage.failed()) state.had_failures = true;
+  return out;
+}
+
+}  // namespace simtune
