@@ -27,7 +27,7 @@ double max_norm(const std::vector<double>& a, const std::vector<double>& b) {
 
 Schema GpHybridOptimizer::schema() {
   Schema s = GpEiOptimizer::schema();
-  s.real("local.start", 0.5,
+  s.real("local.start", 0.3,
          "fraction of the budget after which the local trust-region phase starts at the latest")
       .with_bounds(0.0, 1.0);
   s.integer("local.stall", 3,
@@ -37,10 +37,14 @@ Schema GpHybridOptimizer::schema() {
          "initial trust-region half-width (unit-cube units); -1 = the distance from the best "
          "point to its (d+1)-th nearest evaluated point, clamped to 0.05..0.2")
       .with_bounds(-1.0, 0.5);
-  s.integer("local.patience", 3,
+  s.integer("local.patience", 5,
             "local asks in a row without a better cost after which GP-EI takes over again "
             "(steps below the noise level stop improving)")
       .with_bounds(1, 100000);
+  s.boolean(
+      "local.coordinate_design", true,
+      "start each local phase with BOBYQA's 2d coordinate steps around the best point "
+      "(centre +- radius e_i) when fewer than 2d + 1 evaluated points lie in the trust region");
   s.real("local.min_radius", 1e-6,
          "trust-region half-width below which the local phase ends and GP-EI continues")
       .with_bounds(1e-12, 0.5);
@@ -53,7 +57,8 @@ GpHybridOptimizer::GpHybridOptimizer(const Parameters& params)
       local_stall_(params.integer("local.stall")),
       initial_radius_(params.real("local.initial_radius")),
       min_radius_(params.real("local.min_radius")),
-      local_patience_(params.integer("local.patience")) {
+      local_patience_(params.integer("local.patience")),
+      coordinate_design_(params.boolean("local.coordinate_design")) {
   if (initial_radius_ >= 0 && initial_radius_ < min_radius_)
     throw ParameterError("local.initial_radius", "local.initial_radius (" +
                                                      std::to_string(initial_radius_) +
@@ -118,6 +123,14 @@ void GpHybridOptimizer::maybe_enter_local() {
     const double gap = gaps.empty() ? 0.1 : gaps[std::min(gaps.size() - 1, dims_)];
     radius_ = std::clamp(gap, 0.05, 0.2);
   }
+  design_pending_.clear();
+  if (coordinate_design_) {
+    std::size_t inside = 0;
+    for (const auto& x : x_all_)
+      if (max_norm(x, x_ok_[best_]) <= radius_ * (1 + 1e-9)) ++inside;
+    if (inside < 2 * dims_ + 1) design_pending_ = coordinate_design(x_ok_[best_], radius_);
+    std::reverse(design_pending_.begin(), design_pending_.end());  // asked front to back
+  }
 }
 
 void GpHybridOptimizer::leave_local() {
@@ -138,6 +151,18 @@ std::vector<double> GpHybridOptimizer::local_ask() {
   for (const auto& x : x_failed_) {
     xs.push_back(x);
     ys.push_back(worst);
+  }
+  // BOBYQA's initial set around the centre the local phase started from (not around the moving
+  // best point: that would turn the design into a coordinate search that never ends).
+  while (!design_pending_.empty()) {
+    auto x = std::move(design_pending_.back());
+    design_pending_.pop_back();
+    const bool known = std::any_of(x_all_.begin(), x_all_.end(), [&](const auto& p) {
+      return max_norm(p, x) <= kRepeatFraction * radius_;
+    });
+    if (known) continue;
+    last_kind_ = AskKind::kDesign;
+    return x;
   }
   const auto step = quadratic_step(xs, ys, centre, radius_, rng_);
   bool repeats = !step;
@@ -191,7 +216,11 @@ void GpHybridOptimizer::tell(std::span<const double> unit_x, const Outcome& outc
     else if (ratio < kBadRatio)
       radius_ *= 0.5;
   }
-  local_misses_ = improved ? 0 : local_misses_ + 1;
+  // The coordinate design is not expected to improve: it does not count against the patience.
+  if (improved)
+    local_misses_ = 0;
+  else if (kind != AskKind::kDesign)
+    ++local_misses_;
   if (local_misses_ >= local_patience_) radius_ = 0;
   if (radius_ < min_radius_) leave_local();
 }

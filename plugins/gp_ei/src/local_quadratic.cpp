@@ -169,6 +169,28 @@ std::optional<QuadraticStep> quadratic_step(const std::vector<std::vector<double
   return step;
 }
 
+std::vector<std::vector<double>> coordinate_design(const std::vector<double>& centre,
+                                                   double radius) {
+  const std::size_t d = centre.size();
+  std::vector<std::vector<double>> design;
+  for (std::size_t k = 0; k < 2 * d; ++k) {
+    const std::size_t i = k % d;
+    const bool first = k < d;
+    std::vector<double> x = centre;
+    // Both steps on one side when the other leaves the cube, as BOBYQA does at a bound, so that
+    // every axis keeps three distinct points.
+    if (centre[i] + radius > 1.0)
+      x[i] = centre[i] - (first ? 1.0 : 2.0) * radius;
+    else if (centre[i] - radius < 0.0)
+      x[i] = centre[i] + (first ? 1.0 : 2.0) * radius;
+    else
+      x[i] = centre[i] + (first ? 1.0 : -1.0) * radius;
+    x[i] = std::clamp(x[i], 0.0, 1.0);
+    design.push_back(std::move(x));
+  }
+  return design;
+}
+
 std::vector<double> geometry_point(const std::vector<std::vector<double>>& points,
                                    const std::vector<double>& centre, double radius,
                                    std::mt19937_64& rng) {

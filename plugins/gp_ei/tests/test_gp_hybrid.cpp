@@ -73,6 +73,49 @@ TEST(LocalQuadratic, StaysInsideTheTrustRegionAndTheCube) {
   EXPECT_FALSE(quadratic_step(xs, ys, centre, 0.05, rng).has_value());
 }
 
+TEST(LocalQuadratic, CoordinateDesignDeterminesASeparableIllConditionedBowl) {
+  // BBOB's ellipsoid in 6-D (condition 1e6, optimum off the centre) with scattered far points:
+  // the centre and its 2d coordinate steps pin the gradient and the Hessian's diagonal, and the
+  // least-norm choice of the remaining entries is the true (zero) one, so the step is the
+  // minimiser as soon as it lies in the trust region.
+  const std::size_t d = 6;
+  const std::vector<double> optimum{0.55, 0.4, 0.62, 0.45, 0.58, 0.52};
+  auto ellipsoid = [&](const std::vector<double>& x) {
+    double f = 0;
+    for (std::size_t i = 0; i < d; ++i)
+      f += std::pow(10.0, 6.0 * static_cast<double>(i) / 5.0) * (x[i] - optimum[i]) *
+           (x[i] - optimum[i]);
+    return f;
+  };
+  const std::vector<double> centre(d, 0.5);
+  const auto design = coordinate_design(centre, 0.2);
+  ASSERT_EQ(design.size(), 2 * d);
+  for (std::size_t k = 0; k < 2 * d; ++k)
+    for (std::size_t i = 0; i < d; ++i)
+      EXPECT_DOUBLE_EQ(design[k][i], i != k % d ? 0.5 : k < d ? 0.7 : 0.3);
+  // At a bound both steps go inwards, so that the axis keeps three distinct points.
+  const auto at_bound = coordinate_design({0.9, 0.05}, 0.2);
+  EXPECT_NEAR(at_bound[0][0], 0.7, 1e-12);
+  EXPECT_NEAR(at_bound[2][0], 0.5, 1e-12);
+  EXPECT_NEAR(at_bound[1][1], 0.25, 1e-12);
+  EXPECT_NEAR(at_bound[3][1], 0.45, 1e-12);
+  std::vector<std::vector<double>> xs{centre};
+  for (const auto& x : design) xs.push_back(x);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int k = 0; k < 8; ++k) {
+    std::vector<double> x(d);
+    for (auto& xi : x) xi = unit(rng);
+    xs.push_back(x);
+  }
+  std::vector<double> ys;
+  for (const auto& x : xs) ys.push_back(ellipsoid(x));
+  const auto step = quadratic_step(xs, ys, centre, 0.2, rng);
+  ASSERT_TRUE(step.has_value());
+  for (std::size_t i = 0; i < d; ++i) EXPECT_NEAR(step->x[i], optimum[i], 1e-6) << i;
+  EXPECT_NEAR(step->predicted_decrease, ellipsoid(centre), 1e-6 * ellipsoid(centre));
+}
+
 struct Run {
   std::vector<std::vector<double>> asks;
   double best = INFINITY;
@@ -130,6 +173,28 @@ TEST(GpHybrid, RefinesBraninFarBelowPlainGpEi) {
   std::sort(gp_regret.begin(), gp_regret.end());
   EXPECT_LT(hybrid_regret[2], 1e-4);
   EXPECT_LT(hybrid_regret[2], 0.1 * gp_regret[2]);
+}
+
+TEST(GpHybrid, SolvesTheLogScaledEllipsoidThatGpEiDoesNot) {
+  // ellipsoid6_log is a quadratic of condition 1e6 in the unit coordinates: GP-EI stalls near
+  // 1e4 regret after 30 evaluations; the local phase's coordinate design determines the model
+  // and its steps reach the minimum (0) to rounding.
+  const auto& info = problems_synthetic::function_info("ellipsoid6_log");
+  const SearchSpace space(info.box);
+  auto f = [&](const std::vector<double>& u) {
+    return Outcome::success(problems_synthetic::evaluate(info.function, space.to_physical(u)));
+  };
+  std::vector<double> hybrid_regret, gp_regret;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    auto hybrid = make();
+    hybrid_regret.push_back(run(hybrid, space, 30, seed, f).best - info.minimum);
+    GpEiOptimizer gp(complete(GpEiOptimizer::schema(), {}));
+    gp_regret.push_back(run(gp, space, 30, seed, f).best - info.minimum);
+  }
+  std::sort(hybrid_regret.begin(), hybrid_regret.end());
+  std::sort(gp_regret.begin(), gp_regret.end());
+  EXPECT_LT(hybrid_regret[1], 1e-6);
+  EXPECT_GT(gp_regret[1], 1.0);
 }
 
 TEST(GpHybrid, FailuresShrinkTheTrustRegionAndAreAvoided) {

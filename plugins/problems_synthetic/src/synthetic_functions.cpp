@@ -44,7 +44,13 @@ double hartmann(std::span<const double> x, const std::array<std::array<double, D
 
 std::vector<Dimension> cube(std::size_t d, double lo, double hi, bool log = false) {
   std::vector<Dimension> box;
-  for (std::size_t i = 0; i < d; ++i) box.push_back({"x" + std::to_string(i + 1), lo, hi, log});
+  for (std::size_t i = 0; i < d; ++i) {
+    // Appended, not "x" + std::to_string(...): GCC 12 reports a false -Wrestrict on the
+    // std::string::replace that the inlined operator+ expands to.
+    std::string name = "x";
+    name += std::to_string(i + 1);
+    box.push_back({std::move(name), lo, hi, log});
+  }
   return box;
 }
 
