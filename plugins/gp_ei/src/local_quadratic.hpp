@@ -34,16 +34,16 @@ std::optional<QuadraticStep> quadratic_step(const std::vector<std::vector<double
                                             const std::vector<double>& centre, double radius,
                                             std::mt19937_64& rng);
 
-// A point of the trust region (box of half-width `radius` around `centre`, inside [0, 1]^d)
-// far from every evaluated point: best of random candidates by distance to the nearest one. It
-// improves the geometry of the next fit when the model step would repeat a known point.
 // The 2d points of BOBYQA's initial interpolation set around `centre`: centre + radius e_i for
 // i = 1..d, then centre - radius e_i; where one of them would leave [0, 1], both go to the other
-// side (radius and 2 radius), as in BOBYQA. With the centre, these 2d + 1 points determine the gradient and the diagonal of the
-// Hessian of a quadratic, whatever else is known.
+// side (radius and 2 radius), as in BOBYQA. With the centre, these 2d + 1 points determine the
+// gradient and the diagonal of the Hessian of a quadratic, whatever else is known.
 std::vector<std::vector<double>> coordinate_design(const std::vector<double>& centre,
                                                    double radius);
 
+// A point of the trust region (box of half-width `radius` around `centre`, inside [0, 1]^d)
+// far from every evaluated point: best of random candidates by distance to the nearest one. It
+// improves the geometry of the next fit when the model step would repeat a known point.
 std::vector<double> geometry_point(const std::vector<std::vector<double>>& points,
                                    const std::vector<double>& centre, double radius,
                                    std::mt19937_64& rng);
