@@ -27,7 +27,7 @@ double max_norm(const std::vector<double>& a, const std::vector<double>& b) {
 
 Schema GpHybridOptimizer::schema() {
   Schema s = GpEiOptimizer::schema();
-  s.real("local.start", 0.3,
+  s.real("local.start", 0.2,
          "fraction of the budget after which the local trust-region phase starts at the latest")
       .with_bounds(0.0, 1.0);
   s.integer("local.stall", 3,
