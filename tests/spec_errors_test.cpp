@@ -82,6 +82,10 @@ TEST_P(SpecErrors, NamesLineKeyAndProblem) {
 }
 
 const std::string g = kGoodSpec;
+const std::string kFrom = "    from: baseline\n";
+const std::string kTwoCases =
+    "    cases: {cases: [{name: light, plant: {mass: 0.5}}, {name: heavy, plant: {mass: 2.0}}]}\n";
+const std::string kOneCase = "    cases: {cases: [{name: heavy, plant: {mass: 2.0}}]}\n";
 INSTANTIATE_TEST_SUITE_P(
     Table, SpecErrors,
     ::testing::Values(
@@ -150,6 +154,46 @@ INSTANTIATE_TEST_SUITE_P(
                 replace(g, "plant:\n  plugin: test.oscillator\n  stiffness: 4.0\n  duration: 2.0\n",
                         ""),
                 1, "plant", "required key 'plant' is missing"},
+        // Multi-case tune stages (issue 14): bad combinations of cases, aggregate and alpha.
+        BadSpec{"cases_without_aggregate", replace(g, "    from: baseline\n", kFrom + kTwoCases),
+                15, "study[0].aggregate", "required key 'aggregate' is missing: 2 episodes"},
+        BadSpec{"aggregate_on_one_case",
+                replace(g, "    from: baseline\n", kFrom + kOneCase + "    aggregate: mean\n"), 16,
+                "study[0].aggregate", "an aggregate over a single case"},
+        BadSpec{"aggregate_without_cases",
+                replace(g, "    from: baseline\n", kFrom + "    aggregate: max\n"), 15,
+                "study[0].aggregate", "an aggregate needs cases"},
+        BadSpec{"unknown_aggregate",
+                replace(g, "    from: baseline\n", kFrom + kTwoCases + "    aggregate: median\n"),
+                16, "study[0].aggregate", "unknown value 'median'; allowed: mean, max, cvar"},
+        BadSpec{"cvar_without_alpha",
+                replace(g, "    from: baseline\n", kFrom + kTwoCases + "    aggregate: cvar\n"), 16,
+                "study[0].alpha", "aggregate: cvar needs 'alpha'"},
+        BadSpec{"cvar_alpha_out_of_range",
+                replace(g, "    from: baseline\n",
+                        kFrom + kTwoCases + "    aggregate: cvar\n    alpha: 1.5\n"),
+                17, "study[0].alpha", "allowed: 0 < alpha <= 1"},
+        BadSpec{"alpha_without_cvar",
+                replace(g, "    from: baseline\n",
+                        kFrom + kTwoCases + "    aggregate: mean\n    alpha: 0.2\n"),
+                17, "study[0].alpha", "aggregate: cvar only"},
+        BadSpec{"case_override_unknown_parameter",
+                replace(g, "    from: baseline\n",
+                        kFrom + "    cases: {cases: [{name: a, plant: {mas: 2.0}}]}\n"),
+                15, "study[0].cases[a].plant.mas", "unknown parameter"},
+        BadSpec{
+            "held_out_case_tuned_on",
+            replace(replace(g, "    from: baseline\n", kFrom + kTwoCases + "    aggregate: mean\n"),
+                    "{stage: compare, controllers: [baseline, tuned]}",
+                    "{stage: compare, controllers: [baseline, tuned], cases: {held_out: "
+                    "{cases: [{name: again, plant: {mass: 2.0}}]}}}"),
+            22, "study[1].cases.held_out",
+            "held-out case 'again' is the same plant as training case 'heavy' of study[0]"},
+        BadSpec{"held_out_case_is_the_tuned_plant",
+                replace(g, "{stage: compare, controllers: [baseline, tuned]}",
+                        "{stage: compare, controllers: [baseline, tuned], cases: {held_out: "
+                        "{cases: [{name: base, plant: {stiffness: 4.0}}]}}}"),
+                20, "study[1].cases.held_out", "is the same plant as the spec's plant"},
         BadSpec{"controller_parameter_combo",
                 replace(g, "kp: 5.0, kd: 1.0", "kp: [5.0, 1.0], kd: 1.0"), 10,
                 "controllers.baseline[0].kd", "kd must have as many values as kp"}),

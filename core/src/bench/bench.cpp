@@ -14,6 +14,7 @@
 #include "params/params_json.hpp"
 #include "simtune/input.hpp"
 #include "simtune/version.hpp"
+#include "spec/cases.hpp"
 #include "spec/file_names.hpp"
 #include "store/journal.hpp"
 #include "store/summary_file.hpp"
@@ -26,35 +27,6 @@ namespace simtune {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string render(const YAML::Node& n) {
-  if (n.IsScalar()) return n.Scalar();
-  YAML::Emitter e;
-  e << YAML::Flow << n;
-  return e.c_str();
-}
-
-std::string short_value(const std::string& key, const YAML::Node& n) {
-  if (n.IsScalar()) {
-    const std::string s = n.Scalar();
-    if (s.find('/') != std::string::npos || (s.size() > 5 && s.substr(s.size() - 5) == ".yaml"))
-      return fs::path(s).stem().string();
-    return s;
-  }
-  (void)key;
-  return render(n);
-}
-
-void flatten(const YAML::Node& node, const std::string& prefix,
-             std::vector<std::pair<std::string, YAML::Node>>& out) {
-  for (auto it = node.begin(); it != node.end(); ++it) {
-    const std::string key = prefix + it->first.Scalar();
-    if (it->second.IsMap())
-      flatten(it->second, key + ".", out);
-    else
-      out.emplace_back(key, it->second);
-  }
-}
 
 ComponentSpec component_of(const YAML::Node& node, const std::string& path, const std::string& file,
                            std::vector<Diagnostic>& problems) {
@@ -74,7 +46,7 @@ ComponentSpec component_of(const YAML::Node& node, const std::string& path, cons
     const std::string key = it->first.Scalar();
     if (key == "plugin") continue;
     if (it->second.IsMap())
-      flatten(it->second, key + ".", c.raw);
+      flatten_yaml(it->second, key + ".", c.raw);
     else
       c.raw.emplace_back(key, it->second);
   }
@@ -129,12 +101,12 @@ Suite load_suite(const fs::path& file_in, const Registry& registry) {
   if (root["description"].IsDefined()) suite.description = root["description"].Scalar();
   if (root["seed"].IsDefined() && !YAML::convert<std::uint64_t>::decode(root["seed"], suite.seed))
     problems.push_back({mark_of(root["seed"], file), "seed",
-                        "expected a non-negative integer, found " + render(root["seed"])});
+                        "expected a non-negative integer, found " + flow_text(root["seed"])});
   if (root["seeds"].IsDefined() &&
       (!YAML::convert<std::int64_t>::decode(root["seeds"], suite.seeds) || suite.seeds < 1))
     problems.push_back(
         {mark_of(root["seeds"], file), "seeds",
-         "expected a positive integer (episodes per case), found " + render(root["seeds"])});
+         "expected a positive integer (episodes per case), found " + flow_text(root["seeds"])});
   if (root["plant"].IsDefined())
     suite.plant = component_of(root["plant"], "plant", file, problems);
   else
@@ -147,75 +119,11 @@ Suite load_suite(const fs::path& file_in, const Registry& registry) {
   if (const YAML::Node ep = root["episode"]; ep.IsDefined())
     read_episode_settings(ep, file, suite.episode, problems);
 
-  // Cases: the grid's every combination, then the explicit list.
-  if (const YAML::Node grid = root["grid"]; grid.IsDefined()) {
-    if (!grid.IsMap()) {
-      problems.push_back({mark_of(grid, file), "grid", "expected a map of parameter: [values]"});
-    } else {
-      std::vector<std::pair<std::string, YAML::Node>> axes;
-      flatten(grid, "", axes);
-      std::vector<SuiteCase> combos(1);
-      for (const auto& [key, values] : axes) {
-        if (!values.IsSequence() || values.size() == 0) {
-          problems.push_back({mark_of(values, file), "grid." + key,
-                              "expected a non-empty list of values, found " + render(values)});
-          continue;
-        }
-        std::vector<SuiteCase> next;
-        for (const auto& c : combos)
-          for (std::size_t i = 0; i < values.size(); ++i) {
-            SuiteCase n = c;
-            n.name += (n.name.empty() ? "" : ",") + key + "=" + short_value(key, values[i]);
-            n.mark = mark_of(values[i], file);
-            n.overrides.emplace_back(key, values[i]);
-            next.push_back(std::move(n));
-          }
-        combos = std::move(next);
-      }
-      for (auto& c : combos)
-        if (!c.overrides.empty()) suite.cases.push_back(std::move(c));
-    }
+  for (CaseSpec& c : read_cases(root, file, "", problems)) {
+    SuiteCase sc;
+    static_cast<CaseSpec&>(sc) = std::move(c);
+    suite.cases.push_back(std::move(sc));
   }
-  if (const YAML::Node list = root["cases"]; list.IsDefined()) {
-    if (!list.IsSequence()) {
-      problems.push_back({mark_of(list, file), "cases", "expected a list of {name, plant: {...}}"});
-    } else {
-      for (std::size_t i = 0; i < list.size(); ++i) {
-        const std::string path = "cases[" + std::to_string(i) + "]";
-        SuiteCase c;
-        c.mark = mark_of(list[i], file);
-        if (!list[i].IsMap() || !list[i]["name"].IsDefined() || !list[i]["name"].IsScalar()) {
-          problems.push_back({c.mark, path, "expected {name: ..., plant: {parameter: value}}"});
-          continue;
-        }
-        for (auto it = list[i].begin(); it != list[i].end(); ++it) {
-          const std::string key = it->first.Scalar();
-          if (key != "name" && key != "plant")
-            problems.push_back({mark_of(it->first, file), path + "." + key,
-                                "unknown key '" + key + "' in a case; allowed: name, plant"});
-        }
-        c.name = list[i]["name"].Scalar();
-        if (list[i]["plant"].IsDefined()) {
-          if (!list[i]["plant"].IsMap())
-            problems.push_back(
-                {mark_of(list[i]["plant"], file), path + ".plant", "expected a map"});
-          else
-            flatten(list[i]["plant"], "", c.overrides);
-        }
-        suite.cases.push_back(std::move(c));
-      }
-    }
-  }
-  // Case names key the journal and the results: two cases of one name would overwrite each other.
-  for (std::size_t i = 0; i < suite.cases.size(); ++i)
-    for (std::size_t j = 0; j < i; ++j)
-      if (suite.cases[j].name == suite.cases[i].name) {
-        problems.push_back({suite.cases[i].mark, "cases",
-                            "duplicate case name '" + suite.cases[i].name + "' (first at line " +
-                                std::to_string(suite.cases[j].mark.line) +
-                                "); every case needs its own name"});
-        break;
-      }
   if (suite.cases.empty() && problems.empty()) {
     SuiteCase c;
     c.name = "base";
@@ -454,7 +362,7 @@ nlohmann::json run_bench(const Suite& suite, const std::vector<BenchEntry>& entr
       r.case_name = sc.name;
       r.controller_set = entries[j.s].set.name;
       nlohmann::json overrides = nlohmann::json::object();
-      for (const auto& [k, v] : sc.overrides) overrides[k] = render(v);
+      for (const auto& [k, v] : sc.overrides) overrides[k] = flow_text(v);
       r.parameters = overrides;
       fill_result(r, res);
     }
@@ -549,7 +457,7 @@ nlohmann::json run_bench(const Suite& suite, const std::vector<BenchEntry>& entr
   nlohmann::json cases = nlohmann::json::array();
   for (const auto& c : suite.cases) {
     nlohmann::json o = nlohmann::json::object();
-    for (const auto& [k, v] : c.overrides) o[k] = render(v);
+    for (const auto& [k, v] : c.overrides) o[k] = flow_text(v);
     cases.push_back({{"name", c.name}, {"overrides", o}});
   }
   nlohmann::json channels = nlohmann::json::array();

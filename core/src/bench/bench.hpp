@@ -8,15 +8,13 @@
 #include <vector>
 
 #include "exec/executor.hpp"
+#include "spec/cases.hpp"
 #include "spec/spec.hpp"
 #include "trial/trial.hpp"
 
 namespace simtune {
 
-struct SuiteCase {
-  std::string name;
-  SourceMark mark;
-  std::vector<std::pair<std::string, YAML::Node>> overrides;  // plant parameters
+struct SuiteCase : CaseSpec {
   ComponentSpec plant;  // base plant with the overrides applied, validated
 };
 

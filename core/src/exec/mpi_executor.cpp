@@ -752,9 +752,14 @@ int Session::serve_run(const RegistryOptions& registry_options, const std::strin
   return serve(*state_, [&](Loaded& l) {
     l.registry = std::make_unique<Registry>(registry_options);
     l.registry->discover();
-    l.specs.push_back(load_spec(spec_file));
-    validate_spec(l.specs.front(), *l.registry);
-    l.factories.push_back(std::make_unique<TrialFactory>(l.specs.front(), *l.registry));
+    Spec spec = load_spec(spec_file);
+    validate_spec(spec, *l.registry);
+    // The factories of Study, in its order: the spec's plant, then every stage case.
+    std::vector<Spec> cases = stage_case_specs(spec);
+    l.specs.push_back(std::move(spec));
+    for (auto& c : cases) l.specs.push_back(std::move(c));
+    for (const Spec& s : l.specs)
+      l.factories.push_back(std::make_unique<TrialFactory>(s, *l.registry));
   });
 }
 

@@ -1,9 +1,11 @@
 #include "spec/spec.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
 
+#include "params/params_json.hpp"
 #include "simtune/input.hpp"
 #include "spec/file_names.hpp"
 
@@ -21,6 +23,20 @@ const char* to_string(StageKind kind) {
       return "tune_sequential";
     case StageKind::kCompare:
       return "compare";
+  }
+  return "?";
+}
+
+const char* to_string(Aggregate a) {
+  switch (a) {
+    case Aggregate::kNone:
+      return "none";
+    case Aggregate::kMean:
+      return "mean";
+    case Aggregate::kMax:
+      return "max";
+    case Aggregate::kCvar:
+      return "cvar";
   }
   return "?";
 }
@@ -148,17 +164,6 @@ class SpecReader {
     return out;
   }
 
-  static void flatten(const YAML::Node& node, const std::string& prefix,
-                      std::vector<std::pair<std::string, YAML::Node>>& out) {
-    for (auto it = node.begin(); it != node.end(); ++it) {
-      const std::string key = prefix + it->first.Scalar();
-      if (it->second.IsMap())
-        flatten(it->second, key + ".", out);
-      else
-        out.emplace_back(key, it->second);
-    }
-  }
-
   // `plugin:` plus parameters; `core_keys` are read by the core, not the plugin.
   ComponentSpec component(const YAML::Node& node, const std::string& path,
                           const std::vector<std::string>& core_keys) {
@@ -174,7 +179,7 @@ class SpecReader {
       for (const auto& k : core_keys) is_core = is_core || k == key;
       if (is_core) continue;
       if (it->second.IsMap())
-        flatten(it->second, key + ".", c.raw);
+        flatten_yaml(it->second, key + ".", c.raw);
       else
         c.raw.emplace_back(key, it->second);
     }
@@ -186,6 +191,209 @@ class SpecReader {
  private:
   std::string file_;
 };
+
+// The episodes per case of a suite or an inline case block (`seeds:`, default 1).
+std::int64_t read_seeds(SpecReader& r, const YAML::Node& node, const std::string& path) {
+  auto n = r.number<std::int64_t>(node, "seeds", path, false, "a positive integer");
+  if (!n) return 1;
+  if (*n < 1) {
+    r.error(node["seeds"], SpecReader::join_path(path, "seeds"),
+            "value " + std::to_string(*n) + " is out of range; allowed: >= 1 (episodes per case)");
+    return 1;
+  }
+  return *n;
+}
+
+// One source of cases for a stage: a suite file (its cases and seeds; its plant must be the
+// spec's plant plugin, whose parameters the cases override), `{suite: FILE, only: [names]}` for
+// some of a suite's cases, or an inline block in the suite format (`grid:`, `cases:`, `seeds:`).
+std::vector<PlantCase> read_case_source(SpecReader& r, const YAML::Node& node,
+                                        const std::string& path, const Spec& spec,
+                                        const std::string& role) {
+  std::vector<Diagnostic>& problems = r.problems;
+  std::vector<CaseSpec> cases;
+  std::int64_t seeds = 1;
+  YAML::Node suite_node;  // a default Node is defined (null): `from_suite` says whether it is set
+  bool from_suite = false;
+  if (node.IsScalar()) {
+    suite_node = node;
+    from_suite = true;
+  } else if (node.IsMap() && node["suite"].IsDefined()) {
+    r.check_keys(node, path, {"suite", "only"});
+    suite_node = node["suite"];
+    from_suite = true;
+  } else if (node.IsMap()) {
+    r.check_keys(node, path, {"grid", "cases", "seeds"});
+    cases = read_cases(node, r.file(), path, problems);
+    seeds = read_seeds(r, node, path);
+    if (cases.empty() && !node["grid"].IsDefined() && !node["cases"].IsDefined())
+      r.error(node, path, "an inline case block needs 'grid:' or 'cases:' (the suite format)");
+  } else {
+    r.error(node, path,
+            "expected a suite file, {suite: FILE, only: [case names]} or an inline block with "
+            "grid:/cases:/seeds:, found " +
+                render(node));
+    return {};
+  }
+  if (from_suite) {
+    if (!suite_node.IsScalar()) {
+      r.error(suite_node, path, "expected a suite file name, found " + render(suite_node));
+      return {};
+    }
+    fs::path file = suite_node.Scalar();
+    if (file.is_relative()) file = (spec.dir / file).lexically_normal();
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec)) {
+      r.error(suite_node, path,
+              "suite file not found: " + file.string() +
+                  " (relative paths are resolved against the spec file's folder)");
+      return {};
+    }
+    try {
+      const std::string text = read_input_file(file.string(), "suite");
+      if (auto bad = check_yaml_text(text, file.string()); !bad.empty()) throw InputError(bad);
+      const YAML::Node root = YAML::Load(text);
+      SpecReader sr(file.string());
+      if (!root.IsMap() || !root["suite_version"].IsDefined()) {
+        r.error(suite_node, path, file.string() + " is not a suite (no suite_version)");
+        return {};
+      }
+      const YAML::Node plant = root["plant"];
+      if (plant.IsMap() && plant["plugin"].IsDefined() && !spec.plant.plugin.empty() &&
+          plant["plugin"].Scalar() != spec.plant.plugin)
+        r.error(suite_node, path,
+                "the suite's plant is '" + plant["plugin"].Scalar() + "' but the spec's is '" +
+                    spec.plant.plugin + "'; a stage's cases override the spec's plant");
+      cases = read_cases(root, file.string(), "", problems);
+      seeds = read_seeds(sr, root, "");
+      problems.insert(problems.end(), sr.problems.begin(), sr.problems.end());
+      if (cases.empty()) r.error(suite_node, path, file.string() + " has no cases");
+    } catch (const InputError& e) {
+      for (const auto& d : e.diagnostics()) problems.push_back(d);
+      return {};
+    } catch (const YAML::Exception& e) {
+      problems.push_back(
+          {{file.string(), e.mark.line + 1, e.mark.column + 1}, "", "YAML syntax error: " + e.msg});
+      return {};
+    }
+    if (node.IsMap() && node["only"].IsDefined()) {
+      std::vector<CaseSpec> picked;
+      const YAML::Node only = node["only"];
+      const std::vector<std::string> wanted = r.names(only, path + ".only");
+      for (std::size_t k = 0; k < wanted.size(); ++k) {
+        bool found = false;
+        for (const auto& c : cases)
+          if (c.name == wanted[k]) {
+            picked.push_back(c);
+            found = true;
+          }
+        if (!found) {
+          std::vector<std::string> known;
+          for (const auto& c : cases) known.push_back(c.name);
+          r.error(only.IsSequence() ? only[k] : only, path + ".only",
+                  "unknown case '" + wanted[k] + "' in " + file.filename().string() +
+                      "; its cases: " + join(known));
+        }
+      }
+      cases = std::move(picked);
+    }
+  }
+  std::vector<PlantCase> out;
+  for (auto& c : cases) {
+    PlantCase pc;
+    static_cast<CaseSpec&>(pc) = std::move(c);
+    pc.role = role;
+    pc.seeds = seeds;
+    out.push_back(std::move(pc));
+  }
+  return out;
+}
+
+// A tune stage's `cases:`, `aggregate:`, `alpha:` and `failed_case_cost:`, checked together.
+void read_tune_cases(SpecReader& r, const YAML::Node& s, const std::string& path, const Spec& spec,
+                     StageSpec& st) {
+  const YAML::Node cases = s["cases"];
+  bool cases_read = true;  // false: the cases had problems, so their count says nothing
+  if (cases.IsDefined()) {
+    st.cases_mark = mark_of(cases, r.file());
+    const std::size_t before = r.problems.size();
+    st.cases = read_case_source(r, cases, path + ".cases", spec, "train");
+    cases_read = r.problems.size() == before;
+  }
+  std::int64_t episodes = 0;
+  for (const auto& c : st.cases) episodes += c.seeds;
+  const YAML::Node agg = s["aggregate"];
+  if (auto a = r.scalar(s, "aggregate", path, false)) {
+    if (*a == "mean")
+      st.aggregate = Aggregate::kMean;
+    else if (*a == "max")
+      st.aggregate = Aggregate::kMax;
+    else if (*a == "cvar")
+      st.aggregate = Aggregate::kCvar;
+    else
+      r.error(agg, path + ".aggregate", "unknown value '" + *a + "'; allowed: mean, max, cvar");
+    if (!cases.IsDefined())
+      r.error(agg, path + ".aggregate",
+              "an aggregate needs cases: name the training cases with 'cases:'");
+    else if (cases_read && episodes == 1)
+      r.error(agg, path + ".aggregate",
+              "an aggregate over a single case (one case, one seed) is that case's cost; drop "
+              "'aggregate:' or add cases");
+  } else if (cases_read && episodes > 1) {
+    r.error(cases, path + ".aggregate",
+            "required key 'aggregate' is missing: " + std::to_string(episodes) +
+                " episodes per candidate (cases x seeds) need one of mean, max, cvar");
+  }
+  if (auto alpha = r.number<double>(s, "alpha", path, false, "a number")) {
+    if (st.aggregate != Aggregate::kCvar)
+      r.error(s["alpha"], path + ".alpha", "'alpha' is the level of aggregate: cvar only");
+    else if (!(*alpha > 0 && *alpha <= 1))
+      r.error(s["alpha"], path + ".alpha",
+              "value " + render(s["alpha"]) +
+                  " is out of range; allowed: 0 < alpha <= 1 (the worst fraction averaged)");
+    st.alpha = *alpha;
+  } else if (st.aggregate == Aggregate::kCvar) {
+    r.error(agg, path + ".alpha",
+            "aggregate: cvar needs 'alpha' (0 < alpha <= 1: the mean of the worst alpha fraction "
+            "of the episodes)");
+  }
+  if (auto p = r.number<double>(s, "failed_case_cost", path, false, "a number")) {
+    if (!cases.IsDefined())
+      r.error(s["failed_case_cost"], path + ".failed_case_cost",
+              "'failed_case_cost' applies to the cases of a multi-case stage; name them with "
+              "'cases:'");
+    else if (!std::isfinite(*p))
+      r.error(s["failed_case_cost"], path + ".failed_case_cost", "expected a finite number");
+    st.failed_case_cost = *p;
+  }
+}
+
+// A compare stage's `cases:`: one source (every case a plain case), or `{train: SOURCE,
+// held_out: SOURCE}` with roles.
+void read_compare_cases(SpecReader& r, const YAML::Node& s, const std::string& path,
+                        const Spec& spec, StageSpec& st) {
+  const YAML::Node cases = s["cases"];
+  if (!cases.IsDefined()) return;
+  st.cases_mark = mark_of(cases, r.file());
+  const std::string cpath = path + ".cases";
+  if (cases.IsMap() && (cases["train"].IsDefined() || cases["held_out"].IsDefined())) {
+    r.check_keys(cases, cpath, {"train", "held_out"});
+    for (const char* role : {"train", "held_out"})
+      if (cases[role].IsDefined())
+        for (auto& c : read_case_source(r, cases[role], cpath + "." + role, spec, role))
+          st.cases.push_back(std::move(c));
+  } else {
+    st.cases = read_case_source(r, cases, cpath, spec, "");
+  }
+  for (std::size_t i = 0; i < st.cases.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (st.cases[i].name == st.cases[j].name) {
+        r.error(cases, cpath,
+                "case '" + st.cases[i].name +
+                    "' appears twice among the stage's cases; every case needs its own name");
+        break;
+      }
+}
 
 }  // namespace
 
@@ -345,7 +553,12 @@ Spec load_spec(const fs::path& file_in) {
       if (!kind) continue;
       if (*kind == "calibrate" || *kind == "compare") {
         st.kind = *kind == "calibrate" ? StageKind::kCalibrate : StageKind::kCompare;
-        r.check_keys(s, path, {"stage", "controllers"});
+        if (st.kind == StageKind::kCompare) {
+          r.check_keys(s, path, {"stage", "controllers", "cases"});
+          read_compare_cases(r, s, path, spec, st);
+        } else {
+          r.check_keys(s, path, {"stage", "controllers"});
+        }
         if (!s["controllers"].IsDefined()) {
           r.error(s, path + ".controllers", "required key 'controllers' is missing");
         } else {
@@ -357,7 +570,9 @@ Spec load_spec(const fs::path& file_in) {
       } else if (*kind == "tune" || *kind == "tune_sequential") {
         st.kind = *kind == "tune" ? StageKind::kTune : StageKind::kTuneSequential;
         r.check_keys(s, path,
-                     {"stage", "from", "as", "joints", "candidate", "optimizer", "cost_on"});
+                     {"stage", "from", "as", "joints", "candidate", "optimizer", "cost_on", "cases",
+                      "aggregate", "alpha", "failed_case_cost"});
+        read_tune_cases(r, s, path, spec, st);
         if (auto c = r.scalar(s, "cost_on", path, false)) {
           if (*c == "tuned_joints")
             st.objective_on_tuned_joints = true;
@@ -471,7 +686,29 @@ Spec load_spec(const fs::path& file_in) {
     }
   }
   if (!r.problems.empty()) throw InputError(r.problems);
+  std::size_t next_factory = 1;
+  for (auto& st : spec.study) {
+    st.first_case_factory = next_factory;
+    next_factory += st.cases.size();
+  }
   return spec;
+}
+
+std::vector<Spec> stage_case_specs(const Spec& spec) {
+  std::vector<Spec> out;
+  for (const auto& st : spec.study)
+    for (const auto& c : st.cases) {
+      Spec& s = out.emplace_back();
+      s.file = spec.file;
+      s.dir = spec.dir;
+      s.hash = spec.hash;
+      s.name = spec.name;
+      s.seed = spec.seed;
+      s.plant = c.plant;
+      s.objective = spec.objective;
+      s.episode = spec.episode;
+    }
+  return out;
 }
 
 Parameters read_parameters(const ComponentSpec& component, const Schema& schema,
@@ -612,9 +849,82 @@ void validate_component(ComponentSpec& c, std::uint32_t kind, const Registry& re
 }
 }  // namespace
 
+namespace {
+// A stage case's plant: the spec's plant with the case's overrides. Paths among the overrides are
+// relative to the file that wrote them (a suite's folder), so they are made absolute first.
+void validate_case_plant(const Spec& spec, const StageSpec& st, PlantCase& c,
+                         std::vector<Diagnostic>& problems) {
+  c.plant = spec.plant;
+  c.plant.key_path = st.key_path + ".cases[" + c.name + "].plant";
+  const Schema& schema = spec.plant.record->schema;
+  for (auto [key, node] : c.overrides) {
+    const ParamSpec* ps = schema.find(key);
+    if (ps && ps->type == ParamType::kPath && node.IsScalar() && !node.Scalar().empty() &&
+        fs::path(node.Scalar()).is_relative()) {
+      const fs::path full = (c.dir / node.Scalar()).lexically_normal();
+      std::error_code ec;
+      if (!fs::exists(full, ec)) {
+        problems.push_back({mark_of(node, c.mark.file), c.plant.key_path + "." + key,
+                            "file not found: " + full.string() +
+                                " (relative to the folder of the file that names it)"});
+        continue;
+      }
+      node = YAML::Node(full.string());
+    }
+    bool replaced = false;
+    for (auto& [bk, bv] : c.plant.raw)
+      if (bk == key) {
+        bv = node;
+        replaced = true;
+      }
+    if (!replaced) c.plant.raw.emplace_back(key, node);
+  }
+  c.plant.params = read_parameters(c.plant, schema, spec.dir, problems);
+}
+
+// A held-out case must be none of the cases tuned on: not one of a tune stage's cases, not a
+// compare stage's training case, and not the spec's own plant when a tune stage has no cases.
+void check_held_out_cases(const Spec& spec, std::vector<Diagnostic>& problems) {
+  struct Training {
+    nlohmann::json plant;
+    std::string where;
+  };
+  std::vector<Training> training;
+  for (const auto& st : spec.study) {
+    const bool tunes = st.kind == StageKind::kTune || st.kind == StageKind::kTuneSequential;
+    if (tunes && st.cases.empty())
+      training.push_back({to_json(spec.plant.params),
+                          "the spec's plant (" + st.key_path + " tunes on it: it has no cases)"});
+    for (const auto& c : st.cases)
+      if (tunes || c.role == "train")
+        training.push_back({to_json(c.plant.params), "training case '" + c.name + "' of " +
+                                                         st.key_path + " (line " +
+                                                         std::to_string(c.mark.line) + ")"});
+  }
+  for (const auto& st : spec.study)
+    for (const auto& c : st.cases) {
+      if (c.role != "held_out") continue;
+      const nlohmann::json plant = to_json(c.plant.params);
+      for (const auto& t : training)
+        if (t.plant == plant) {
+          problems.push_back({c.mark, st.key_path + ".cases.held_out",
+                              "held-out case '" + c.name + "' is the same plant as " + t.where +
+                                  "; a held-out case must not be used for training"});
+          break;
+        }
+    }
+}
+}  // namespace
+
 void validate_spec(Spec& spec, const Registry& registry) {
   std::vector<Diagnostic> problems;
   validate_component(spec.plant, SIMTUNE_KIND_PLANT, registry, spec.dir, problems);
+  if (spec.plant.record) {
+    const std::size_t before = problems.size();
+    for (auto& st : spec.study)
+      for (auto& c : st.cases) validate_case_plant(spec, st, c, problems);
+    if (problems.size() == before) check_held_out_cases(spec, problems);
+  }
   for (auto& set : spec.controllers)
     for (auto& e : set.entries)
       validate_component(e.component, SIMTUNE_KIND_CONTROLLER, registry, spec.dir, problems);

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "plugin/registry.hpp"
 #include "simtune/error.hpp"
 #include "simtune/parameters.hpp"
+#include "spec/cases.hpp"
 
 namespace simtune {
 
@@ -50,7 +52,19 @@ struct SearchParamSpec {
   SourceMark mark;
 };
 
+// A case of a stage: the spec's plant with the case's overrides, run on `seeds` episode seeds.
+struct PlantCase : CaseSpec {
+  ComponentSpec plant;  // filled by validate_spec (stage cases) or load_suite
+  std::int64_t seeds = 1;
+};
+
 enum class StageKind { kCalibrate, kTune, kTuneSequential, kCompare };
+
+// How a multi-case tune stage turns a candidate's per-episode costs into the one the optimiser
+// sees: their mean, their maximum, or their CVaR at level alpha (the mean of the worst
+// ceil(alpha * n)).
+enum class Aggregate { kNone, kMean, kMax, kCvar };
+const char* to_string(Aggregate a);
 const char* to_string(StageKind kind);
 
 struct StageSpec {
@@ -69,6 +83,16 @@ struct StageSpec {
   std::int64_t batch = 1;  // points asked at once
   // Score only the tuned joint(s) while tuning (the study's per-joint J); false: all joints.
   bool objective_on_tuned_joints = true;
+  // tune*: the training cases, every candidate on each (empty: the spec's plant alone);
+  // compare: the cases with their roles (train, held_out).
+  std::vector<PlantCase> cases;
+  SourceMark cases_mark;
+  Aggregate aggregate = Aggregate::kNone;
+  double alpha = 0;  // cvar's level
+  // tune* with cases: when set, a failed case counts with this cost; otherwise the candidate fails.
+  std::optional<double> failed_case_cost;
+  // Trial factory of cases[0] (factories: 0 = the spec's plant, then every stage's cases in order).
+  std::size_t first_case_factory = 0;
 };
 
 struct EpisodeSettings {
@@ -93,6 +117,10 @@ struct Spec {
 
   [[nodiscard]] const ControllerSetSpec* find_set(const std::string& name) const;
 };
+
+// One spec per stage case, in the order of the stages and their cases: trial factory
+// 1 + i is built from element i on every rank (factory 0 is the spec itself).
+SIMTUNE_API std::vector<Spec> stage_case_specs(const Spec& spec);
 
 // Reads an `episode:` block of a spec or a suite into `out`: a map with record_every (>= 1) and
 // max_saturation_time, divergence_margin, trial_timeout (>= 0 s); anything else, a value out of

@@ -54,6 +54,16 @@ nlohmann::json run_calibrate_stage(const StageContext& context, StudyState& stat
 nlohmann::json run_tune_stage(const StageContext& context, StudyState& state);
 nlohmann::json run_compare_stage(const StageContext& context, StudyState& state);
 
+// One episode of a stage's cases: case `case_index` (its trial factory) on seed `seed_index`;
+// `label` names it in the journal ("case", or "case#k" when a case has several seeds).
+struct CaseEpisode {
+  std::size_t case_index;
+  std::size_t factory;
+  std::int64_t seed_index;
+  std::string label;
+};
+std::vector<CaseEpisode> case_episodes(const StageSpec& stage);
+
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0);
 // A number as six significant digits, for progress lines and messages.

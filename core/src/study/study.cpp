@@ -14,6 +14,9 @@ namespace fs = std::filesystem;
 Study::Study(const Spec& spec, const Registry& registry, RunOptions options)
     : spec_(spec), registry_(registry), options_(std::move(options)), factory_(spec, registry) {
   if (options_.jobs == 0) options_.jobs = default_jobs();
+  case_specs_ = stage_case_specs(spec_);
+  for (const Spec& s : case_specs_)
+    case_factories_.push_back(std::make_unique<TrialFactory>(s, registry_));
   std::vector<Diagnostic> problems;
   for (const auto& s : spec_.controllers) {
     try {
@@ -49,6 +52,7 @@ void Study::open_run_directory() {
   };
   add(spec_.plant);
   add(spec_.objective);
+  for (const Spec& s : case_specs_) add(s.plant);
   for (const auto& set : spec_.controllers)
     for (const auto& e : set.entries) add(e.component);
   for (const auto& st : spec_.study) {
@@ -60,8 +64,10 @@ void Study::open_run_directory() {
       options_.resume ? Journal::resume(journal_file, spec_.hash, spec_.seed, "run", inputs)
                       : Journal::create(journal_file, spec_.hash, spec_.seed, "run", inputs));
   if (options_.write_traces) fs::create_directories(options_.out_dir / "traces", ec);
-  executor_ = options_.make_executor ? options_.make_executor({&factory_}, options_.jobs)
-                                     : make_local_executor({&factory_}, options_.jobs);
+  std::vector<const TrialFactory*> factories = {&factory_};
+  for (const auto& f : case_factories_) factories.push_back(f.get());
+  executor_ = options_.make_executor ? options_.make_executor(factories, options_.jobs)
+                                     : make_local_executor(factories, options_.jobs);
 }
 
 // What the summary says before any stage ran: the run, the plant and the objective.

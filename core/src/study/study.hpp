@@ -32,6 +32,10 @@ struct RunOptions {
 
 // The seed of every evaluation episode of a run.
 SIMTUNE_API std::uint64_t episode_seed(const Spec& spec);
+// The seed of episode `seed_index` of a stage case: by the case's name, so that every candidate
+// and every controller set meets the same noise on a case, in whichever stage it runs.
+SIMTUNE_API std::uint64_t case_episode_seed(const Spec& spec, const std::string& case_name,
+                                            std::int64_t seed_index);
 // The seed of member `member` of set `set_name` calibrated by stage `stage_index`.
 SIMTUNE_API std::uint64_t calibration_seed(const Spec& spec, std::size_t stage_index,
                                            const std::string& set_name, std::size_t member);
@@ -84,6 +88,8 @@ class SIMTUNE_API Study {
   const Registry& registry_;
   RunOptions options_;
   TrialFactory factory_;
+  std::vector<Spec> case_specs_;  // stage_case_specs(spec): factory 1 + i is built from case i
+  std::vector<std::unique_ptr<TrialFactory>> case_factories_;
   std::unique_ptr<RunFolderLock> lock_;  // held while the run writes; released after the journal
   std::unique_ptr<Journal> journal_;
   std::unique_ptr<TrialExecutor> executor_;

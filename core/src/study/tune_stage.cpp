@@ -10,6 +10,7 @@
 
 #include "params/params_json.hpp"
 #include "store/trial_record.hpp"
+#include "study/aggregate.hpp"
 #include "study/seeds.hpp"
 #include "study/stages.hpp"
 #include "study/study.hpp"
@@ -65,11 +66,13 @@ std::vector<std::vector<std::string>> tuning_groups(const StageSpec& stage) {
   return groups;
 }
 
-// One proposed point and what became of it.
+// One proposed point and what became of it: its record (on several cases, the aggregate) and,
+// on a multi-case stage, the record of each case's episode.
 struct Evaluated {
   std::vector<double> unit;
   std::vector<double> physical;
   TrialRecord record;
+  std::vector<TrialRecord> case_records;
 };
 
 // The running tally of one group's trials.
@@ -94,7 +97,11 @@ struct Tally {
 class TuneStage {
  public:
   TuneStage(const StageContext& ctx, ResolvedSet start)
-      : ctx_(ctx), stage_(ctx.stage), info_(ctx.factory.plant_info()), current_(std::move(start)) {
+      : ctx_(ctx),
+        stage_(ctx.stage),
+        info_(ctx.factory.plant_info()),
+        current_(std::move(start)),
+        episodes_(case_episodes(ctx.stage)) {
     current_.name = stage_.output;
     for (const auto& p : stage_.search) dims_.push_back({p.name, p.lower, p.upper, p.log});
   }
@@ -108,6 +115,7 @@ class TuneStage {
     out["candidate"] = stage_.candidate.plugin;
     out["optimizer"] = stage_.optimizer.plugin;
     out["evaluations"] = stage_.evaluations;
+    if (!episodes_.empty()) out["cases"] = cases_summary();
     const auto groups = tuning_groups(stage_);
     total_trials_ = groups.size() * static_cast<std::size_t>(stage_.evaluations);
     t0_ = Clock::now();
@@ -161,6 +169,7 @@ class TuneStage {
       });
       std::vector<Evaluated> batch = evaluate(target, space, asks, t);
       for (const Evaluated& ev : batch) {
+        for (const TrialRecord& r : ev.case_records) ctx_.journal.record(r);
         ctx_.journal.record(ev.record);
         const Outcome o = outcome_of(ev.record);
         call_optimizer(optimizer_name, "tell", [&] { optimizer->tell(ev.unit, o); });
@@ -179,7 +188,8 @@ class TuneStage {
                                   std::int64_t first_trial) {
     std::vector<Evaluated> batch(asks.size());
     std::vector<TrialTask> tasks;
-    std::vector<std::size_t> task_of(batch.size(), batch.size());
+    constexpr std::size_t kNoTask = std::numeric_limits<std::size_t>::max();
+    std::vector<std::size_t> task_of(batch.size(), kNoTask);  // first task of each candidate
     std::vector<nlohmann::json> batch_params(batch.size());
     for (std::size_t b = 0; b < batch.size(); ++b) {
       Evaluated& ev = batch[b];
@@ -202,18 +212,93 @@ class TuneStage {
         continue;
       }
       task_of[b] = tasks.size();
-      TrialTask& task = tasks.emplace_back();
-      task.set = current_;
-      task.set.members.push_back(std::move(rc));
-      task.seed = episode_seed(ctx_.spec);
-      if (stage_.objective_on_tuned_joints) task.objective_joints = target.joints;
+      const std::size_t per_candidate = std::max<std::size_t>(1, episodes_.size());
+      for (std::size_t e = 0; e < per_candidate; ++e) {
+        TrialTask& task = tasks.emplace_back();
+        task.set = current_;
+        task.set.members.push_back(rc);
+        if (episodes_.empty()) {
+          task.seed = episode_seed(ctx_.spec);
+        } else {
+          const CaseEpisode& ce = episodes_[e];
+          task.factory = ce.factory;
+          task.seed = case_episode_seed(ctx_.spec, stage_.cases[ce.case_index].name, ce.seed_index);
+        }
+        if (stage_.objective_on_tuned_joints) task.objective_joints = target.joints;
+      }
     }
+    // Every episode of every candidate at once: the executor fills results by index, so the
+    // numbers do not depend on how many run in parallel.
     ctx_.executor.evaluate(tasks);
-    for (std::size_t b = 0; b < batch.size(); ++b)
-      if (task_of[b] < batch.size())
-        batch[b].record = record_of(target, first_trial + static_cast<std::int64_t>(b),
-                                    batch_params[b], tasks[task_of[b]].result);
+    for (std::size_t b = 0; b < batch.size(); ++b) {
+      if (task_of[b] == kNoTask) continue;
+      const std::int64_t trial = first_trial + static_cast<std::int64_t>(b);
+      if (episodes_.empty()) {
+        batch[b].record = record_of(target, trial, batch_params[b], tasks[task_of[b]].result);
+        continue;
+      }
+      for (std::size_t e = 0; e < episodes_.size(); ++e) {
+        TrialRecord r = record_of(target, trial, batch_params[b], tasks[task_of[b] + e].result);
+        r.case_name = episodes_[e].label;
+        batch[b].case_records.push_back(std::move(r));
+      }
+      batch[b].record = aggregate_record(target, trial, batch_params[b], batch[b].case_records);
+    }
     return batch;
+  }
+
+  // A candidate's record on a multi-case stage: the aggregate of its episodes' costs (metrics
+  // "case.<label>" keep each one). A failed episode fails the candidate, naming the case, unless
+  // the stage gives failed_case_cost: then that cost stands in for the episode's.
+  TrialRecord aggregate_record(const TuningCandidate& target, std::int64_t trial,
+                               const nlohmann::json& params,
+                               const std::vector<TrialRecord>& per_case) const {
+    TrialRecord r = record_head(target, trial, params);
+    std::vector<double> costs;
+    const TrialRecord* first_failure = nullptr;
+    std::int64_t failed = 0;
+    for (const TrialRecord& c : per_case) {
+      r.wall_seconds += c.wall_seconds;
+      if (c.ok) {
+        costs.push_back(c.cost);
+      } else {
+        ++failed;
+        if (!first_failure) first_failure = &c;
+        if (stage_.failed_case_cost) costs.push_back(*stage_.failed_case_cost);
+      }
+      r.metrics["case." + c.case_name] = c.ok ? nlohmann::json(c.cost) : nlohmann::json(nullptr);
+    }
+    if (first_failure && !stage_.failed_case_cost) {
+      r.ok = false;
+      r.cost = std::nan("");
+      r.reason = first_failure->reason;
+      r.message = "case '" + first_failure->case_name + "' failed (" + first_failure->reason +
+                  "): " + first_failure->message;
+      if (failed > 1) r.message += " (and " + std::to_string(failed - 1) + " more cases)";
+      return r;
+    }
+    r.ok = true;
+    r.reason = "none";
+    r.cost =
+        aggregate_costs(stage_.aggregate == Aggregate::kNone ? Aggregate::kMean : stage_.aggregate,
+                        stage_.alpha, costs);
+    if (failed > 0)
+      r.message = std::to_string(failed) + " failed case(s) counted at failed_case_cost, first '" +
+                  first_failure->case_name + "': " + first_failure->message;
+    return r;
+  }
+
+  // What the summary says about a multi-case stage's cases.
+  [[nodiscard]] nlohmann::json cases_summary() const {
+    nlohmann::json names = nlohmann::json::array();
+    for (const auto& c : stage_.cases) names.push_back(c.name);
+    nlohmann::json out = {{"names", names},
+                          {"episodes_per_candidate", episodes_.size()},
+                          {"aggregate", to_string(stage_.aggregate)}};
+    if (stage_.aggregate == Aggregate::kCvar) out["alpha"] = stage_.alpha;
+    out["failed_case"] = stage_.failed_case_cost ? nlohmann::json(*stage_.failed_case_cost)
+                                                 : nlohmann::json("fails the candidate");
+    return out;
   }
 
   // The journal's record of this trial, if a resumed run has one; refuses a different point.
@@ -236,6 +321,14 @@ class TuneStage {
 
   TrialRecord record_of(const TuningCandidate& target, std::int64_t trial,
                         const nlohmann::json& params, const TrialResult& res) const {
+    TrialRecord r = record_head(target, trial, params);
+    fill_result(r, res);
+    return r;
+  }
+
+  // Which trial a record is, before its result.
+  TrialRecord record_head(const TuningCandidate& target, std::int64_t trial,
+                          const nlohmann::json& params) const {
     TrialRecord r;
     r.stage_index = static_cast<std::int64_t>(ctx_.index);
     r.stage = to_string(stage_.kind);
@@ -243,7 +336,6 @@ class TuneStage {
     r.joint = target.label;
     r.controller_set = stage_.output;
     r.parameters = params;
-    fill_result(r, res);
     return r;
   }
 
@@ -308,6 +400,7 @@ class TuneStage {
   const PlantInfo& info_;
   std::vector<Dimension> dims_;
   ResolvedSet current_;
+  std::vector<CaseEpisode> episodes_;  // empty: the spec's plant alone
   std::size_t total_trials_ = 0;
   std::size_t done_trials_ = 0;
   Clock::time_point t0_;

@@ -1,0 +1,43 @@
+#pragma once
+// Cases: named variants of a plant (a scenario, a payload, a noise level), each a set of plant
+// parameter overrides. A suite's `grid:` (every combination) and `cases:` (an explicit list) are
+// read here, for suites (simtune bench) and for the `cases:` of tune and compare stages alike.
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "simtune/error.hpp"
+
+namespace simtune {
+
+struct ComponentSpec;
+
+struct CaseSpec {
+  std::string name;
+  SourceMark mark;
+  std::vector<std::pair<std::string, YAML::Node>> overrides;  // plant parameters
+  std::filesystem::path dir;  // relative paths among the overrides are resolved against it
+  std::string role;           // compare stages: "train" or "held_out"; "" elsewhere
+};
+
+// Reads the `grid:` and `cases:` keys of `node` (a suite's root or an inline case block) in
+// that order: the grid's every combination, then the list. Problems (a grid axis without values,
+// a case without a name, unknown keys in a case, duplicate names) go to `problems`, with `path`
+// as the key-path prefix ("" for a suite, "study[1].cases" for a stage).
+std::vector<CaseSpec> read_cases(const YAML::Node& node, const std::string& file,
+                                 const std::string& path, std::vector<Diagnostic>& problems);
+
+// Nested maps as dotted keys ("payload.mass"), as plugins' parameters are named.
+void flatten_yaml(const YAML::Node& node, const std::string& prefix,
+                  std::vector<std::pair<std::string, YAML::Node>>& out);
+// A value as one line: a scalar as written, anything else in YAML's flow style.
+std::string flow_text(const YAML::Node& n);
+
+// A case's value of a parameter as written (a path by its file stem), for case names and tables.
+std::string case_value_text(const YAML::Node& n);
+
+}  // namespace simtune
