@@ -262,5 +262,59 @@ cases:
   }
 }
 
+// A compare stage on training and held-out cases: every set on every case, a table per role
+// whose numbers follow from the per-episode results, and the baseline's episode on a case equal
+// to the same episode run on its own.
+TEST(StageCases, CompareOnTrainAndHeldOutCasesTablesPerRole) {
+  std::string text = cases_spec("    aggregate: mean");
+  const std::string compare = "  - {stage: compare, controllers: [baseline, tuned]}";
+  text.replace(text.find(compare), compare.size(), R"(  - stage: compare
+    controllers: [baseline, tuned]
+    cases:
+      train: {grid: {mass: [0.5, 2.0], x0: [1.0, -0.5]}}
+      held_out:
+        cases:
+          - {name: heavier, plant: {mass: 3.0}}
+          - {name: lighter_far, plant: {mass: 0.3, x0: 2.0}})");
+  testing::TempDir out;
+  const Ran ran = run_spec(text, out.path() / "run", 2);
+  const auto& cases = ran.summary["stages"][1]["cases"];
+  EXPECT_EQ(cases["baseline"], "baseline");
+  ASSERT_EQ(cases["names"]["train"].size(), 4u);
+  ASSERT_EQ(cases["names"]["held_out"].size(), 2u);
+  ASSERT_EQ(cases["results"].size(), 2u * 6u);
+  for (const char* role : {"train", "held_out"}) {
+    const auto& table = cases["tables"][role];
+    ASSERT_EQ(table.size(), 2u);
+    EXPECT_FALSE(table[0].contains("wins"));  // the baseline itself
+    std::int64_t wins = 0, losses = 0, ties = 0;
+    std::vector<double> base, tuned;
+    for (const auto& r : cases["results"]) {
+      if (r["role"] != role) continue;
+      (r["controller_set"] == "baseline" ? base : tuned).push_back(r["cost"].get<double>());
+    }
+    ASSERT_EQ(base.size(), tuned.size());
+    for (std::size_t i = 0; i < base.size(); ++i) {
+      wins += tuned[i] < base[i];
+      losses += tuned[i] > base[i];
+      ties += tuned[i] == base[i];
+    }
+    EXPECT_EQ(table[1]["wins"], wins) << role;
+    EXPECT_EQ(table[1]["losses"], losses) << role;
+    EXPECT_EQ(table[1]["ties"], ties) << role;
+    EXPECT_DOUBLE_EQ(table[0]["cost_mean"].get<double>(),
+                     aggregate_costs(Aggregate::kMean, 0, base));
+    EXPECT_DOUBLE_EQ(table[1]["cost_worst"].get<double>(),
+                     *std::max_element(tuned.begin(), tuned.end()));
+    EXPECT_TRUE(table[1]["iae_mean"].is_number());
+  }
+  // The compare stage scores all joints (here the only one), as its first episode does.
+  for (const auto& r : cases["results"]) {
+    if (r["controller_set"] == "baseline" && r["case"] == "heavier") {
+      EXPECT_NEAR(r["cost"].get<double>(), baseline_cost_on("3.0", "1.0", "heavier"), 1e-12);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace simtune

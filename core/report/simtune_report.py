@@ -376,7 +376,9 @@ def tuning_runs(trials):
     order the study ran them (a sequential study tunes shoulder_pan, then shoulder_lift, ...)."""
     runs = {}
     for t in trials or []:  # journal order (by id)
-        if t.get("stage") in TUNE_STAGES:
+        # A multi-case stage journals each case's episode too (case_name set); the candidate's
+        # trial is its aggregate (case_name "").
+        if t.get("stage") in TUNE_STAGES and not t.get("case_name"):
             runs.setdefault((t.get("stage_index", 0), t["stage"], t.get("joint") or ""),
                             []).append(t)
     for key in runs:
@@ -775,6 +777,56 @@ def compare_section(compare, joints):
     return lines
 
 
+ROLE_TITLES = {"train": "Training cases", "held_out": "Held-out cases", "cases": "Cases"}
+
+
+def case_roles_section(cases):
+    """A compare stage's cases: per role (train, held out) the sets' mean, median and worst J,
+    IAE, peak error after base events, time at the torque limit and wins/losses against the
+    baseline; then J per case, held-out cases marked."""
+    tables = cases.get("tables") or {}
+    baseline = cases.get("baseline", "?")
+    lines = []
+    for role, table in tables.items():
+        if not isinstance(table, list):
+            continue
+        lines += [f"### {md_text(ROLE_TITLES.get(role, role))} (against {md_text(baseline)})", ""]
+        rows = []
+        for r in table:
+            if not isinstance(r, dict):
+                continue
+            wl = "" if "wins" not in r else f"{r.get('wins')} / {r.get('losses')}"
+            rows.append([r.get("controller_set"), r.get("episodes"), r.get("failures"),
+                         r.get("cost_mean"), r.get("cost_median"), r.get("cost_worst"),
+                         "" if "cost_change_vs_baseline" not in r else
+                         f"{100 * r['cost_change_vs_baseline']:+.1f} %",
+                         r.get("iae_mean"), r.get("peak_error_after_events_mean"),
+                         r.get("saturated_fraction_mean"), wl])
+        lines += [md_table(["set", "episodes", "failed", "J mean", "J median", "J worst",
+                            "mean vs baseline", "IAE mean", "peak error after events",
+                            "time at torque limit", "wins / losses"], rows), ""]
+    results = [r for r in cases.get("results") or [] if isinstance(r, dict)]
+    sets = []
+    for r in results:
+        if r.get("controller_set") not in sets:
+            sets.append(r.get("controller_set"))
+    per_case = {}
+    for r in results:
+        label = r.get("case", "?") + (f" #{r['seed_index']}" if r.get("seed_index") else "")
+        per_case.setdefault((r.get("role", ""), label), {})[r.get("controller_set")] = r.get("cost")
+    if per_case:
+        rows = []
+        for (role, label), costs in per_case.items():
+            mark = " (held out)" if role == "held_out" else ""
+            rows.append([md_text(label) + mark] + [costs.get(s) for s in sets] +
+                        [relative_change(costs.get(s), costs.get(baseline))
+                         for s in sets if s != baseline])
+        lines += ["### J per case", "",
+                  md_table(["case"] + sets + [f"{s} vs {baseline}" for s in sets if s != baseline],
+                           rows), ""]
+    return lines
+
+
 def bench_case_table(costs, baseline):
     """Median cost per case and controller set, with the change against the baseline set."""
     sets = ordered_sets(costs, baseline)
@@ -885,6 +937,10 @@ def write_report(run_dir, summary, trials, traces, trace_problems, figures, note
         compare = summary.get("compare") or {}
         if compare:
             lines += compare_section(compare, joints)
+        for stage in stages:
+            if isinstance(stage, dict) and isinstance(stage.get("cases"), dict) \
+                    and stage.get("stage") == "compare":
+                lines += case_roles_section(stage["cases"])
         for name in ("joint_angles", "tracking_errors", "control_efforts", "nlpid_gains"):
             lines += figure_lines(figures, name)
 

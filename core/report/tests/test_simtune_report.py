@@ -426,5 +426,44 @@ class Decimation(unittest.TestCase):
         self.assertEqual(dx, sorted(dx))
 
 
+def report_module():
+    spec = importlib.util.spec_from_file_location("simtune_report", SCRIPT)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+class CaseRoles(unittest.TestCase):
+    """A compare stage's train/held-out cases (issue 14) and a multi-case tune stage's journal."""
+
+    def test_tuning_runs_take_the_aggregate_not_the_case_episodes(self):
+        m = report_module()
+        trials = [{"stage": "tune_sequential", "stage_index": 1, "joint": "elbow", "trial": t,
+                   "case_name": case, "ok": True, "cost": cost}
+                  for t, case, cost in [(0, "a", 1.0), (0, "b", 3.0), (0, "", 2.0),
+                                        (1, "a", 5.0), (1, "b", 7.0), (1, "", 6.0)]]
+        runs = m.tuning_runs(trials)
+        self.assertEqual([t["cost"] for t in runs[(1, "tune_sequential", "elbow")]], [2.0, 6.0])
+
+    def test_held_out_table_and_marked_cases(self):
+        m = report_module()
+        row = {"controller_set": "tuned", "episodes": 2, "failures": 0, "cost_mean": 3.0,
+               "cost_median": 3.0, "cost_worst": 4.0, "cost_change_vs_baseline": -0.25,
+               "wins": 1, "losses": 1, "ties": 0}
+        base = {"controller_set": "baseline", "episodes": 2, "failures": 0, "cost_mean": 4.0,
+                "cost_median": 4.0, "cost_worst": 5.0}
+        results = [{"case": c, "role": "held_out", "seed_index": 0, "controller_set": s,
+                    "cost": v} for c, s, v in [("far", "baseline", 3.0), ("far", "tuned", 4.0),
+                                               ("near", "baseline", 5.0), ("near", "tuned", 2.0)]]
+        lines = m.case_roles_section({"baseline": "baseline", "tables": {"held_out": [base, row]},
+                                      "results": results})
+        text = "\n".join(lines)
+        self.assertIn("### Held-out cases (against baseline)", text)
+        self.assertIn("-25.0 %", text)
+        self.assertIn("| 1 / 1 |", text)
+        self.assertIn("far (held out)", text)
+        self.assertIn("near (held out)", text)
+
+
 if __name__ == "__main__":
     unittest.main()

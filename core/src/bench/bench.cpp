@@ -19,6 +19,7 @@
 #include "store/journal.hpp"
 #include "store/summary_file.hpp"
 #include "store/trial_record.hpp"
+#include "study/case_table.hpp"
 #include "study/seeds.hpp"
 #include "trial/set_json.hpp"
 
@@ -152,15 +153,7 @@ Suite load_suite(const fs::path& file_in, const Registry& registry) {
     auto& c = suite.cases[i];
     c.plant = suite.plant;
     c.plant.key_path = "cases[" + c.name + "].plant";
-    for (const auto& [k, v] : c.overrides) {
-      bool replaced = false;
-      for (auto& [bk, bv] : c.plant.raw)
-        if (bk == k) {
-          bv = v;
-          replaced = true;
-        }
-      if (!replaced) c.plant.raw.emplace_back(k, v);
-    }
+    for (const auto& [k, v] : c.overrides) override_parameter(c.plant.raw, k, v);
     c.plant.params = read_parameters(c.plant, c.plant.record->schema, suite.dir, problems);
   }
   if (!problems.empty()) throw InputError(std::move(problems));
@@ -245,20 +238,6 @@ std::vector<BenchEntry> load_bench_controllers(const std::vector<std::string>& a
     throw InputError({{{"", 0, 0}, "--controllers", "no controller sets to benchmark"}});
   return out;
 }
-
-namespace {
-double family_value(const nlohmann::json& metrics, const std::string& family, bool use_max) {
-  if (metrics.contains(family) && metrics[family].is_number()) return metrics[family].get<double>();
-  double acc = use_max ? -std::numeric_limits<double>::infinity() : 0.0;
-  bool any = false;
-  for (const auto& [k, v] : metrics.items())
-    if (k.rfind(family + ".", 0) == 0 && v.is_number()) {
-      acc = use_max ? std::max(acc, v.get<double>()) : acc + v.get<double>();
-      any = true;
-    }
-  return any ? acc : std::nan("");
-}
-}  // namespace
 
 std::vector<Spec> suite_case_specs(const Suite& suite) {
   std::vector<Spec> specs(suite.cases.size());
@@ -405,7 +384,7 @@ nlohmann::json run_bench(const Suite& suite, const std::vector<BenchEntry>& entr
       }
       costs.push_back(r.cost);
       for (const auto& [f, use_max] : families) {
-        const double v = family_value(r.metrics, f, use_max);
+        const double v = metric_family(r.metrics, f, use_max);
         if (std::isfinite(v)) fam[f].push_back(v);
       }
     }

@@ -32,6 +32,16 @@ void flatten_yaml(const YAML::Node& node, const std::string& prefix,
   }
 }
 
+void override_parameter(std::vector<std::pair<std::string, YAML::Node>>& raw,
+                        const std::string& key, const YAML::Node& value) {
+  for (auto& [k, v] : raw)
+    if (k == key) {
+      v.reset(value);
+      return;
+    }
+  raw.emplace_back(key, value);
+}
+
 std::string case_value_text(const YAML::Node& n) {
   if (n.IsScalar()) {
     const std::string s = n.Scalar();

@@ -34,6 +34,11 @@ std::vector<CaseSpec> read_cases(const YAML::Node& node, const std::string& file
 // Nested maps as dotted keys ("payload.mass"), as plugins' parameters are named.
 void flatten_yaml(const YAML::Node& node, const std::string& prefix,
                   std::vector<std::pair<std::string, YAML::Node>>& out);
+// Sets `key` among a component's raw parameters to `value` (replacing or appending). The entry is
+// rebound, not assigned: assigning a yaml-cpp Node writes through to the node it refers to, which
+// the spec's own plant and every other case share.
+void override_parameter(std::vector<std::pair<std::string, YAML::Node>>& raw,
+                        const std::string& key, const YAML::Node& value);
 // A value as one line: a scalar as written, anything else in YAML's flow style.
 std::string flow_text(const YAML::Node& n);
 

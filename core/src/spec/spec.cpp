@@ -857,7 +857,7 @@ void validate_case_plant(const Spec& spec, const StageSpec& st, PlantCase& c,
   c.plant = spec.plant;
   c.plant.key_path = st.key_path + ".cases[" + c.name + "].plant";
   const Schema& schema = spec.plant.record->schema;
-  for (auto [key, node] : c.overrides) {
+  for (const auto& [key, node] : c.overrides) {
     const ParamSpec* ps = schema.find(key);
     if (ps && ps->type == ParamType::kPath && node.IsScalar() && !node.Scalar().empty() &&
         fs::path(node.Scalar()).is_relative()) {
@@ -869,15 +869,10 @@ void validate_case_plant(const Spec& spec, const StageSpec& st, PlantCase& c,
                                 " (relative to the folder of the file that names it)"});
         continue;
       }
-      node = YAML::Node(full.string());
+      override_parameter(c.plant.raw, key, YAML::Node(full.string()));
+    } else {
+      override_parameter(c.plant.raw, key, node);
     }
-    bool replaced = false;
-    for (auto& [bk, bv] : c.plant.raw)
-      if (bk == key) {
-        bv = node;
-        replaced = true;
-      }
-    if (!replaced) c.plant.raw.emplace_back(key, node);
   }
   c.plant.params = read_parameters(c.plant, schema, spec.dir, problems);
 }

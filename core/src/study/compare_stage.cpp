@@ -1,13 +1,85 @@
 // The compare stage: every named set on the run's episode seed, journaled, with its trace written
 // to DIR/traces/compare_<set>.csv.
+#include <map>
+
 #include "exec/parallel.hpp"
 #include "store/trace_csv.hpp"
 #include "store/trial_record.hpp"
+#include "study/case_table.hpp"
 #include "study/stages.hpp"
 #include "study/study.hpp"
 #include "trial/set_json.hpp"
 
 namespace simtune {
+
+namespace {
+
+// Every set of the stage on every episode of its cases (the case's seeds, the same for every
+// set), through the executor; each episode journaled under its case's name; one table per role
+// (train, held_out, or "cases" when the stage names no roles) against the stage's first set.
+nlohmann::json compare_on_cases(const StageContext& ctx, StudyState& state) {
+  const StageSpec& stage = ctx.stage;
+  const std::vector<CaseEpisode> episodes = case_episodes(stage);
+  std::vector<TrialTask> tasks;
+  for (const auto& name : stage.sets)
+    for (const CaseEpisode& e : episodes) {
+      TrialTask& task = tasks.emplace_back();
+      task.factory = e.factory;
+      task.set = state.sets.at(name);
+      task.seed = case_episode_seed(ctx.spec, stage.cases[e.case_index].name, e.seed_index);
+    }
+  ctx.executor.evaluate(tasks);
+  std::map<std::string, std::vector<CaseOutcome>> by_role;
+  std::vector<std::string> roles;
+  nlohmann::json results = nlohmann::json::array();
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    const CaseEpisode& e = episodes[t % episodes.size()];
+    const PlantCase& pc = stage.cases[e.case_index];
+    const std::string& set = stage.sets[t / episodes.size()];
+    TrialRecord r;
+    r.stage_index = static_cast<std::int64_t>(ctx.index);
+    r.stage = "compare";
+    r.trial = e.seed_index;
+    r.case_name = pc.name;
+    r.controller_set = set;
+    r.parameters = {{"role", pc.role}};
+    fill_result(r, tasks[t].result);
+    ctx.journal.record(r);
+    if (!r.ok) state.had_failures = true;
+    const std::string role = pc.role.empty() ? "cases" : pc.role;
+    if (!by_role.count(role)) roles.push_back(role);
+    by_role[role].push_back({e.label, set, r.ok, r.ok ? r.cost : 0.0, r.metrics});
+    results.push_back({{"case", pc.name},
+                       {"role", role},
+                       {"seed_index", e.seed_index},
+                       {"controller_set", set},
+                       {"ok", r.ok},
+                       {"cost", r.ok ? nlohmann::json(r.cost) : nlohmann::json(nullptr)},
+                       {"reason", r.reason},
+                       {"message", r.message}});
+  }
+  nlohmann::json tables = nlohmann::json::object();
+  for (const auto& role : roles) {
+    tables[role] = case_table(by_role[role], stage.sets, stage.sets.front());
+    for (const auto& row : tables[role]) {
+      std::string line = ctx.tag(role) + " " + row["controller_set"].get<std::string>() + ": ";
+      line += row["cost_mean"].is_number()
+                  ? "mean J = " + short_number(row["cost_mean"].get<double>())
+                  : std::string("every episode failed");
+      if (row.contains("wins"))
+        line += ", " + std::to_string(row["wins"].get<std::int64_t>()) + " wins / " +
+                std::to_string(row["losses"].get<std::int64_t>()) + " losses vs " +
+                stage.sets.front();
+      ctx.progress(line, true);
+    }
+  }
+  nlohmann::json names = nlohmann::json::object();
+  for (const auto& c : stage.cases) names[c.role.empty() ? "cases" : c.role].push_back(c.name);
+  return {
+      {"baseline", stage.sets.front()}, {"names", names}, {"tables", tables}, {"results", results}};
+}
+
+}  // namespace
 
 nlohmann::json run_compare_stage(const StageContext& ctx, StudyState& state) {
   const auto t0 = Clock::now();
@@ -51,6 +123,7 @@ nlohmann::json run_compare_stage(const StageContext& ctx, StudyState& state) {
         true);
   }
   out["results"] = results;
+  if (!stage.cases.empty()) out["cases"] = compare_on_cases(ctx, state);
   out["wall_seconds"] = seconds_since(t0);
   return out;
 }
