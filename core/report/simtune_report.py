@@ -787,7 +787,10 @@ def case_roles_section(cases):
     tables = cases.get("tables") or {}
     baseline = cases.get("baseline", "?")
     lines = []
-    for role, table in tables.items():
+    # summary.json's objects are sorted by key: training cases first, as the spec declares them.
+    roles = [r for r in ROLE_TITLES if r in tables] + [r for r in tables if r not in ROLE_TITLES]
+    for role in roles:
+        table = tables[role]
         if not isinstance(table, list):
             continue
         lines += [f"### {md_text(ROLE_TITLES.get(role, role))} (against {md_text(baseline)})", ""]
