@@ -151,6 +151,37 @@ TEST_F(MpiTest, StudyOnTwoRanksEqualsOneProcess) {
   ASSERT_TRUE(a["stages"][0]["joints"][0]["best_cost"].is_number());
 }
 
+// A multi-case tune and a compare stage on held-out cases: the workers build the stage cases'
+// trial factories in Study's order, so every case episode that crosses to rank 1 (rank 0 only
+// dispatches) runs the right plant and gives the numbers of one process.
+TEST_F(MpiTest, MultiCaseStudyOnTwoRanksEqualsOneProcess) {
+  std::string text = kStudy;
+  const std::string joints = "    joints: [x]\n";
+  text.replace(text.find(joints), joints.size(),
+               joints +
+                   "    cases: {grid: {mass: [0.5, 2.0], x0: [1.0, -0.5]}}\n"
+                   "    aggregate: cvar\n    alpha: 0.5\n");
+  const std::string compare = "  - {stage: compare, controllers: [baseline, tuned]}";
+  text.replace(text.find(compare), compare.size(),
+               "  - {stage: compare, controllers: [baseline, tuned], cases: {held_out: {cases: "
+               "[{name: heavier, plant: {mass: 3.0}}]}}}");
+  const auto spec = dir.write("cases.yaml", text);
+  const Outcome one = run(simtune() + " run " + spec.string() + " --jobs 1 --no-traces --out " +
+                          (dir.path() / "one").string());
+  ASSERT_EQ(one.code, 0) << one.output;
+  const Outcome two =
+      run(mpirun(2, {"SIMTUNE_MPI_ROOT_TRIALS=0"}) + simtune() + " run " + spec.string() +
+          " --jobs 1 --no-traces --out " + (dir.path() / "two").string());
+  ASSERT_EQ(two.code, 0) << two.output;
+  const auto a = summary(dir.path() / "one");
+  const auto b = summary(dir.path() / "two");
+  ASSERT_FALSE(a.is_null());
+  EXPECT_EQ(comparable(a), comparable(b));
+  // 12 candidates x 4 cases and 2 sets x 1 held-out case crossed to rank 1.
+  EXPECT_EQ(trials_per_rank(two.output), (std::vector<int>{0, 12 * 4 + 2})) << two.output;
+  ASSERT_TRUE(a["stages"][1]["cases"]["tables"]["held_out"][1]["cost_mean"].is_number());
+}
+
 // The study every executor runs (tests/executors_test.cpp: threads and --isolate): gp_ei's asks
 // depend on every cost told, and only the tuned loop is scored.
 TEST_F(MpiTest, GpEiTuningOnTwoRanksEqualsThreadsAndIsolatedChildren) {
