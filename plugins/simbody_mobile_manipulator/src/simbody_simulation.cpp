@@ -98,7 +98,11 @@ struct SimbodySimulation::Impl {
     drive_matrix.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
     drive_rhs.resize(static_cast<Eigen::Index>(n));
     drive_solution.resize(static_cast<Eigen::Index>(n));
-    cholesky = Eigen::LLT<Eigen::MatrixXd>(static_cast<Eigen::Index>(n));
+    // Sized once here by a factorisation (of the identity), so that the per-step compute() reuses
+    // its storage. Not by assigning LLT(n): that copies the uninitialised `info` member of a
+    // never-computed LLT, which UBSan reports as an invalid enum load.
+    cholesky.compute(
+        Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n)));
     x.assign(2 * n, 0.0);
     hinge.resize(n);
     origin.resize(n);
