@@ -1,5 +1,6 @@
 #pragma once
 // Objective: turns a recorded Trace into a Score (a cost plus named metrics).
+#include <cstddef>
 #include <map>
 #include <string>
 
@@ -17,6 +18,10 @@ class Objective {
   virtual ~Objective() = default;
   // Throws RuntimeFailure if the trace cannot be scored (e.g. a selected joint is missing).
   [[nodiscard]] virtual Score evaluate(const Trace& trace) const = 0;
+  // The fewest recorded samples a trace must have for a meaningful score. A spec whose episode
+  // records fewer (a 0 s episode, a control period longer than the episode) is refused at check
+  // time: a sum over nothing would cost 0 and win every comparison. At least 2 (one interval).
+  [[nodiscard]] virtual std::size_t samples_needed() const { return 2; }
 };
 
 }  // namespace simtune

@@ -71,8 +71,14 @@ class SIMTUNE_API TrialFactory {
   [[nodiscard]] const Registry& registry() const { return registry_; }
   [[nodiscard]] EpisodeOptions episode_options() const;
   [[nodiscard]] std::size_t channel_index(const std::string& joint) const;
+  // Samples a full episode records (at ticks 0, record_every, 2 record_every, ...).
+  [[nodiscard]] std::size_t recorded_samples() const;
 
  private:
+  // Throws InputError at the plant's key if an episode records fewer samples than the objective
+  // needs (Objective::samples_needed).
+  void check_episode_records_enough() const;
+
   const Spec& spec_;
   const Registry& registry_;
   PlantInfo info_;

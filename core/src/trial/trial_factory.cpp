@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 
 #include "trial/trial.hpp"
@@ -30,6 +32,39 @@ TrialFactory::TrialFactory(const Spec& spec, const Registry& registry)
     throw InputError({{spec.plant.mark, spec.plant.key_path,
                        "plant '" + spec.plant.plugin + "' could not be built: " + e.what()}});
   }
+  check_episode_records_enough();
+}
+
+// Recorded samples of a full episode: ticks k = 0..K with k % record_every == 0.
+std::size_t TrialFactory::recorded_samples() const {
+  const double ticks = std::round(info_.duration / info_.control_period);
+  if (!std::isfinite(ticks) || ticks < 0) return 0;
+  const auto every =
+      static_cast<std::uint64_t>(std::max<std::int64_t>(1, spec_.episode.record_every));
+  return static_cast<std::size_t>(static_cast<std::uint64_t>(ticks) / every + 1);
+}
+
+void TrialFactory::check_episode_records_enough() const {
+  if (!spec_.objective.record) return;
+  std::size_t needed = 2;
+  try {
+    needed = std::max(needed,
+                      registry_.create<Objective>(*spec_.objective.record, spec_.objective.params)
+                          ->samples_needed());
+  } catch (const std::exception&) {
+    // An objective that cannot be built is reported where objectives are checked.
+  }
+  const std::size_t recorded = recorded_samples();
+  if (recorded >= needed) return;
+  throw InputError(
+      {{spec_.plant.mark, spec_.plant.key_path,
+        "an episode of " + short_number(info_.duration) + " s at a control period of " +
+            short_number(info_.control_period) + " s (record_every " +
+            std::to_string(spec_.episode.record_every) + ") records " + std::to_string(recorded) +
+            " sample(s), but objective '" + spec_.objective.plugin + "' needs at least " +
+            std::to_string(needed) +
+            ": lengthen the episode or raise the control rate (a cost over no interval would be "
+            "0 and win)"}});
 }
 
 Instance<Plant> TrialFactory::make_plant() const {
