@@ -69,6 +69,7 @@ struct StudyRun {
   std::optional<std::string> runtime_error;  // the study stopped (exit 1)
   bool had_failures = false;
   testing::JournalCheck journal;
+  std::filesystem::path out;  // the run folder
 };
 
 class FaultyStudy : public ::testing::Test {
@@ -80,10 +81,12 @@ class FaultyStudy : public ::testing::Test {
   }
   static void TearDownTestSuite() { registry_.reset(); }
 
-  StudyRun run(const Faults& faults) {
+  // Runs into a new folder, or into `into` when given.
+  StudyRun run(const Faults& faults, const std::filesystem::path& into = {}) {
     StudyRun r;
     const auto file = tmp_.write("spec.yaml", spec_text(faults));
-    const auto out = tmp_.path() / ("run" + std::to_string(runs_++));
+    const auto out = into.empty() ? tmp_.path() / ("run" + std::to_string(runs_++)) : into;
+    r.out = out;
     Spec spec;
     try {
       spec = load_spec(file);
@@ -318,8 +321,35 @@ TEST_F(FaultyStudy, OptimizerFaultsEndTheStudyClearlyAndKeepTheJournal) {
     ASSERT_TRUE(r.runtime_error);
     EXPECT_NE(r.runtime_error->find("fault.optimizer"), std::string::npos) << *r.runtime_error;
     EXPECT_NE(r.runtime_error->find("no more ideas"), std::string::npos) << *r.runtime_error;
-    expect_intact(r, c.recorded);
+    if (c.recorded > 0) {
+      expect_intact(r, c.recorded);
+    } else {
+      // Nothing recorded, so nothing is left that would refuse a retry (see the next test).
+      EXPECT_FALSE(std::filesystem::exists(r.out)) << r.out;
+    }
   }
+}
+
+TEST_F(FaultyStudy, RunThatRecordedNothingCanBeRetriedIntoTheSameFolder) {
+  const auto folder = tmp_.path() / "retry";
+  Faults f;
+  f.optimizer = ", fault: begin, at: 0, message: 'not today'";
+  const StudyRun failed = run(f, folder);
+  ASSERT_TRUE(failed.runtime_error);
+  const StudyRun retry = run(Faults{}, folder);
+  ASSERT_FALSE(retry.input_error) << *retry.input_error;
+  ASSERT_FALSE(retry.runtime_error) << *retry.runtime_error;
+  expect_intact(retry, kEvaluations + 3);
+  // A run that recorded something keeps its folder: the same retry is refused.
+  Faults late;
+  late.optimizer = ", fault: ask, at: 2, message: 'no more ideas'";
+  const auto kept = tmp_.path() / "kept";
+  ASSERT_TRUE(run(late, kept).runtime_error);
+  const StudyRun refused = run(Faults{}, kept);
+  ASSERT_TRUE(refused.runtime_error);
+  EXPECT_NE(refused.runtime_error->find("already exists"), std::string::npos)
+      << *refused.runtime_error;
+  EXPECT_EQ(refused.journal.rows.size(), 2u);
 }
 
 TEST_F(FaultyStudy, OptimizerAskFaultExitsOneThroughTheCli) {
@@ -404,7 +434,7 @@ TEST_F(Isolation, ACrashingPluginFailsOnlyItsTrial) {
   testing::JournalCheck journal;
   std::string out;
   EXPECT_EQ(run_cli(", fault: crash, at: 3", true, &journal, &out), 1) << out;  // no feasible point
-  expect_intact({{}, {}, {}, false, journal}, kEvaluations + 2);
+  expect_intact({{}, {}, {}, false, journal, {}}, kEvaluations + 2);
   for (const auto& row : journal.rows) {
     if (row.stage != "tune") {
       EXPECT_TRUE(row.ok) << row.message;  // the study went on to compare
@@ -429,7 +459,7 @@ TEST_F(Isolation, ACallThatNeverReturnsIsKilledAtTheBudget) {
   testing::JournalCheck journal;
   std::string out;
   EXPECT_EQ(run_cli(", fault: hang, at: 2", true, &journal, &out, 2), 1) << out;
-  expect_intact({{}, {}, {}, false, journal}, 2 + 2);
+  expect_intact({{}, {}, {}, false, journal, {}}, 2 + 2);
   for (const auto& row : journal.rows)
     if (row.stage == "tune") {
       EXPECT_EQ(row.reason, "timeout");

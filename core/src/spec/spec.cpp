@@ -641,7 +641,11 @@ Spec load_spec(const fs::path& file_in) {
                 }
                 p.lower = lo;
                 p.upper = hi;
-                if (!(lo < hi))
+                if (!std::isfinite(lo) || !std::isfinite(hi))
+                  r.error(range, ppath,
+                          "range " + render(range) +
+                              " has a bound that is not a finite number; a search needs a box");
+                else if (!(lo < hi))
                   r.error(range, ppath,
                           "empty range " + render(range) +
                               "; the lower bound must be below the upper bound");

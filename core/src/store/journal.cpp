@@ -336,19 +336,17 @@ std::optional<TrialRecord> Journal::find(std::int64_t stage_index, const std::st
   return std::nullopt;
 }
 
-std::vector<TrialRecord> Journal::trials() const {
-  std::lock_guard lock(mutex_);
-  const std::string sql = std::string("SELECT ") + kTrialColumns + " FROM trials ORDER BY id";
-  Statement s(db_, sql.c_str(), file_);
-  std::vector<TrialRecord> out;
-  while (sqlite3_step(s.get()) == SQLITE_ROW) out.push_back(read_trial(s, file_));
-  return out;
-}
-
 std::int64_t Journal::count() const {
   std::lock_guard lock(mutex_);
   Statement s(db_, "SELECT COUNT(*) FROM trials", file_);
   return sqlite3_step(s.get()) == SQLITE_ROW ? sqlite3_column_int64(s.get(), 0) : 0;
+}
+
+bool Journal::records_nothing() const {
+  std::lock_guard lock(mutex_);
+  Statement s(db_, "SELECT (SELECT COUNT(*) FROM trials) + (SELECT COUNT(*) FROM calibrations)",
+              file_);
+  return sqlite3_step(s.get()) == SQLITE_ROW && sqlite3_column_int64(s.get(), 0) == 0;
 }
 
 void Journal::record_calibration(std::int64_t stage_index, const std::string& controller_set,

@@ -85,8 +85,9 @@ class SIMTUNE_API Journal {
   [[nodiscard]] std::optional<TrialRecord> find(std::int64_t stage_index, const std::string& joint,
                                                 std::int64_t trial, const std::string& case_name,
                                                 const std::string& controller_set) const;
-  [[nodiscard]] std::vector<TrialRecord> trials() const;
-  [[nodiscard]] std::int64_t count() const;
+  [[nodiscard]] std::int64_t count() const;  // trials
+  // No trial and no calibration recorded: deleting the journal loses nothing.
+  [[nodiscard]] bool records_nothing() const;
 
   void record_calibration(std::int64_t stage_index, const std::string& controller_set,
                           std::int64_t entry, const nlohmann::json& result);

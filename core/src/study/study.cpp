@@ -42,7 +42,7 @@ Study::~Study() = default;
 // DIR, its journal (new, or resumed) and traces/ folder, and the executor.
 void Study::open_run_directory() {
   std::error_code ec;
-  fs::create_directories(options_.out_dir, ec);
+  created_out_dir_ = fs::create_directories(options_.out_dir, ec);
   if (ec) throw RuntimeFailure("cannot create " + options_.out_dir.string() + ": " + ec.message());
   lock_ = std::make_unique<RunFolderLock>(options_.out_dir);
   const fs::path journal_file = options_.out_dir / "journal.sqlite";
@@ -123,6 +123,40 @@ nlohmann::json Study::run_stage(std::size_t index) {
 }
 
 nlohmann::json Study::run() {
+  try {
+    return run_stages();
+  } catch (...) {
+    discard_if_nothing_recorded();
+    throw;
+  }
+}
+
+// A new run that stops before recording any trial or calibration (e.g. an optimiser that refuses
+// its search space) leaves no journal behind: otherwise the next `simtune run` into the same
+// folder would be refused as an existing run, though there is nothing to resume. A resumed run's
+// folder and anything recorded are never touched.
+void Study::discard_if_nothing_recorded() noexcept {
+  if (options_.resume || !journal_) return;
+  try {
+    if (!journal_->records_nothing()) return;
+  } catch (...) {
+    return;
+  }
+  executor_.reset();
+  journal_.reset();
+  std::error_code ec;
+  for (const char* name : {"journal.sqlite", "journal.sqlite-wal", "journal.sqlite-shm",
+                           "journal.sqlite-journal", "summary.json"})
+    fs::remove(options_.out_dir / name, ec);
+  fs::remove(options_.out_dir / "traces", ec);  // only if empty
+  lock_.reset();
+  if (created_out_dir_) {
+    fs::remove(options_.out_dir / ".simtune.lock", ec);
+    fs::remove(options_.out_dir, ec);  // only if empty: files someone else put there stay
+  }
+}
+
+nlohmann::json Study::run_stages() {
   const auto t0 = Clock::now();
   open_run_directory();
   nlohmann::json summary = summary_header();

@@ -81,6 +81,8 @@ class SIMTUNE_API Study {
 
  private:
   void open_run_directory();
+  nlohmann::json run_stages();
+  void discard_if_nothing_recorded() noexcept;
   [[nodiscard]] nlohmann::json summary_header() const;
   nlohmann::json run_stage(std::size_t index);
 
@@ -90,6 +92,7 @@ class SIMTUNE_API Study {
   TrialFactory factory_;
   std::vector<Spec> case_specs_;  // stage_case_specs(spec): factory 1 + i is built from case i
   std::vector<std::unique_ptr<TrialFactory>> case_factories_;
+  bool created_out_dir_ = false;         // this run made DIR (so it may remove it again)
   std::unique_ptr<RunFolderLock> lock_;  // held while the run writes; released after the journal
   std::unique_ptr<Journal> journal_;
   std::unique_ptr<TrialExecutor> executor_;
