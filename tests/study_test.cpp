@@ -96,6 +96,41 @@ TEST(Study, TuneAndCompareWritesSummaryJournalAndTraces) {
   EXPECT_EQ(members[0]["plugin"], "test.pd");
 }
 
+TEST(Study, CandidateIsSeededFromTheReplacedControllersLinearGainsByItsSchemaAlone) {
+  // test.scaled_pd declares base_kp/base_kd `seeded_by` kp/kd; with scale 1 it is the baseline PD
+  // itself, so its first trial must cost exactly what the baseline costs.
+  const std::string text = R"(spec_version: 1
+name: seeded-study
+seed: 5
+plant: {plugin: test.oscillator, duration: 2.0, x0: 1.0}
+controllers:
+  baseline:
+    - {plugin: test.pd, joints: all, kp: 7.0, kd: 0.5}
+objective: {plugin: test.iae}
+study:
+  - stage: tune_sequential
+    from: baseline
+    joints: [x]
+    candidate:
+      plugin: test.scaled_pd
+      search: {scale: [0.5, 2.0]}
+    optimizer: {plugin: test.random, evaluations: 3}
+  - {stage: compare, controllers: [baseline, tuned]}
+)";
+  testing::TempDir out;
+  const auto s = run_study(text, out.path() / "run", 1);
+  const auto& joint = s["stages"][0]["joints"][0];
+  EXPECT_DOUBLE_EQ(joint["seeded_from"]["kp"].get<double>(), 7.0);
+  EXPECT_DOUBLE_EQ(joint["seeded_from"]["kd"].get<double>(), 0.5);
+  EXPECT_EQ(joint["seeded_from"]["from"], "test.pd");
+  EXPECT_DOUBLE_EQ(joint["history"][0].get<double>(),
+                   s["compare"]["baseline"]["cost"].get<double>());
+  const auto& candidate = s["sets"]["tuned"].back();
+  ASSERT_EQ(candidate["plugin"], "test.scaled_pd") << s["sets"]["tuned"].dump();
+  EXPECT_DOUBLE_EQ(candidate["parameters"]["base_kp"].get<double>(), 7.0) << candidate.dump();
+  EXPECT_DOUBLE_EQ(candidate["parameters"]["base_kd"].get<double>(), 0.5);
+}
+
 // gp_ei's asks after its initial design depend on every cost told before, in the order told: a
 // result that came back to the wrong trial, or was told out of order, changes every later point.
 TEST(Study, SameResultsWhateverTheThreadCount) {

@@ -169,6 +169,7 @@ int cmd_describe(const GlobalOptions& g, const std::string& name) {
       if (p.max) j["max"] = *p.max;
       if (!p.allowed.empty()) j["allowed"] = p.allowed;
       if (!p.relative_to.empty()) j["relative_to"] = p.relative_to;
+      if (!p.seeded_by.empty()) j["seeded_by"] = p.seeded_by;
       params.push_back(j);
     }
     nlohmann::json out = {{"name", r->name},       {"kind", kind_name(r->kind)},
@@ -349,19 +350,9 @@ int cmd_run(const GlobalOptions& g, const std::string& spec_file, const std::str
       for (const auto& [set, members] : st["results"].items())
         for (const auto& m : members) {
           const auto& rep = m["report"];
-          if (!rep.contains("joints")) continue;
-          Table t;
-          t.header = {"joint", "Ku", "Tu [s]", "kp", "ki", "kd"};
-          t.right_align = {false, true, true, true, true, true};
-          for (const auto& j : rep["joints"]) {
-            auto num = [&](std::initializer_list<const char*> keys) {
-              for (const char* k : keys)
-                if (j.contains(k) && j[k].is_number()) return format_number(j[k].get<double>());
-              return std::string("-");
-            };
-            t.rows.push_back({j.value("joint", ""), num({"Ku", "ku"}), num({"Tu", "tu"}),
-                              num({"kp"}), num({"ki"}), num({"kd"})});
-          }
+          if (!rep.is_object() || !rep.contains("table")) continue;
+          const Table t = report_table(rep["table"]);
+          if (t.header.empty()) continue;
           std::cout << "\nCalibration of " << set << " (" << m["plugin"].get<std::string>()
                     << "):\n"
                     << t.str();

@@ -61,4 +61,33 @@ std::string format_percent(double fraction) {
   return buf;
 }
 
+Table report_table(const nlohmann::json& table) {
+  Table t;
+  if (!table.is_object() || !table.contains("header") || !table["header"].is_array() ||
+      !table.contains("rows") || !table["rows"].is_array())
+    return t;
+  std::vector<std::string> header;
+  for (const auto& h : table["header"])
+    header.push_back(terminal_safe(h.is_string() ? h.get<std::string>() : h.dump()));
+  std::vector<bool> numeric(header.size(), !table["rows"].empty());
+  for (const auto& row : table["rows"]) {
+    if (!row.is_array() || row.size() != header.size()) return {};
+    std::vector<std::string> cells;
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      const auto& v = row[i];
+      if (v.is_number())
+        cells.push_back(format_number(v.get<double>()));
+      else if (v.is_null())
+        cells.push_back("-");
+      else
+        cells.push_back(terminal_safe(v.is_string() ? v.get<std::string>() : v.dump()));
+      if (!v.is_number() && !v.is_null()) numeric[i] = false;
+    }
+    t.rows.push_back(std::move(cells));
+  }
+  t.header = std::move(header);
+  t.right_align = std::move(numeric);
+  return t;
+}
+
 }  // namespace simtune::cli

@@ -1,5 +1,6 @@
 #pragma once
 // Plain-text tables for the terminal.
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,11 @@ struct Table {
 };
 
 std::string format_number(double v, int significant = 6);
+
+// A table a plugin wrote into a report as {"header": [...], "rows": [[...], ...]}: numbers
+// formatted (and right-aligned), null as "-", strings made terminal-safe. Anything else (no header,
+// a row of another length) gives a table without header, which callers skip.
+Table report_table(const nlohmann::json& table);
 
 // Text from input files and plugins made safe for a terminal: control characters (escape
 // sequences, carriage returns, and newlines unless `keep_newlines`) are written as \xNN, so a

@@ -89,7 +89,7 @@ StudyStageProblem::StudyStageProblem(const Parameters& params) {
       auto& member = baseline_.members[m];
       auto controller = registry_->create<Controller>(*member.record, member.params);
       controller->bind(factory_->plant_info(), member.channels);
-      if (!controller->needs_calibration()) continue;
+      if (!wants_calibration(*controller)) continue;
       const Calibration cal =
           calibrate_controller(*factory_, member, calibration_seed(spec_, i, stage.from, m));
       member.params = parameters_from_json(to_json(cal.parameters), member.record->schema,

@@ -6,9 +6,9 @@ simtune_add_plugin(NAME faulty_plugins SOURCES faulty_plugins.cpp
   OUTPUT_DIR ${PROJECT_BINARY_DIR}/tests/plugins/faulty NO_INSTALL)
 
 # One library per manifest fault (bad_manifest_plugin.cpp): 0 is a valid manifest whose create()
-# returns null; 1-7 are refused at load; 8 crashes in its manifest function and lives in its own
+# returns null; 1-7 and 9 are refused at load; 8 crashes in its manifest function and lives in its own
 # folder, so that only the tests that want it load it.
-foreach(fault RANGE 8)
+foreach(fault RANGE 9)
   if(fault EQUAL 8)
     set(bad_manifest_dir ${PROJECT_BINARY_DIR}/tests/plugins/crashing_manifest)
   else()

@@ -20,6 +20,10 @@ void schema_ok(void* out) {
   auto& s = *static_cast<simtune::Schema*>(out);
   s.real("gain", 1.0, "a gain").with_bounds(2.0, 1.0);
 }
+[[maybe_unused]] void schema_unknown_seed_gain(void* out) {
+  auto& s = *static_cast<simtune::Schema*>(out);
+  s.real("init.kx", 0.0, "seeded from a gain no controller has").with_seeded_by("kx");
+}
 void* create_nothing(const void*) { return nullptr; }
 void destroy_nothing(void*) {}
 
@@ -42,6 +46,8 @@ simtune_entry_v1 entry() {
   e.schema = schema_bad_parameter_name;
 #elif BAD_MANIFEST == 5
   e.schema = schema_empty_bounds;
+#elif BAD_MANIFEST == 9
+  e.schema = schema_unknown_seed_gain;
 #elif BAD_MANIFEST == 6
   e.create = nullptr;
 #endif

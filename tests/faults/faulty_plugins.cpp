@@ -134,7 +134,7 @@ class FaultyPlant final : public simtune::Plant {
 };
 
 // fault.controller: u = kp (q_ref - q).
-class FaultyController final : public simtune::Controller {
+class FaultyController final : public simtune::Controller, public simtune::Calibratable {
  public:
   static Schema schema() {
     Schema s;
@@ -169,6 +169,7 @@ class FaultyController final : public simtune::Controller {
     fault_.maybe_throw("telemetry", tick_);
     out[0] = kp_;
   }
+  simtune::Calibratable* calibratable() override { return this; }
   bool needs_calibration() const override { return fault_.is("calibrate"); }
   simtune::Calibration calibrate(simtune::Experiment& experiment) override {
     // Two experiment episodes first, as a real calibration would run, then the fault.

@@ -43,6 +43,7 @@ TEST(PluginLoading, ManifestGarbageIsRefusedNamingTheFault) {
       {5, "parameter 'gain' has bounds that contain no value"},
       {6, "is incomplete"},
       {7, "entries; at most 10000"},
+      {9, "parameter 'init.kx' names the linear gain 'kx'; allowed: kp, ki, kd"},
   };
   for (const auto& [fault, needle] : cases) {
     SCOPED_TRACE(fault);

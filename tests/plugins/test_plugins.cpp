@@ -75,7 +75,7 @@ class OscillatorPlant final : public simtune::Plant {
 };
 
 // test.pd: u = kp e + kd (0 - v) + bias; bias lets tests apply a constant force.
-class PdController final : public simtune::Controller {
+class PdController final : public simtune::Controller, public simtune::ExposesLinearGains {
  public:
   static simtune::Schema schema() {
     simtune::Schema s;
@@ -107,6 +107,7 @@ class PdController final : public simtune::Controller {
       effort[c] = nan_ ? std::nan("") : kp_[i] * (o.q_ref[c] - o.q[c]) - kd_[i] * o.qd[c] + bias_;
     }
   }
+  const simtune::ExposesLinearGains* linear_gains_source() const override { return this; }
   std::optional<simtune::LinearGains> linear_gains(const std::string&) const override {
     return simtune::LinearGains{kp_.empty() ? 0 : kp_[0], 0.0, kd_.empty() ? 0 : kd_[0]};
   }
@@ -117,6 +118,33 @@ class PdController final : public simtune::Controller {
   bool throw_, nan_;
   std::vector<std::size_t> channels_;
   std::vector<double> kp_, kd_;
+};
+
+// test.scaled_pd: u = scale (base_kp e - base_kd v); base_kp and base_kd are seeded from the
+// linear gains of the controller it replaces (names no first-party plugin uses, so that a test
+// can show the core writes them by `seeded_by` alone).
+class ScaledPdController final : public simtune::Controller {
+ public:
+  static simtune::Schema schema() {
+    simtune::Schema s;
+    s.real("scale", 1.0, "multiplies both seeded gains").make_tunable();
+    s.real("base_kp", 0.0, "seeded proportional gain").with_seeded_by("kp");
+    s.real("base_kd", 0.0, "seeded derivative gain").with_seeded_by("kd");
+    return s;
+  }
+  explicit ScaledPdController(const simtune::Parameters& p)
+      : kp_(p.real("scale") * p.real("base_kp")), kd_(p.real("scale") * p.real("base_kd")) {}
+  void bind(const simtune::PlantInfo&, std::span<const std::size_t> channels) override {
+    channels_.assign(channels.begin(), channels.end());
+  }
+  void reset() override {}
+  void update(const simtune::Observation& o, std::span<double> effort) override {
+    for (std::size_t c : channels_) effort[c] = kp_ * (o.q_ref[c] - o.q[c]) - kd_ * o.qd[c];
+  }
+
+ private:
+  double kp_, kd_;
+  std::vector<std::size_t> channels_;
 };
 
 // test.iae: integral of |q - q_ref| over all channels (rectangle rule on recorded samples).
@@ -180,5 +208,7 @@ SIMTUNE_REGISTER_OPTIMIZER(RandomOptimizer, "test.random", "1.0.0", "Random sear
 SIMTUNE_REGISTER_PLANT(OscillatorPlant, "test.oscillator", "1.0.0",
                        "Mass-spring-damper with RK4 (for tests)");
 SIMTUNE_REGISTER_CONTROLLER(PdController, "test.pd", "1.0.0", "PD with bias (for tests)");
+SIMTUNE_REGISTER_CONTROLLER(ScaledPdController, "test.scaled_pd", "1.0.0",
+                            "PD scaling gains seeded from the replaced controller (for tests)");
 SIMTUNE_REGISTER_OBJECTIVE(IaeObjective, "test.iae", "1.0.0", "Integral of absolute error");
 SIMTUNE_PLUGIN_LIBRARY("test_plugins")

@@ -38,6 +38,13 @@ struct Calibration {
   nlohmann::json report = nlohmann::json::object();
 };
 
+class Calibratable;
+class ExposesLinearGains;
+
+// What every controller does: bind to channels, reset, compute efforts. What only some can do is
+// an opt-in capability (Calibratable, ExposesLinearGains below): a controller that has one
+// implements that interface too and returns itself from the matching accessor; the core asks for
+// the capability and never for a controller family.
 class Controller {
  public:
   virtual ~Controller() = default;
@@ -52,16 +59,37 @@ class Controller {
   [[nodiscard]] virtual std::vector<std::string> telemetry_names() const { return {}; }
   virtual void telemetry(std::span<double> /*out*/) const {}
 
-  // Calibration (e.g. Ziegler-Nichols) runs experiments on fresh plants. Called after bind().
-  [[nodiscard]] virtual bool needs_calibration() const { return false; }
-  virtual Calibration calibrate(Experiment& /*experiment*/) { return {}; }
-
-  // The equivalent linear gains for an owned channel (by name), if this controller has them. Used
-  // to seed other controllers' search ranges (`init_from`).
-  [[nodiscard]] virtual std::optional<LinearGains> linear_gains(
-      const std::string& /*channel*/) const {
-    return std::nullopt;
-  }
+  // Capabilities: null unless the controller has it. (An accessor rather than dynamic_cast, so
+  // that asking works whatever the plugin's visibility and RTTI settings.)
+  [[nodiscard]] virtual Calibratable* calibratable() { return nullptr; }
+  [[nodiscard]] virtual const ExposesLinearGains* linear_gains_source() const { return nullptr; }
 };
+
+// Capability: the controller sets its own parameters by experiments on fresh plants (e.g.
+// Ziegler-Nichols). A calibrate stage runs it; the calibrated parameters build every later
+// instance. The report may hold a `table` ({"title", "header": [...], "rows": [[...], ...]}) that
+// `simtune run` prints as it stands: the core knows no column of it.
+class Calibratable {
+ public:
+  virtual ~Calibratable() = default;
+  // Whether this instance, as configured, wants calibration (called after bind()).
+  [[nodiscard]] virtual bool needs_calibration() const = 0;
+  virtual Calibration calibrate(Experiment& experiment) = 0;
+};
+
+// Capability: the equivalent linear gains of an owned channel. A tune stage that replaces this
+// controller passes them to the candidate's parameters that declare `seeded_by` (ParamSpec).
+class ExposesLinearGains {
+ public:
+  virtual ~ExposesLinearGains() = default;
+  [[nodiscard]] virtual std::optional<LinearGains> linear_gains(
+      const std::string& channel) const = 0;
+};
+
+// The calibration capability of `c`, if it has one and wants to use it.
+inline Calibratable* wants_calibration(Controller& c) {
+  Calibratable* cal = c.calibratable();
+  return cal && cal->needs_calibration() ? cal : nullptr;
+}
 
 }  // namespace simtune

@@ -50,6 +50,9 @@ struct ParamSpec {
   // For tunables: the name of the linear-PID gain ("kp", "ki", "kd") that this parameter is
   // naturally expressed relative to; lets a study seed search ranges from Ziegler-Nichols gains.
   std::string relative_to;
+  // The linear gain ("kp", "ki" or "kd") that a tune stage writes into this parameter when the
+  // candidate replaces a controller exposing linear gains (ExposesLinearGains); empty = none.
+  std::string seeded_by;
 
   // Fluent setters so schemas read like tables.
   ParamSpec& with_unit(std::string u) {
@@ -68,6 +71,10 @@ struct ParamSpec {
   ParamSpec& make_tunable(Scale s = Scale::kLinear) {
     tunable = true;
     scale = s;
+    return *this;
+  }
+  ParamSpec& with_seeded_by(std::string gain) {
+    seeded_by = std::move(gain);
     return *this;
   }
   ParamSpec& with_relative_to(std::string gain) {

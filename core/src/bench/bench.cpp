@@ -210,7 +210,7 @@ std::vector<BenchEntry> load_bench_controllers(const std::vector<std::string>& a
           for (const auto& m : set.members) {
             auto c = registry.create<Controller>(*m.record, m.params);
             c->bind(info, m.channels);
-            needs = needs || c->needs_calibration();
+            needs = needs || wants_calibration(*c) != nullptr;
           }
           if (needs) {
             problems.push_back({s.mark, "controllers." + s.name,

@@ -79,6 +79,10 @@ std::string schema_problem(const Schema& schema) {
       return "parameter '" + p.name + "' has bounds that contain no value";
     if (p.type == ParamType::kEnum && p.allowed.empty())
       return "choice parameter '" + p.name + "' allows no value";
+    for (const std::string* gain : {&p.relative_to, &p.seeded_by})
+      if (!gain->empty() && *gain != "kp" && *gain != "ki" && *gain != "kd")
+        return "parameter '" + p.name + "' names the linear gain '" + *gain +
+               "'; allowed: kp, ki, kd";
   }
   return "";
 }

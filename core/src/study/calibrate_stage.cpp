@@ -109,7 +109,10 @@ Calibration calibrate_controller(const TrialFactory& factory, const ResolvedCont
       if (out) *out = experiment.episodes();
     }
   } count{experiment, episodes};
-  return controller->calibrate(experiment);
+  Calibratable* calibration = controller->calibratable();
+  if (!calibration)
+    throw RuntimeFailure("controller '" + member.record->name + "' cannot calibrate itself");
+  return calibration->calibrate(experiment);
 }
 
 std::uint64_t calibration_seed(const Spec& spec, std::size_t stage_index,
@@ -129,7 +132,7 @@ nlohmann::json run_calibrate_stage(const StageContext& ctx, StudyState& state) {
       auto& member = set.members[m];
       auto controller = ctx.registry.create<Controller>(*member.record, member.params);
       controller->bind(info, member.channels);
-      if (!controller->needs_calibration()) continue;
+      if (!wants_calibration(*controller)) continue;
       const nlohmann::json result = calibration_of(ctx, state, name, m, member);
       if (result.value("failed", false))
         throw RuntimeFailure(result.value("error", std::string("calibration failed")) + " (after " +

@@ -419,11 +419,15 @@ TuningCandidate prepare_candidate(const TrialFactory& factory, const StageSpec& 
     tc.label += (tc.label.empty() ? "" : "+") + j;
     tc.channels.push_back(factory.channel_index(j));
   }
-  // Seed the candidate from the linear gains of the controller it replaces (ZN gains).
+  // Seed the candidate from the linear gains of the controller it replaces (e.g. ZN gains): each
+  // candidate parameter that declares `seeded_by` takes that gain.
   tc.base_params = stage.candidate.params;
   tc.seeded = nlohmann::json::object();
   const Schema& schema = stage.candidate.record->schema;
-  if (stage.seed_from_baseline && tc.channels.size() == 1 && schema.find("init.kp")) {
+  std::vector<const ParamSpec*> seeded_params;
+  for (const auto& p : schema.params())
+    if (!p.seeded_by.empty()) seeded_params.push_back(&p);
+  if (stage.seed_from_baseline && tc.channels.size() == 1 && !seeded_params.empty()) {
     const std::size_t c = tc.channels[0];
     std::size_t owner = current.members.size();
     for (std::size_t m = 0; m < current.members.size(); ++m)
@@ -433,10 +437,12 @@ TuningCandidate prepare_candidate(const TrialFactory& factory, const StageSpec& 
       const ResolvedController& replaced = current.members[owner];
       auto ctrl = factory.registry().create<Controller>(*replaced.record, replaced.params);
       ctrl->bind(info, replaced.channels);
-      if (auto g = ctrl->linear_gains(info.channels[c].name)) {
-        tc.base_params.set("init.kp", g->kp);
-        if (schema.find("init.ki")) tc.base_params.set("init.ki", g->ki);
-        if (schema.find("init.kd")) tc.base_params.set("init.kd", g->kd);
+      const ExposesLinearGains* source = ctrl->linear_gains_source();
+      if (auto g = source ? source->linear_gains(info.channels[c].name) : std::nullopt) {
+        for (const ParamSpec* p : seeded_params)
+          tc.base_params.set(p->name, p->seeded_by == "kp"   ? g->kp
+                                      : p->seeded_by == "ki" ? g->ki
+                                                             : g->kd);
         tc.seeded = {{"kp", g->kp}, {"ki", g->ki}, {"kd", g->kd}, {"from", replaced.record->name}};
       }
     }

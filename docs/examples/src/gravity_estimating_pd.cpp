@@ -26,10 +26,12 @@ simtune::Schema GravityEstimatingPd::schema() {
   // replaces (e.g. the Ziegler-Nichols PID).
   s.real_list("init.kp", std::vector<double>{0.0}, "baseline kp that a relative kp multiplies")
       .with_unit("N*m/rad")
-      .with_bounds(0.0, std::nullopt);
+      .with_bounds(0.0, std::nullopt)
+      .with_seeded_by("kp");
   s.real_list("init.kd", std::vector<double>{0.0}, "baseline kd that a relative kd multiplies")
       .with_unit("N*m*s/rad")
-      .with_bounds(0.0, std::nullopt);
+      .with_bounds(0.0, std::nullopt)
+      .with_seeded_by("kd");
   // Nested YAML: gravity: {enabled: true, time_constant: 0.5, ...}.
   s.boolean("gravity.enabled", true, "learn the static torque on line (off: a plain PD)");
   s.real("gravity.time_constant", 0.5, "time constant T of the estimate")

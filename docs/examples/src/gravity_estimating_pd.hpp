@@ -26,7 +26,7 @@
 
 namespace example {
 
-class GravityEstimatingPd final : public simtune::Controller {
+class GravityEstimatingPd final : public simtune::Controller, public simtune::ExposesLinearGains {
  public:
   static simtune::Schema schema();
   explicit GravityEstimatingPd(const simtune::Parameters& params);
@@ -43,6 +43,9 @@ class GravityEstimatingPd final : public simtune::Controller {
   // With the estimate always adapting, the law is a PID:
   //   u = (kp + kd/T) e + (kp/T) int(e) + kd de/dt,
   // which is what other controllers seeded from this one (`seed_from_baseline`) receive.
+  [[nodiscard]] const simtune::ExposesLinearGains* linear_gains_source() const override {
+    return this;
+  }
   [[nodiscard]] std::optional<simtune::LinearGains> linear_gains(
       const std::string& channel) const override;
 

@@ -45,14 +45,17 @@ Schema NonlinearPid::schema() {
   s.real_list("init.kp", std::vector<double>{0.0},
               "the joint's linear (e.g. Ziegler-Nichols) kp that relative gains multiply")
       .with_unit("effort/position")
-      .with_bounds(0.0, std::nullopt);
+      .with_bounds(0.0, std::nullopt)
+      .with_seeded_by("kp");
   s.real_list("init.ki", std::vector<double>{0.0}, "the joint's linear ki (default for ki)")
       .with_unit("effort/(position*s)")
-      .with_bounds(0.0, std::nullopt);
+      .with_bounds(0.0, std::nullopt)
+      .with_seeded_by("ki");
   s.real_list("init.kd", std::vector<double>{0.0},
               "the joint's linear kd that relative kd_max multiplies")
       .with_unit("effort*s/position")
-      .with_bounds(0.0, std::nullopt);
+      .with_bounds(0.0, std::nullopt)
+      .with_seeded_by("kd");
   s.boolean("relative", false, "kp_min, kp_max are multiples of init.kp and kd_max of init.kd");
   pid_law::add_law_parameters(s);
   return s;

@@ -11,7 +11,7 @@
 
 namespace simtune::nonlinear_pid {
 
-class NonlinearPid final : public Controller {
+class NonlinearPid final : public Controller, public ExposesLinearGains {
  public:
   static Schema schema();
   explicit NonlinearPid(const Parameters& params);
@@ -23,6 +23,7 @@ class NonlinearPid final : public Controller {
   [[nodiscard]] std::vector<std::string> telemetry_names() const override;
   void telemetry(std::span<double> out) const override;
 
+  [[nodiscard]] const ExposesLinearGains* linear_gains_source() const override { return this; }
   // The gains at e = 0: kp_min, ki, kd_max (absolute).
   [[nodiscard]] std::optional<LinearGains> linear_gains(const std::string& channel) const override;
 

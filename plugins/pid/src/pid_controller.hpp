@@ -10,7 +10,7 @@
 
 namespace simtune::pid {
 
-class PidController final : public Controller {
+class PidController final : public Controller, public Calibratable, public ExposesLinearGains {
  public:
   static Schema schema();
   explicit PidController(const Parameters& params);
@@ -21,6 +21,9 @@ class PidController final : public Controller {
 
   [[nodiscard]] std::vector<std::string> telemetry_names() const override;
   void telemetry(std::span<double> out) const override;
+
+  [[nodiscard]] Calibratable* calibratable() override { return this; }
+  [[nodiscard]] const ExposesLinearGains* linear_gains_source() const override { return this; }
 
   [[nodiscard]] bool needs_calibration() const override;
   Calibration calibrate(Experiment& experiment) override;

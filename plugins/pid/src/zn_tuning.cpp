@@ -238,11 +238,17 @@ Calibration ZieglerNicholsTuner::run(Experiment& experiment) {
   out.parameters.set("ki", ki);
   out.parameters.set("kd", kd);
   out.parameters.set("tuning.method", std::string("none"));
-  out.report = {{"method", "ziegler_nichols"},
-                {"experiment", experiment_kind},
-                {"rule", rule_name},
-                {"rule_source", rule.source},
-                {"joints", std::move(joints)}};
+  // What `simtune run` prints: the core shows this table as it stands.
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& e : joints)
+    rows.push_back({e.value("joint", ""), e["Ku"], e["Tu"], e["kp"], e["ki"], e["kd"]});
+  out.report = {
+      {"method", "ziegler_nichols"},
+      {"experiment", experiment_kind},
+      {"rule", rule_name},
+      {"rule_source", rule.source},
+      {"joints", std::move(joints)},
+      {"table", {{"header", {"joint", "Ku", "Tu [s]", "kp", "ki", "kd"}}, {"rows", rows}}}};
   if (!warnings.empty()) out.report["warnings"] = warnings;  // printed by the study
   return out;
 }
