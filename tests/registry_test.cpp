@@ -87,7 +87,7 @@ TEST(Registry, UnknownNameListsWhatExistsAndLoadProblems) {
     FAIL();
   } catch (const PluginLoadError& e) {
     EXPECT_EQ(e.requested, "pdd");
-    EXPECT_EQ(e.available, "test.pd");
+    EXPECT_EQ(e.available, "test.pd, test.scaled_pd");
     EXPECT_NE(e.reason.find("could not load"), std::string::npos) << e.reason;
     EXPECT_NE(e.reason.find("ABI"), std::string::npos) << e.reason;
   }

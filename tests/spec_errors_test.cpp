@@ -122,10 +122,10 @@ INSTANTIATE_TEST_SUITE_P(
                 "out of range"},
         // Issue 16, item 3: an episode that records no interval would cost 0 and win.
         BadSpec{"episode_without_a_tick",
-                replace(g, "duration: 2.0", "duration: 0.3\n  control_rate: 1"), 4, "plant",
+                replace(g, "duration: 2.0", "duration: 0.3\n  control_rate: 1"), 5, "plant",
                 "records 1 sample(s), but objective 'test.iae' needs at least 2"},
         BadSpec{"record_every_beyond_the_episode",
-                replace(g, "seed: 3", "seed: 3\nepisode: {record_every: 500}"), 5, "plant",
+                replace(g, "seed: 3", "seed: 3\nepisode: {record_every: 500}"), 6, "plant",
                 "records 1 sample(s)"},
         BadSpec{"missing_joints", replace(g, "joints: all, ", ""), 10,
                 "controllers.baseline[0].joints", "required key 'joints' is missing"},
