@@ -114,8 +114,17 @@ TEST(YamlText, AliasesAreCheckedOnceNotExpanded) {
   // A billion-laughs document: expanding the aliases would take 10^9 visits.
   std::string text = "l0: &l0 [x, x, x, x, x, x, x, x, x, x]\n";
   for (int i = 1; i <= 9; ++i) {
-    text += "l" + std::to_string(i) + ": &l" + std::to_string(i) + " [";
-    for (int k = 0; k < 10; ++k) text += (k ? ", *l" : "*l") + std::to_string(i - 1);
+    // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "l" + std::to_string(...).
+    const std::string name = std::to_string(i), previous = std::to_string(i - 1);
+    text += 'l';
+    text += name;
+    text += ": &l";
+    text += name;
+    text += " [";
+    for (int k = 0; k < 10; ++k) {
+      text += k ? ", *l" : "*l";
+      text += previous;
+    }
     text += "]\n";
   }
   EXPECT_TRUE(check_yaml_text(text, "f.yaml").empty());
