@@ -134,6 +134,15 @@ INSTANTIATE_TEST_SUITE_P(
         BadSpec{"unknown_controller",
                 replace(g, "{plugin: test.pd, joints", "{plugin: pdx, joints"), 10,
                 "controllers.baseline[0].plugin", "unknown controller plugin 'pdx'"},
+        // Issue 16, item 15: a set written as one map (no list) keeps its lines.
+        BadSpec{"set_as_a_map_bad_parameter",
+                replace(g, "  baseline:\n    - {plugin: test.pd, joints: all, kp: 5.0, kd: 1.0}",
+                        "  baseline: {plugin: test.pd, joints: all, kq: 5.0, kd: 1.0}"),
+                9, "controllers.baseline[0].kq", "unknown parameter"},
+        BadSpec{"set_is_a_number",
+                replace(g, "  baseline:\n    - {plugin: test.pd, joints: all, kp: 5.0, kd: 1.0}",
+                        "  baseline: 5"),
+                9, "controllers.baseline", "expected a controller (a map with 'plugin:')"},
         BadSpec{
             "controller_list_bad",
             replace(g, "    - {plugin: test.pd, joints: all, kp: 5.0, kd: 1.0}", "    - [1, 2]"),

@@ -494,15 +494,19 @@ Spec load_spec(const fs::path& file_in) {
       const std::string path = "controllers." + set.name;
       if (const std::string why = file_name_problem(set.name); !why.empty())
         r.error(it->first, path, file_name_error("a controller set's name", why));
-      YAML::Node list = it->second;
-      if (list.IsMap()) {  // a single controller without a list
-        YAML::Node seq(YAML::NodeType::Sequence);
-        seq.push_back(list);
-        list = seq;
+      // A single controller may be written without a list. Collected into a vector, not by
+      // assigning a new sequence to the node: yaml-cpp assigns through the node into the
+      // document, which made the set contain itself (rendered "&1 [*1]") and lose its line.
+      std::vector<YAML::Node> list;
+      if (it->second.IsMap()) {
+        list.push_back(it->second);
+      } else if (it->second.IsSequence()) {
+        for (const auto& entry : it->second) list.push_back(entry);
       }
-      if (!list.IsSequence() || list.size() == 0) {
+      if (list.empty()) {
         r.error(it->second, path,
-                "expected a non-empty list of controllers, found " + render(it->second));
+                "expected a controller (a map with 'plugin:') or a non-empty list of them, found " +
+                    render(it->second));
         continue;
       }
       for (std::size_t i = 0; i < list.size(); ++i) {
