@@ -238,6 +238,32 @@ TEST(ZieglerNichols, RelayOnThirdOrderLagIsWithinItsDescribingFunctionError) {
   EXPECT_EQ(c.report.at("joints").at(0).at("experiment"), "relay");
 }
 
+// Issue 16, item 16: a relay cycle that has not settled when tuning.max_duration runs out must be
+// reported as such. G = 1/((s+1)(s^2+0.02s+1)) has a resonance of damping 0.01 at 1 rad/s that
+// the relay keeps exciting: its beat with the relay cycle keeps the periods and amplitudes
+// changing by more than 1 % for far longer than 25 s.
+TEST(ZieglerNichols, RelayCycleThatHasNotSettledIsReportedWithAWarning) {
+  const auto c = tune({{"preset.name", std::string("none")},
+                       {"num", std::vector<double>{1.0}},
+                       {"den", std::vector<double>{1.0, 1.02, 1.02, 1.0}},
+                       {"control_period", 0.002},
+                       {"duration", 60.0}},
+                      {{"tuning.experiment", std::string("relay")}, {"tuning.max_duration", 25.0}});
+  const auto& relay = c.report.at("joints").at(0).at("relay");
+  EXPECT_FALSE(relay.at("converged").get<bool>()) << relay.dump();
+  EXPECT_GE(relay.at("periods").get<int>(), 5);  // enough periods: it is unsettled, not absent
+  ASSERT_TRUE(c.report.contains("warnings")) << c.report.dump();
+  const std::string warning = c.report.at("warnings").at(0).get<std::string>();
+  EXPECT_NE(warning.find("had not settled"), std::string::npos) << warning;
+  EXPECT_NE(warning.find("lengthen tuning.max_duration"), std::string::npos) << warning;
+  // The converged relay on 1/(s+1)^3 warns of nothing.
+  const auto settled =
+      tune({{"preset.name", std::string("lag")}, {"control_period", 0.002}, {"duration", 60.0}},
+           {{"tuning.experiment", std::string("relay")}});
+  EXPECT_TRUE(settled.report.at("joints").at(0).at("relay").at("converged").get<bool>());
+  EXPECT_FALSE(settled.report.contains("warnings")) << settled.report.dump();
+}
+
 // A load step inside the experiment's window disturbs the measured oscillation (Ku on 1/(s+1)^3
 // comes out about 1 % low with a 0.5 step at 25 s). tuning.end_before_events ends every trial at
 // the event, so the result is exactly that of an undisturbed plant with trials of that length.
