@@ -886,6 +886,66 @@ def bench_section(summary):
     return lines
 
 
+def case_cost_rows(cases):
+    """[(label, role, {set: cost or None}), ...] of a compare stage's case results, in the
+    stage's order, and the sets in the order they first appear."""
+    rows, sets, index = [], [], {}
+    for r in (cases.get("results") or []):
+        if not isinstance(r, dict):
+            continue
+        s = r.get("controller_set")
+        if s not in sets:
+            sets.append(s)
+        label = str(r.get("case", "?")) + (f" #{r['seed_index']}" if r.get("seed_index") else "")
+        key = (r.get("role", ""), label)
+        if key not in index:
+            index[key] = len(rows)
+            rows.append((label, r.get("role", ""), {}))
+        cost = r.get("cost")
+        rows[index[key]][2][s] = cost if isinstance(cost, (int, float)) else None
+    return rows, sets
+
+
+def plot_case_costs(figures, stages):
+    """J per case of every compare stage on cases, per set, held-out cases on a grey band."""
+    plt = figures.plt
+    for stage in stages:
+        cases = stage.get("cases") if isinstance(stage, dict) else None
+        if stage.get("stage") != "compare" or not isinstance(cases, dict):
+            continue
+        rows, sets = case_cost_rows(cases)
+        if not rows:
+            continue
+        width = 0.8 / max(1, len(sets))
+        fig, ax = plt.subplots(figsize=(min(24, max(7, 0.35 * len(rows) * len(sets) + 2)), 5))
+        for k, (_, role, _) in enumerate(rows):
+            if role == "held_out":
+                ax.axvspan(k - 0.5, k + 0.5, color="0.9", zorder=0)
+        for i, s in enumerate(sets):
+            xs = [k + (i - (len(sets) - 1) / 2) * width for k in range(len(rows))]
+            heights = [row[2].get(s) for row in rows]
+            ax.bar([x for x, h in zip(xs, heights) if h is not None],
+                   [h for h in heights if h is not None], width, label=str(s), zorder=2)
+            for x, h in zip(xs, heights):
+                if h is None:
+                    ax.text(x, 0, "x", ha="center", va="bottom", color="red", zorder=3)
+        ax.set_xticks(range(len(rows)),
+                      [label + (" (held out)" if role == "held_out" else "")
+                       for label, role, _ in rows], rotation=60, ha="right", fontsize=8)
+        finite = [h for row in rows for h in row[2].values() if h is not None and h > 0]
+        if finite and max(finite) / min(finite) > 100:
+            ax.set_yscale("log")
+        ax.set_ylabel("cost J")
+        ax.set_title("Cost per case (grey: held-out cases, never tuned on)", fontsize=11)
+        ax.legend(fontsize=8)
+        ax.grid(True, axis="y", alpha=0.3)
+        fig.tight_layout()
+        figures.save(fig, f"case_costs_stage{stage.get('index', 0)}",
+                     "J per case and controller set of the compare stage on cases; held-out "
+                     "cases (grey band, labelled) were never used for tuning; x: a failed "
+                     "episode.")
+
+
 def figure_lines(figures, name):
     for written, caption in figures.written:
         if written == name:
@@ -944,6 +1004,7 @@ def write_report(run_dir, summary, trials, traces, trace_problems, figures, note
             if isinstance(stage, dict) and isinstance(stage.get("cases"), dict) \
                     and stage.get("stage") == "compare":
                 lines += case_roles_section(stage["cases"])
+                lines += figure_lines(figures, f"case_costs_stage{stage.get('index', 0)}")
         for name in ("joint_angles", "tracking_errors", "control_efforts", "nlpid_gains"):
             lines += figure_lines(figures, name)
 
@@ -1027,6 +1088,9 @@ def main(argv=None):
         elif trials is not None:
             notes.append("no tune or tune_sequential trials in the journal: the cost-vs-iteration "
                          "figure is skipped")
+        if any(isinstance(st, dict) and st.get("stage") == "compare"
+               and isinstance(st.get("cases"), dict) for st in summary.get("stages") or []):
+            draw("case costs", plot_case_costs, summary.get("stages") or [])
         traces, trace_problems = load_compare_traces(run_dir, summary)
         joints = plotted_joints(traces)
         if traces and joints:

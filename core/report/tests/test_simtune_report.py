@@ -464,6 +464,36 @@ class CaseRoles(unittest.TestCase):
         self.assertIn("far (held out)", text)
         self.assertIn("near (held out)", text)
 
+    def test_case_cost_figure_marks_held_out_cases(self):
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        m = report_module()
+        results = [{"case": c, "role": role, "seed_index": 0, "controller_set": s, "cost": v}
+                   for c, role, s, v in [("seen", "train", "baseline", 3.0),
+                                         ("seen", "train", "tuned", 2.0),
+                                         ("far", "held_out", "baseline", 5.0),
+                                         ("far", "held_out", "tuned", None)]]
+        rows, sets = m.case_cost_rows({"results": results})
+        self.assertEqual(sets, ["baseline", "tuned"])
+        self.assertEqual([(label, role) for label, role, _ in rows],
+                         [("seen", "train"), ("far", "held_out")])
+        self.assertIsNone(rows[1][2]["tuned"])  # a failed episode stays a gap, not a 0
+        drawn = []
+        original = plt.Axes.axvspan
+        try:
+            plt.Axes.axvspan = lambda ax, *a, **k: drawn.append(a) or original(ax, *a, **k)
+            with tempfile.TemporaryDirectory() as tmp:
+                figures = m.Figures(tmp, ["png"], plt)
+                m.plot_case_costs(figures, [{"stage": "compare", "index": 2,
+                                             "cases": {"results": results}}])
+                self.assertTrue(os.path.isfile(os.path.join(tmp, "figures",
+                                                            "case_costs_stage2.png")))
+                self.assertEqual([n for n, _ in figures.written], ["case_costs_stage2"])
+        finally:
+            plt.Axes.axvspan = original
+        self.assertEqual(drawn, [(0.5, 1.5)])  # one grey band, around the held-out case only
+
 
 if __name__ == "__main__":
     unittest.main()
