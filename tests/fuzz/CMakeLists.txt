@@ -46,6 +46,9 @@ if(NOT SIMTUNE_SANITIZE)
     -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(simtune_build_options INTERFACE -fsanitize=address,undefined)
 endif()
+# Simbody's headers pun matrix rows (see the file): not instrumented by UBSan.
+target_compile_options(simtune_build_options INTERFACE
+  -fsanitize-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/simbody_ignorelist.txt)
 
 add_custom_target(simtune_fuzz_all)
 # target -> seed directories (those that exist in this checkout) and its dictionary.

@@ -497,16 +497,18 @@ Spec load_spec(const fs::path& file_in) {
       // A single controller may be written without a list. Collected into a vector, not by
       // assigning a new sequence to the node: yaml-cpp assigns through the node into the
       // document, which made the set contain itself (rendered "&1 [*1]") and lose its line.
+      // (`it->second` is a member of a temporary: held by value before iterating over it.)
+      const YAML::Node value = it->second;
       std::vector<YAML::Node> list;
-      if (it->second.IsMap()) {
-        list.push_back(it->second);
-      } else if (it->second.IsSequence()) {
-        for (const auto& entry : it->second) list.push_back(entry);
+      if (value.IsMap()) {
+        list.push_back(value);
+      } else if (value.IsSequence()) {
+        for (const auto& entry : value) list.push_back(entry);
       }
       if (list.empty()) {
-        r.error(it->second, path,
+        r.error(value, path,
                 "expected a controller (a map with 'plugin:') or a non-empty list of them, found " +
-                    render(it->second));
+                    render(value));
         continue;
       }
       for (std::size_t i = 0; i < list.size(); ++i) {

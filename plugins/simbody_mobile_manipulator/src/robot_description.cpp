@@ -250,6 +250,19 @@ RobotDescription load_robot_description(const std::string& path) {
                      (urdfdom_errors.empty() ? std::string(" (urdfdom could not parse the XML)")
                                              : " (urdfdom: " + joined(urdfdom_errors) + ")"));
   }
+  // urdfdom links parents and children by shared_ptr: a kinematic loop (refused by check_tree)
+  // leaves a cycle that would never be freed. Cut every tree pointer when this function returns.
+  struct CutTreePointers {
+    urdf::ModelInterface& model;
+    ~CutTreePointers() {
+      for (auto& [name, link] : model.links_) {
+        if (!link) continue;
+        link->child_links.clear();
+        link->child_joints.clear();
+        link->parent_joint.reset();
+      }
+    }
+  } cut{*model};
   check_tree(path, text, *model);
   RobotDescription robot;
   robot.name = model->getName();
