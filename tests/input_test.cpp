@@ -7,6 +7,7 @@
 
 #include <cstdlib>
 #include <string>
+#include <tuple>
 
 #include "bench/bench.hpp"
 #include "expect_throws.hpp"
@@ -108,6 +109,25 @@ TEST(YamlText, DeepNestingSaysHowDeep) {
   ASSERT_EQ(more.size(), 1u);
   EXPECT_EQ(more[0].message.rfind("nesting deeper than 64 levels", 0), 0u) << more[0].message;
   EXPECT_TRUE(check_yaml_text(std::string(60, '[') + std::string(60, ']'), "f.yaml").empty());
+}
+
+TEST(YamlText, CommaStartingADocumentIsRefusedWithoutHangingTheParser) {
+  // yaml-cpp 0.7 never returns on these (found by the fuzzers); each is invalid YAML.
+  for (const auto& [text, line, column] :
+       std::vector<std::tuple<std::string, int, int>>{{", a\n", 1, 1},
+                                                      {"# comment\n\n  ,\n", 3, 3},
+                                                      {"a: 1\n---\n, b\n", 3, 1},
+                                                      {"--- , a\n", 1, 5},
+                                                      {"a: 1\n%x\n, b\n", 3, 1}}) {
+    SCOPED_TRACE(text);
+    const auto problems = check_yaml_text(text, "f.yaml");
+    ASSERT_EQ(problems.size(), 1u);
+    EXPECT_EQ(problems[0].mark.line, line);
+    EXPECT_EQ(problems[0].mark.column, column);
+    EXPECT_EQ(problems[0].message, "not valid YAML: a document cannot start with ','");
+  }
+  // A ',' later in a document is yaml-cpp's to judge (and it returns).
+  EXPECT_TRUE(check_yaml_text("a: [1, 2]\nb: x, y\n", "f.yaml").empty());
 }
 
 TEST(YamlText, AliasesAreCheckedOnceNotExpanded) {

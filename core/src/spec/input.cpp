@@ -9,11 +9,14 @@
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <map>
 #include <sstream>
+#include <string_view>
+#include <utility>
 
 namespace simtune {
 
@@ -195,8 +198,46 @@ std::string read_input_file(const std::string& path, const std::string& what) {
   return text;
 }
 
+namespace {
+
+// The line and column (1-based) of a ',' that is the first token of a YAML document, or {0, 0}.
+// Such a text is not valid YAML (',' cannot start a node outside a flow collection), and
+// yaml-cpp 0.7 (Debian 12) never returns on it: found by the fuzzers, so it is refused first.
+std::pair<int, int> comma_starting_a_document(const std::string& text) {
+  bool at_start = true;
+  int line_number = 0;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const std::size_t end = std::min(text.find('\n', pos), text.size());
+    std::string_view line(text.data() + pos, end - pos);
+    ++line_number;
+    std::size_t offset = 0;
+    if (line.substr(0, 3) == "---" || line.substr(0, 3) == "...") {
+      at_start = true;
+      offset = 3;
+    } else if (!line.empty() && line[0] == '%') {
+      at_start = true;  // a directive: yaml-cpp's scanner starts a new document after it
+      offset = line.size();
+    }
+    const std::size_t first = line.find_first_not_of(" \t\r", offset);
+    if (at_start && first != std::string_view::npos && line[first] != '#') {
+      if (line[first] == ',') return {line_number, static_cast<int>(first) + 1};
+      at_start = false;
+    }
+    pos = end + 1;
+  }
+  return {0, 0};
+}
+
+}  // namespace
+
 std::vector<Diagnostic> check_yaml_text(const std::string& text, const std::string& file) {
   std::vector<Diagnostic> out;
+  if (const auto [line, column] = comma_starting_a_document(text); line > 0) {
+    out.push_back(
+        {SourceMark{file, line, column}, "", "not valid YAML: a document cannot start with ','"});
+    return out;
+  }
   std::istringstream in(text);
   try {
     YAML::Parser parser(in);

@@ -1,0 +1,2 @@
+, The study of arXiv:2207.04866 (Hajieghrary, Deisenrspec_version: 1
+namo
