@@ -111,23 +111,27 @@ TEST(YamlText, DeepNestingSaysHowDeep) {
   EXPECT_TRUE(check_yaml_text(std::string(60, '[') + std::string(60, ']'), "f.yaml").empty());
 }
 
-TEST(YamlText, CommaStartingADocumentIsRefusedWithoutHangingTheParser) {
-  // yaml-cpp 0.7 never returns on these (found by the fuzzers); each is invalid YAML.
+TEST(YamlText, CommaStartingALineIsRefusedWithoutHangingTheParser) {
+  // yaml-cpp 0.7 can loop forever on these (found by the fuzzers); each is invalid YAML.
   for (const auto& [text, line, column] :
        std::vector<std::tuple<std::string, int, int>>{{", a\n", 1, 1},
                                                       {"# comment\n\n  ,\n", 3, 3},
                                                       {"a: 1\n---\n, b\n", 3, 1},
                                                       {"--- , a\n", 1, 5},
-                                                      {"a: 1\n%x\n, b\n", 3, 1}}) {
+                                                      {"a: 1\n%x\n, b\n", 3, 1},
+                                                      {"a:\n  b: 1\n   , name]\n", 3, 4},
+                                                      {"a: [1\n  , 2]\n", 2, 3}}) {
     SCOPED_TRACE(text);
     const auto problems = check_yaml_text(text, "f.yaml");
     ASSERT_EQ(problems.size(), 1u);
     EXPECT_EQ(problems[0].mark.line, line);
     EXPECT_EQ(problems[0].mark.column, column);
-    EXPECT_EQ(problems[0].message, "not valid YAML: a document cannot start with ','");
+    EXPECT_EQ(problems[0].message.rfind("a line cannot start with ','", 0), 0u);
   }
-  // A ',' later in a document is yaml-cpp's to judge (and it returns).
-  EXPECT_TRUE(check_yaml_text("a: [1, 2]\nb: x, y\n", "f.yaml").empty());
+  // Inside a block scalar, after text or in a comment it is fine.
+  EXPECT_TRUE(check_yaml_text("a: [1, 2]\nb: x, y\n# , c\n", "f.yaml").empty());
+  EXPECT_TRUE(check_yaml_text("d: >-\n  some text\n  , more text\ne: 1\n", "f.yaml").empty());
+  EXPECT_TRUE(check_yaml_text("d: |\n  , text\n", "f.yaml").empty());
 }
 
 TEST(YamlText, AliasesAreCheckedOnceNotExpanded) {

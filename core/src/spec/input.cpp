@@ -200,31 +200,49 @@ std::string read_input_file(const std::string& path, const std::string& what) {
 
 namespace {
 
-// The line and column (1-based) of a ',' that is the first token of a YAML document, or {0, 0}.
-// Such a text is not valid YAML (',' cannot start a node outside a flow collection), and
-// yaml-cpp 0.7 (Debian 12) never returns on it: found by the fuzzers, so it is refused first.
-std::pair<int, int> comma_starting_a_document(const std::string& text) {
-  bool at_start = true;
-  int line_number = 0;
+// The line and column (1-based) of a line whose first character is ',' (outside block scalars),
+// or {0, 0}. yaml-cpp 0.7 (Debian 12) can loop forever on such a line (found by the spec, suite
+// and scenario fuzzers), so it is refused before yaml-cpp sees the text; simtune's inputs never
+// need one (a flow list continued on a new line puts the ',' at the end of the line before; a
+// plain scalar continued on a line that starts with ',' must be quoted).
+std::pair<int, int> comma_starting_a_line(const std::string& text) {
+  int line_number = 0, flow_depth = 0;
+  std::size_t block_scalar_indent = std::string::npos;  // inside a | or > scalar when set
   std::size_t pos = 0;
   while (pos <= text.size()) {
     const std::size_t end = std::min(text.find('\n', pos), text.size());
-    std::string_view line(text.data() + pos, end - pos);
-    ++line_number;
-    std::size_t offset = 0;
-    if (line.substr(0, 3) == "---" || line.substr(0, 3) == "...") {
-      at_start = true;
-      offset = 3;
-    } else if (!line.empty() && line[0] == '%') {
-      at_start = true;  // a directive: yaml-cpp's scanner starts a new document after it
-      offset = line.size();
-    }
-    const std::size_t first = line.find_first_not_of(" \t\r", offset);
-    if (at_start && first != std::string_view::npos && line[first] != '#') {
-      if (line[first] == ',') return {line_number, static_cast<int>(first) + 1};
-      at_start = false;
-    }
+    const std::string_view line(text.data() + pos, end - pos);
     pos = end + 1;
+    ++line_number;
+    // After a document marker ("--- , a") the rest of the line is read like a line of its own.
+    const bool marker = line.substr(0, 3) == "---" || line.substr(0, 3) == "...";
+    const std::size_t first = line.find_first_not_of(" \t\r", marker ? 3 : 0);
+    if (first == std::string_view::npos) continue;
+    if (block_scalar_indent != std::string::npos) {
+      if (first > block_scalar_indent) continue;  // the scalar's own text
+      block_scalar_indent = std::string::npos;
+    }
+    if (line[first] == ',') return {line_number, static_cast<int>(first) + 1};
+    char quote = 0;
+    std::size_t last = first;  // the last significant character (before a comment)
+    for (std::size_t i = first; i < line.size(); ++i) {
+      const char c = line[i];
+      if (quote) {
+        if (c == quote) quote = 0;
+        continue;
+      }
+      if (c == '#' && (i == 0 || line[i - 1] == ' ' || line[i - 1] == '\t')) break;
+      if (c == '\'' || c == '"') quote = c;
+      if (c == '[' || c == '{') ++flow_depth;
+      if ((c == ']' || c == '}') && flow_depth > 0) --flow_depth;
+      if (c != ' ' && c != '\t' && c != '\r') last = i;
+    }
+    // A block scalar header ("key: |", "- >-", "|2"): the more indented lines after it are text.
+    std::size_t h = last;
+    while (h > first && (line[h] == '-' || line[h] == '+' || (line[h] >= '0' && line[h] <= '9')))
+      --h;
+    if (flow_depth == 0 && (line[h] == '|' || line[h] == '>') && (h == first || line[h - 1] == ' '))
+      block_scalar_indent = first;
   }
   return {0, 0};
 }
@@ -233,9 +251,10 @@ std::pair<int, int> comma_starting_a_document(const std::string& text) {
 
 std::vector<Diagnostic> check_yaml_text(const std::string& text, const std::string& file) {
   std::vector<Diagnostic> out;
-  if (const auto [line, column] = comma_starting_a_document(text); line > 0) {
-    out.push_back(
-        {SourceMark{file, line, column}, "", "not valid YAML: a document cannot start with ','"});
+  if (const auto [line, column] = comma_starting_a_line(text); line > 0) {
+    out.push_back({SourceMark{file, line, column}, "",
+                   "a line cannot start with ',' (yaml-cpp may not return on it): end the line "
+                   "before with the ',' instead, or quote the text if it is part of a string"});
     return out;
   }
   std::istringstream in(text);
