@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sqlite3.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -212,6 +213,24 @@ objective: {plugin: iae_cost}
   EXPECT_NE(out.find("Too many levels of symbolic links"), std::string::npos) << out;
   EXPECT_EQ(out.find("required parameter is missing"), std::string::npos) << out;
   EXPECT_NE(out.find("\n1 error(s)"), std::string::npos) << out;
+}
+
+TEST(Cli, CheckAndRunOnAFifoExitTwoWithoutWaitingForAWriter) {
+  // `check` first tells a suite from a spec; that probe must not open the FIFO and wait either.
+  testing::TempDir tmp;
+  const auto fifo = tmp.path() / "spec.yaml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  for (const std::string command : {"check", "run"}) {
+    SCOPED_TRACE(command);
+    std::string out;
+    const std::string out_option =
+        command == "run" ? " --out " + (tmp.path() / "out").string() : "";
+    EXPECT_EQ(testing::run_command(simtune_cmd() + " " + command + " " + fifo.string() + out_option,
+                                   &out),
+              2)
+        << out;
+    EXPECT_NE(out.find("spec.yaml: the spec file is a FIFO"), std::string::npos) << out;
+  }
 }
 
 TEST(Cli, DescribeShowsUnitsAndBounds) {

@@ -111,27 +111,38 @@ TEST(YamlText, DeepNestingSaysHowDeep) {
   EXPECT_TRUE(check_yaml_text(std::string(60, '[') + std::string(60, ']'), "f.yaml").empty());
 }
 
-TEST(YamlText, CommaStartingALineIsRefusedWithoutHangingTheParser) {
-  // yaml-cpp 0.7 can loop forever on these (found by the fuzzers); each is invalid YAML.
-  for (const auto& [text, line, column] :
-       std::vector<std::tuple<std::string, int, int>>{{", a\n", 1, 1},
-                                                      {"# comment\n\n  ,\n", 3, 3},
-                                                      {"a: 1\n---\n, b\n", 3, 1},
-                                                      {"--- , a\n", 1, 5},
-                                                      {"a: 1\n%x\n, b\n", 3, 1},
-                                                      {"a:\n  b: 1\n   , name]\n", 3, 4},
-                                                      {"a: [1\n  , 2]\n", 2, 3}}) {
+TEST(YamlText, TextTheParserCannotReadOnIsRefusedAtItsPlaceWithoutHanging) {
+  // yaml-cpp 0.7 loops forever on each of these (found by the fuzzers): a token its document
+  // parser cannot place is never consumed. Each is invalid YAML; the error names where it is.
+  using namespace std::string_literals;
+  for (const auto& [text, line, column] : std::vector<std::tuple<std::string, int, int>>{
+           {", a\n", 1, 1},
+           {"# comment\n\n  ,\n", 3, 3},
+           {"a: 1\n---\n, b\n", 3, 1},
+           {"--- , a\n", 1, 5},
+           {"a: 1\n%x\n, b\n", 3, 1},
+           {"\"x\"\n, b\n", 2, 1},
+           {"\"\"\"\",\"\"\n", 1, 5},    // the scenario fuzzer's second find, reduced
+           {"\0, name: 1\n"s, 1, 1}}) {  // the spec fuzzer's: a NUL, then ','
     SCOPED_TRACE(text);
     const auto problems = check_yaml_text(text, "f.yaml");
     ASSERT_EQ(problems.size(), 1u);
+    EXPECT_EQ(problems[0].mark.file, "f.yaml");
     EXPECT_EQ(problems[0].mark.line, line);
     EXPECT_EQ(problems[0].mark.column, column);
-    EXPECT_EQ(problems[0].message.rfind("a line cannot start with ','", 0), 0u);
+    EXPECT_EQ(problems[0].message.rfind("not valid YAML: the parser cannot read on from here", 0),
+              0u)
+        << problems[0].message;
   }
-  // Inside a block scalar, after text or in a comment it is fine.
+  // A ',' that YAML can place is read as YAML reads it: a flow list continued on a new line, a
+  // plain scalar continued on a more indented line, text in block scalars and comments.
+  EXPECT_TRUE(check_yaml_text("a: [1\n  , 2]\n", "f.yaml").empty());
+  EXPECT_TRUE(check_yaml_text("a:\n  b: 1\n   , name]\n", "f.yaml").empty());
   EXPECT_TRUE(check_yaml_text("a: [1, 2]\nb: x, y\n# , c\n", "f.yaml").empty());
   EXPECT_TRUE(check_yaml_text("d: >-\n  some text\n  , more text\ne: 1\n", "f.yaml").empty());
   EXPECT_TRUE(check_yaml_text("d: |\n  , text\n", "f.yaml").empty());
+  // Several documents that each make progress are not taken for the loop.
+  EXPECT_TRUE(check_yaml_text("a: 1\n---\n---\nb: 2\n", "f.yaml").empty());
 }
 
 TEST(YamlText, AliasesAreCheckedOnceNotExpanded) {

@@ -17,6 +17,7 @@
 #include "exec/isolated_executor.hpp"
 #include "params/params_json.hpp"
 #include "plugin/plugin_argument.hpp"
+#include "simtune/input.hpp"
 #include "spec/spec.hpp"
 #include "study/study.hpp"
 #include "tables.hpp"
@@ -267,11 +268,14 @@ void print_compare_table(const nlohmann::json& compare) {
 }  // namespace
 
 namespace {
-// A suite file is told from a spec by its `suite_version` key; anything unreadable goes down the
-// spec path, whose loader reports the problem with its location.
+// A suite file is told from a spec by its `suite_version` key; anything unreadable (not a regular
+// file, too large, not YAML the parser can finish) goes down the spec path, whose loader reports
+// the problem with its location. Read through the input reader, never YAML::LoadFile, which
+// would wait forever on a FIFO and loop on text yaml-cpp 0.7 cannot read on.
 bool is_suite_file(const std::string& file) {
   try {
-    const YAML::Node root = YAML::LoadFile(file);
+    const std::string text = read_yaml_input(file, "spec");
+    const YAML::Node root = YAML::Load(text);
     return root.IsMap() && root["suite_version"];
   } catch (const std::exception&) {
     return false;

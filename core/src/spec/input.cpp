@@ -15,7 +15,6 @@
 #include <cstring>
 #include <map>
 #include <sstream>
-#include <string_view>
 #include <utility>
 
 namespace simtune {
@@ -50,14 +49,27 @@ std::string child_path(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
 }
 
+// Thrown from the event handler when yaml-cpp starts a document where the previous one started.
+struct ParserMadeNoProgress {
+  YAML::Mark mark;
+};
+
 // Walks the parser's events (no document tree is built, aliases stay references), recording
-// duplicate keys and excessive nesting.
+// duplicate keys and excessive nesting, and stops the parser when it makes no progress.
 class StructureCheck final : public YAML::EventHandler {
  public:
   StructureCheck(std::string file, std::vector<Diagnostic>& out)
       : file_(std::move(file)), out_(out) {}
 
-  void OnDocumentStart(const YAML::Mark&) override {}
+  // yaml-cpp 0.7 (Debian 12) does not consume a token its document parser cannot place (a ','
+  // outside a flow collection, after a stray NUL or a quoted scalar, ...): it returns an empty
+  // document and starts the next one on the same token, forever (fixed upstream by yaml-cpp
+  // PR #1319; all three YAML fuzzers found such texts). A document that starts where the
+  // previous one started is that loop; the text cannot be read on from there.
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (documents_++ > 0 && mark.pos == last_document_pos_) throw ParserMadeNoProgress{mark};
+    last_document_pos_ = mark.pos;
+  }
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { value(mark, "~"); }
   void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { value(mark, "*alias"); }
@@ -136,6 +148,8 @@ class StructureCheck final : public YAML::EventHandler {
   std::vector<Diagnostic>& out_;
   std::vector<Frame> frames_;
   bool too_deep_ = false;
+  long documents_ = 0;
+  int last_document_pos_ = -1;
 };
 
 }  // namespace
@@ -198,71 +212,19 @@ std::string read_input_file(const std::string& path, const std::string& what) {
   return text;
 }
 
-namespace {
-
-// The line and column (1-based) of a line whose first character is ',' (outside block scalars),
-// or {0, 0}. yaml-cpp 0.7 (Debian 12) can loop forever on such a line (found by the spec, suite
-// and scenario fuzzers), so it is refused before yaml-cpp sees the text; simtune's inputs never
-// need one (a flow list continued on a new line puts the ',' at the end of the line before; a
-// plain scalar continued on a line that starts with ',' must be quoted).
-std::pair<int, int> comma_starting_a_line(const std::string& text) {
-  int line_number = 0, flow_depth = 0;
-  std::size_t block_scalar_indent = std::string::npos;  // inside a | or > scalar when set
-  std::size_t pos = 0;
-  while (pos <= text.size()) {
-    const std::size_t end = std::min(text.find('\n', pos), text.size());
-    const std::string_view line(text.data() + pos, end - pos);
-    pos = end + 1;
-    ++line_number;
-    // After a document marker ("--- , a") the rest of the line is read like a line of its own.
-    const bool marker = line.substr(0, 3) == "---" || line.substr(0, 3) == "...";
-    const std::size_t first = line.find_first_not_of(" \t\r", marker ? 3 : 0);
-    if (first == std::string_view::npos) continue;
-    if (block_scalar_indent != std::string::npos) {
-      if (first > block_scalar_indent) continue;  // the scalar's own text
-      block_scalar_indent = std::string::npos;
-    }
-    if (line[first] == ',') return {line_number, static_cast<int>(first) + 1};
-    char quote = 0;
-    std::size_t last = first;  // the last significant character (before a comment)
-    for (std::size_t i = first; i < line.size(); ++i) {
-      const char c = line[i];
-      if (quote) {
-        if (c == quote) quote = 0;
-        continue;
-      }
-      if (c == '#' && (i == 0 || line[i - 1] == ' ' || line[i - 1] == '\t')) break;
-      if (c == '\'' || c == '"') quote = c;
-      if (c == '[' || c == '{') ++flow_depth;
-      if ((c == ']' || c == '}') && flow_depth > 0) --flow_depth;
-      if (c != ' ' && c != '\t' && c != '\r') last = i;
-    }
-    // A block scalar header ("key: |", "- >-", "|2"): the more indented lines after it are text.
-    std::size_t h = last;
-    while (h > first && (line[h] == '-' || line[h] == '+' || (line[h] >= '0' && line[h] <= '9')))
-      --h;
-    if (flow_depth == 0 && (line[h] == '|' || line[h] == '>') && (h == first || line[h - 1] == ' '))
-      block_scalar_indent = first;
-  }
-  return {0, 0};
-}
-
-}  // namespace
-
 std::vector<Diagnostic> check_yaml_text(const std::string& text, const std::string& file) {
   std::vector<Diagnostic> out;
-  if (const auto [line, column] = comma_starting_a_line(text); line > 0) {
-    out.push_back({SourceMark{file, line, column}, "",
-                   "a line cannot start with ',' (yaml-cpp may not return on it): end the line "
-                   "before with the ',' instead, or quote the text if it is part of a string"});
-    return out;
-  }
   std::istringstream in(text);
   try {
     YAML::Parser parser(in);
     StructureCheck check(file, out);
     while (parser.HandleNextDocument(check)) {
     }
+  } catch (const ParserMadeNoProgress& stuck) {
+    out.push_back({SourceMark{file, stuck.mark.line + 1, stuck.mark.column + 1}, "",
+                   "not valid YAML: the parser cannot read on from here (often a ',' outside "
+                   "[ ] or { }, or a stray character after a value); quote the text if it is "
+                   "part of a string"});
   } catch (const YAML::DeepRecursion& e) {
     if (out.empty() || out.back().message.rfind("nesting deeper", 0) != 0)
       out.push_back({SourceMark{file, e.mark.line + 1, e.mark.column + 1}, "",

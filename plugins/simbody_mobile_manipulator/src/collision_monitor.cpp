@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace simtune::mobile_manipulator {
 namespace {
@@ -125,6 +126,12 @@ double CollisionMonitor::floor_clearance(const Shape& s, const Eigen::Isometry3d
 }
 
 double CollisionMonitor::check(double time, const std::vector<Eigen::Isometry3d>& link_poses) {
+  // FCL's GJK asserts (aborts the process) on a simplex built from NaN support points, which a
+  // diverged state gives (found by the URDF fuzzer: a CoM 4e8 m off its link). Such poses have no
+  // clearance; nothing is recorded and FCL is not called.
+  for (const auto& s : shapes_) {
+    if (!link_poses[s.link].matrix().allFinite()) return std::numeric_limits<double>::quiet_NaN();
+  }
   double clearance = 1e300;
   int closest_a = -1, closest_b = -1;  // shape indices; b = -1 means the floor
   for (auto& s : shapes_) {

@@ -29,6 +29,7 @@ class CollisionMonitor {
   void reset();
   // Updates every shape from the links' world poses and returns the current clearance [m]
   // (negative: penetration depth). Records the episode minimum and the first contact at `time`.
+  // A non-finite pose (a diverged state) has no clearance: returns NaN and records nothing.
   double check(double time, const std::vector<Eigen::Isometry3d>& link_poses);
 
   [[nodiscard]] double min_clearance() const { return min_clearance_; }

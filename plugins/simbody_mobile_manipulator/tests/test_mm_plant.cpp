@@ -6,6 +6,8 @@
 #include <cmath>
 
 #include "actuator_model.hpp"
+#include "collision_monitor.hpp"
+#include "robot_description.hpp"
 #include "sensor_model.hpp"
 #include "test_support.hpp"
 
@@ -239,6 +241,56 @@ TEST(MobileManipulatorPlant, EpisodesAreDeterministicForASeed) {
   };
   EXPECT_EQ(run(4), run(4));
   EXPECT_NE(run(4), run(5));
+}
+
+// A root box, an arm link without shapes and a tip sphere: the only monitored pair is root box vs
+// sphere (the arm's group is adjacent to both), and the sphere also meets the floor.
+constexpr const char* kBoxAndSphereUrdf = R"(<?xml version="1.0"?>
+<robot name="box_and_sphere">
+  <link name="root">
+    <inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
+    <collision><geometry><box size="0.2 0.2 0.2"/></geometry></collision>
+  </link>
+  <joint name="a" type="revolute"><parent link="root"/><child link="arm"/>
+    <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="10" velocity="1"/></joint>
+  <link name="arm">
+    <inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
+  </link>
+  <joint name="b" type="revolute"><parent link="arm"/><child link="tip"/>
+    <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="10" velocity="1"/></joint>
+  <link name="tip">
+    <inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
+    <collision><geometry><sphere radius="0.1"/></geometry></collision>
+  </link>
+</robot>
+)";
+
+TEST(CollisionMonitor, ClearanceIsTheExactGapAndANonFinitePoseHasNone) {
+  const RobotDescription robot =
+      load_robot_description(testing::write_temp_file("box_and_sphere.urdf", kBoxAndSphereUrdf));
+  CollisionMonitor monitor(robot);
+  ASSERT_EQ(monitor.pair_count(), 1u);
+  std::vector<Eigen::Isometry3d> poses(robot.links.size(), Eigen::Isometry3d::Identity());
+  std::size_t tip = 0;
+  for (std::size_t i = 0; i < robot.links.size(); ++i)
+    if (robot.links[i].name == "tip") tip = i;
+  // Box half-width 0.1 at the origin, sphere r 0.1 at z 0.5: 0.3 m apart; the floor is 0.4 m
+  // below the sphere. FCL's GJK stops at its own tolerance (measured 4.6e-7 m here).
+  constexpr double kGjkTolerance = 1e-6;
+  poses[tip].translation() = Eigen::Vector3d(0, 0, 0.5);
+  EXPECT_NEAR(monitor.check(0.0, poses), 0.3, kGjkTolerance);
+  // A diverged state (NaN pose) reaches FCL nowhere: its GJK would abort the process.
+  poses[tip].translation() = Eigen::Vector3d(0, std::nan(""), 0.5);
+  EXPECT_TRUE(std::isnan(monitor.check(0.01, poses)));
+  EXPECT_NEAR(monitor.min_clearance(), 0.3, kGjkTolerance);
+  EXPECT_FALSE(monitor.in_contact());
+  // Sphere sunk 0.05 m into the floor, 0.35 m from the box: contact with the floor, named.
+  poses[tip].translation() = Eigen::Vector3d(0.5, 0, 0.05);
+  EXPECT_NEAR(monitor.check(0.02, poses), -0.05, 1e-9);
+  EXPECT_TRUE(monitor.in_contact());
+  EXPECT_EQ(monitor.first_contact_a(), "tip");
+  EXPECT_EQ(monitor.first_contact_b(), "floor");
+  EXPECT_DOUBLE_EQ(monitor.first_contact_time(), 0.02);
 }
 
 }  // namespace
