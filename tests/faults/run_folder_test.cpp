@@ -111,13 +111,23 @@ TEST(RunFolder, CorruptedJournalRowIsRefusedNamingTheFile) {
   EXPECT_EQ(out.find("json.exception"), std::string::npos) << out;
 }
 
+// Root writes into a read-only file anyway, and CI runs as root: there the resume runs as
+// `nobody` (setpriv, util-linux), who owns the run folder but not the right to write the journal.
 TEST(RunFolder, ReadOnlyFinishedRunIsCalledReadOnly) {
-  if (::geteuid() == 0) GTEST_SKIP() << "root writes into read-only files";
   RunFolder f;
   std::string out;
   ASSERT_EQ(f.run(false, &out), 0) << out;
+  std::string as_user;
+  if (::geteuid() == 0) {
+    constexpr uid_t kNobody = 65534;
+    if (testing::run_command("setpriv --version", &out) != 0) GTEST_SKIP() << "no setpriv";
+    ASSERT_EQ(::chown(f.tmp.path().c_str(), kNobody, kNobody), 0);
+    for (const auto& entry : fs::recursive_directory_iterator(f.tmp.path()))
+      ASSERT_EQ(::lchown(entry.path().c_str(), kNobody, kNobody), 0) << entry.path();
+    as_user = "setpriv --reuid=65534 --regid=65534 --clear-groups ";
+  }
   fs::permissions(f.out / "journal.sqlite", fs::perms::owner_read);
-  EXPECT_EQ(f.run(true, &out), 1) << out;
+  EXPECT_EQ(testing::run_command(as_user + f.command(true), &out), 1) << out;
   EXPECT_NE(out.find("is not writable"), std::string::npos) << out;
   EXPECT_EQ(out.find("not a simtune journal"), std::string::npos) << out;
   fs::permissions(f.out / "journal.sqlite", fs::perms::owner_read | fs::perms::owner_write);
