@@ -426,28 +426,31 @@ void read_episode_settings(const YAML::Node& ep, const std::string& file, Episod
   problems.insert(problems.end(), r.problems.begin(), r.problems.end());
 }
 
-Spec load_spec(const fs::path& file_in) {
-  Spec spec;
+namespace {
+
+// The spec file's bytes, checked and parsed; fills the spec's file, folder and hash.
+YAML::Node read_document(const fs::path& file_in, Spec& spec) {
   std::error_code ec;
   if (!fs::exists(file_in, ec))
     throw InputError({{{file_in.string(), 0, 0}, "", "spec file does not exist"}});
   spec.file = fs::absolute(file_in, ec).lexically_normal();
   spec.dir = spec.file.parent_path();
   const std::string file = file_in.string();
-
   const std::string text = read_input_file(file, "spec");
   spec.hash = fnv1a_hex(text);
   if (auto problems = check_yaml_text(text, file); !problems.empty())
     throw InputError(std::move(problems));
-
-  YAML::Node root;
   try {
-    root = YAML::Load(text);
+    return YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(
         {{{file, e.mark.line + 1, e.mark.column + 1}, "", "YAML syntax error: " + e.msg}});
   }
-  SpecReader r(file);
+}
+
+// The top-level keys, spec_version, name, description and seed. A root that is not a map ends
+// the reading: nothing else can be found in it.
+void read_header(SpecReader& r, const YAML::Node& root, Spec& spec) {
   if (!root.IsMap()) {
     r.error(root, "",
             "a spec is a YAML map with spec_version, plant, controllers, objective, "
@@ -458,7 +461,6 @@ Spec load_spec(const fs::path& file_in) {
   r.check_keys(root, "",
                {"spec_version", "name", "description", "seed", "plant", "controllers", "objective",
                 "episode", "study"});
-
   if (auto v = r.number<int>(root, "spec_version", "", true, "an integer")) {
     if (*v != kSpecVersion)
       r.error(root["spec_version"], "spec_version",
@@ -472,235 +474,340 @@ Spec load_spec(const fs::path& file_in) {
   spec.description = r.scalar(root, "description", "", false).value_or("");
   if (auto s = r.number<std::uint64_t>(root, "seed", "", false, "a non-negative integer"))
     spec.seed = *s;
+}
 
+// `plant:` (required), `objective:` (required by tune and compare stages: validate_spec says so)
+// and `episode:`.
+void read_plant_objective_episode(SpecReader& r, const YAML::Node& root, Spec& spec) {
   if (root["plant"].IsDefined())
     spec.plant = r.component(root["plant"], "plant", {});
   else
     r.error(root, "plant", "required key 'plant' is missing");
-
   if (root["objective"].IsDefined())
     spec.objective = r.component(root["objective"], "objective", {});
-
   if (const YAML::Node ep = root["episode"]; ep.IsDefined())
-    read_episode_settings(ep, file, spec.episode, r.problems);
+    read_episode_settings(ep, r.file(), spec.episode, r.problems);
+}
 
-  if (const YAML::Node sets = root["controllers"]; !sets.IsDefined()) {
-    r.error(root, "controllers", "required key 'controllers' is missing");
-  } else if (r.expect_map(sets, "controllers", "named controller sets")) {
-    for (auto it = sets.begin(); it != sets.end(); ++it) {
-      ControllerSetSpec set;
-      set.name = it->first.Scalar();
-      set.mark = mark_of(it->first, file);
-      const std::string path = "controllers." + set.name;
-      if (const std::string why = file_name_problem(set.name); !why.empty())
-        r.error(it->first, path, file_name_error("a controller set's name", why));
-      // A single controller may be written without a list. Collected into a vector, not by
-      // assigning a new sequence to the node: yaml-cpp assigns through the node into the
-      // document, which made the set contain itself (rendered "&1 [*1]") and lose its line.
-      // (`it->second` is a member of a temporary: held by value before iterating over it.)
-      const YAML::Node value = it->second;
-      std::vector<YAML::Node> list;
-      if (value.IsMap()) {
-        list.push_back(value);
-      } else if (value.IsSequence()) {
-        for (const auto& entry : value) list.push_back(entry);
-      }
-      if (list.empty()) {
-        r.error(value, path,
-                "expected a controller (a map with 'plugin:') or a non-empty list of them, found " +
-                    render(value));
-        continue;
-      }
-      for (std::size_t i = 0; i < list.size(); ++i) {
-        const std::string epath = path + "[" + std::to_string(i) + "]";
-        ControllerEntry e;
-        e.component = r.component(list[i], epath, {"joints"});
-        if (list[i].IsMap()) {
-          const YAML::Node j = list[i]["joints"];
-          if (!j.IsDefined()) {
-            r.error(list[i], epath + ".joints",
-                    "required key 'joints' is missing (use 'all' or a list of joint names)");
-          } else {
-            e.joints_mark = mark_of(j, file);
-            if (j.IsScalar() && j.Scalar() == "all")
-              e.all_joints = true;
-            else
-              e.joints = r.names(j, epath + ".joints");
-          }
-        }
-        set.entries.push_back(std::move(e));
-      }
-      spec.controllers.push_back(std::move(set));
-    }
+// One controller of a set: its component and `joints:` ('all' or a list of joint names).
+ControllerEntry read_controller_entry(SpecReader& r, const YAML::Node& node,
+                                      const std::string& path) {
+  ControllerEntry e;
+  e.component = r.component(node, path, {"joints"});
+  if (!node.IsMap()) return e;
+  const YAML::Node j = node["joints"];
+  if (!j.IsDefined()) {
+    r.error(node, path + ".joints",
+            "required key 'joints' is missing (use 'all' or a list of joint names)");
+  } else {
+    e.joints_mark = mark_of(j, r.file());
+    if (j.IsScalar() && j.Scalar() == "all")
+      e.all_joints = true;
+    else
+      e.joints = r.names(j, path + ".joints");
   }
+  return e;
+}
 
+// `controllers:`, a map from set name to a controller or a list of them.
+void read_controller_sets(SpecReader& r, const YAML::Node& root, Spec& spec) {
+  const YAML::Node sets = root["controllers"];
+  if (!sets.IsDefined()) {
+    r.error(root, "controllers", "required key 'controllers' is missing");
+    return;
+  }
+  if (!r.expect_map(sets, "controllers", "named controller sets")) return;
+  for (auto it = sets.begin(); it != sets.end(); ++it) {
+    ControllerSetSpec set;
+    set.name = it->first.Scalar();
+    set.mark = mark_of(it->first, r.file());
+    const std::string path = "controllers." + set.name;
+    if (const std::string why = file_name_problem(set.name); !why.empty())
+      r.error(it->first, path, file_name_error("a controller set's name", why));
+    // A single controller may be written without a list. Collected into a vector, not by
+    // assigning a new sequence to the node: yaml-cpp assigns through the node into the
+    // document, which made the set contain itself (rendered "&1 [*1]") and lose its line.
+    // (`it->second` is a member of a temporary: held by value before iterating over it.)
+    const YAML::Node value = it->second;
+    std::vector<YAML::Node> list;
+    if (value.IsMap()) {
+      list.push_back(value);
+    } else if (value.IsSequence()) {
+      for (const auto& entry : value) list.push_back(entry);
+    }
+    if (list.empty()) {
+      r.error(value, path,
+              "expected a controller (a map with 'plugin:') or a non-empty list of them, found " +
+                  render(value));
+      continue;
+    }
+    for (std::size_t i = 0; i < list.size(); ++i)
+      set.entries.push_back(
+          read_controller_entry(r, list[i], path + "[" + std::to_string(i) + "]"));
+    spec.controllers.push_back(std::move(set));
+  }
+}
+
+// What every stage reader shares: the reader, the spec read so far and the controller sets a
+// stage may name (the spec's, and those that earlier stages make).
+struct StudyReader {
+  SpecReader& r;
+  const Spec& spec;
+  std::set<std::string> known_sets;
+
+  void check_set(const YAML::Node& at, const std::string& path, const std::string& name) {
+    if (known_sets.count(name)) return;
+    std::vector<std::string> names(known_sets.begin(), known_sets.end());
+    r.error(at, path, "unknown controller set '" + name + "'; defined so far: " + join(names));
+  }
+};
+
+// A calibrate or compare stage's `controllers:`: names of known sets.
+void read_stage_sets(StudyReader& in, const YAML::Node& s, StageSpec& st) {
+  const std::string& path = st.key_path;
+  const YAML::Node sets = s["controllers"];
+  if (!sets.IsDefined()) {
+    in.r.error(s, path + ".controllers", "required key 'controllers' is missing");
+    return;
+  }
+  st.sets = in.r.names(sets, path + ".controllers");
+  for (std::size_t k = 0; k < st.sets.size(); ++k)
+    in.check_set(sets.IsSequence() ? sets[k] : sets, path + ".controllers", st.sets[k]);
+}
+
+// stage: calibrate.
+void read_calibrate_stage(StudyReader& in, const YAML::Node& s, StageSpec& st) {
+  in.r.check_keys(s, st.key_path, {"stage", "controllers"});
+  read_stage_sets(in, s, st);
+}
+
+// stage: compare.
+void read_compare_stage(StudyReader& in, const YAML::Node& s, StageSpec& st) {
+  in.r.check_keys(s, st.key_path, {"stage", "controllers", "cases"});
+  read_compare_cases(in.r, s, st.key_path, in.spec, st);
+  read_stage_sets(in, s, st);
+}
+
+// A tune stage's `cost_on:` (tuned_joints, the default, or all_joints).
+void read_cost_on(SpecReader& r, const YAML::Node& s, StageSpec& st) {
+  const auto c = r.scalar(s, "cost_on", st.key_path, false);
+  if (!c) return;
+  if (*c == "tuned_joints")
+    st.objective_on_tuned_joints = true;
+  else if (*c == "all_joints")
+    st.objective_on_tuned_joints = false;
+  else
+    r.error(s["cost_on"], st.key_path + ".cost_on",
+            "unknown value '" + *c + "'; allowed: tuned_joints, all_joints");
+}
+
+// A tune stage's `from:` (a known set) and `as:` (a new set's name, default "tuned"), which later
+// stages may name.
+void read_from_and_as(StudyReader& in, const YAML::Node& s, StageSpec& st) {
+  SpecReader& r = in.r;
+  const std::string& path = st.key_path;
+  if (auto f = r.scalar(s, "from", path, true)) {
+    st.from = *f;
+    in.check_set(s["from"], path + ".from", st.from);
+  }
+  st.output = r.scalar(s, "as", path, false).value_or("tuned");
+  const YAML::Node at = s["as"].IsDefined() ? s["as"] : s;
+  if (const std::string why = file_name_problem(st.output); !why.empty())
+    r.error(at, path + ".as", file_name_error("a controller set's name", why));
+  if (in.known_sets.count(st.output) && st.output != st.from)
+    r.error(at, path + ".as",
+            "controller set '" + st.output + "' already exists; name the tuned set with 'as:'");
+  in.known_sets.insert(st.output);
+}
+
+// One `name: [lower, upper]` or `name: [lower, upper, linear|log]` of a candidate's search; none
+// when its shape is wrong (a box with a problem is kept, with its problem reported).
+std::optional<SearchParamSpec> read_search_range(SpecReader& r, const std::string& name,
+                                                 const YAML::Node& range, const std::string& path) {
+  SearchParamSpec p;
+  p.name = name;
+  p.mark = mark_of(range, r.file());
+  const bool shape_ok = range.IsSequence() && (range.size() == 2 || range.size() == 3);
+  double lo = 0, hi = 0;
+  if (!shape_ok || !YAML::convert<double>::decode(range[0], lo) ||
+      !YAML::convert<double>::decode(range[1], hi)) {
+    r.error(range, path, "expected [lower, upper] or [lower, upper, log], found " + render(range));
+    return std::nullopt;
+  }
+  if (range.size() == 3) {
+    const std::string scale = range[2].Scalar();
+    if (scale == "log")
+      p.log = true;
+    else if (scale != "linear")
+      r.error(range[2], path, "unknown scale '" + scale + "'; allowed: linear, log");
+  }
+  p.lower = lo;
+  p.upper = hi;
+  if (!std::isfinite(lo) || !std::isfinite(hi))
+    r.error(range, path,
+            "range " + render(range) +
+                " has a bound that is not a finite number; a search needs a box");
+  else if (!(lo < hi))
+    r.error(range, path,
+            "empty range " + render(range) + "; the lower bound must be below the upper bound");
+  else if (p.log && lo <= 0)
+    r.error(range, path, "log range " + render(range) + " needs a positive lower bound");
+  return p;
+}
+
+// A candidate's `search:` block, a map of parameter ranges.
+void read_search(SpecReader& r, const YAML::Node& cand, const std::string& path, StageSpec& st) {
+  const YAML::Node search = cand["search"];
+  if (!search.IsDefined()) {
+    r.error(cand, path, "required key 'search' is missing (parameter: [lower, upper])");
+    return;
+  }
+  if (!r.expect_map(search, path, "parameter ranges")) return;
+  for (auto it = search.begin(); it != search.end(); ++it) {
+    const std::string name = it->first.Scalar();
+    if (auto p = read_search_range(r, name, it->second, path + "." + name))
+      st.search.push_back(std::move(*p));
+  }
+  if (search.size() == 0) r.error(search, path, "the search block is empty");
+}
+
+// A tune stage's `candidate:`: the controller placed on the tuned joints, with `search:` and
+// `seed_from_baseline:` read by the core.
+void read_candidate(SpecReader& r, const YAML::Node& s, StageSpec& st) {
+  const std::string path = st.key_path + ".candidate";
+  const YAML::Node cand = s["candidate"];
+  if (!cand.IsDefined()) {
+    r.error(s, path, "required key 'candidate' is missing");
+    return;
+  }
+  st.candidate = r.component(cand, path, {"search", "seed_from_baseline"});
+  if (!cand.IsMap()) return;
+  if (auto b = r.number<bool>(cand, "seed_from_baseline", path, false, "true or false"))
+    st.seed_from_baseline = *b;
+  read_search(r, cand, path + ".search", st);
+}
+
+// A positive integer setting of the optimiser block (`evaluations:`, `batch:`).
+void read_optimizer_count(SpecReader& r, const YAML::Node& opt, const std::string& path,
+                          const char* key, std::int64_t& target) {
+  auto n = r.number<std::int64_t>(opt, key, path, false, "an integer");
+  if (!n) return;
+  if (*n < 1)
+    r.error(opt[key], path + "." + key,
+            "value " + std::to_string(*n) + " is out of range; allowed: >= 1");
+  target = *n;
+}
+
+// A tune stage's `optimizer:`: the optimiser component, with `evaluations:` and `batch:` read
+// by the core.
+void read_optimizer(SpecReader& r, const YAML::Node& s, StageSpec& st) {
+  const std::string path = st.key_path + ".optimizer";
+  const YAML::Node opt = s["optimizer"];
+  if (!opt.IsDefined()) {
+    r.error(s, path, "required key 'optimizer' is missing");
+    return;
+  }
+  st.optimizer = r.component(opt, path, {"evaluations", "batch"});
+  if (!opt.IsMap()) return;
+  read_optimizer_count(r, opt, path, "evaluations", st.evaluations);
+  read_optimizer_count(r, opt, path, "batch", st.batch);
+}
+
+// stage: tune (one controller on its joints) and stage: tune_sequential (joint by joint).
+void read_tune_stage(StudyReader& in, const YAML::Node& s, StageSpec& st) {
+  SpecReader& r = in.r;
+  const std::string& path = st.key_path;
+  r.check_keys(s, path,
+               {"stage", "from", "as", "joints", "candidate", "optimizer", "cost_on", "cases",
+                "aggregate", "alpha", "failed_case_cost"});
+  read_tune_cases(r, s, path, in.spec, st);
+  read_cost_on(r, s, st);
+  read_from_and_as(in, s, st);
+  if (!s["joints"].IsDefined())
+    r.error(s, path + ".joints", "required key 'joints' is missing");
+  else
+    st.joints = r.names(s["joints"], path + ".joints");
+  if (st.kind == StageKind::kTune && st.joints.size() > 1)
+    r.error(s["joints"], path + ".joints",
+            "a 'tune' stage tunes one controller on its joints together; for joint-by-joint "
+            "tuning use stage: tune_sequential");
+  read_candidate(r, s, st);
+  read_optimizer(r, s, st);
+}
+
+// Every stage kind a spec may write (`stage: NAME`) and its reader; a new kind is one more row.
+struct StageKindReader {
+  const char* name;
+  StageKind kind;
+  void (*read)(StudyReader&, const YAML::Node&, StageSpec&);
+};
+constexpr StageKindReader kStageKinds[] = {
+    {"calibrate", StageKind::kCalibrate, read_calibrate_stage},
+    {"tune", StageKind::kTune, read_tune_stage},
+    {"tune_sequential", StageKind::kTuneSequential, read_tune_stage},
+    {"compare", StageKind::kCompare, read_compare_stage},
+};
+
+// One element of `study:`; none when it is not a stage of a known kind.
+std::optional<StageSpec> read_stage(StudyReader& in, const YAML::Node& s, const std::string& path) {
+  SpecReader& r = in.r;
+  StageSpec st;
+  st.key_path = path;
+  st.mark = mark_of(s, r.file());
+  if (!r.expect_map(s, path, "a stage")) return std::nullopt;
+  const auto kind = r.scalar(s, "stage", path, true);
+  if (!kind) return std::nullopt;
+  for (const auto& k : kStageKinds)
+    if (*kind == k.name) {
+      st.kind = k.kind;
+      k.read(in, s, st);
+      return st;
+    }
+  std::vector<std::string> allowed;
+  for (const auto& k : kStageKinds) allowed.emplace_back(k.name);
+  r.error(s["stage"], path + ".stage", "unknown stage '" + *kind + "'; allowed: " + join(allowed));
+  return std::nullopt;
+}
+
+// `study:`, the list of stages, in order.
+void read_study(SpecReader& r, const YAML::Node& root, Spec& spec) {
   const YAML::Node study = root["study"];
   if (!study.IsDefined()) {
     r.error(root, "study", "required key 'study' is missing (a list of stages)");
-  } else if (!study.IsSequence()) {
-    r.error(study, "study", "expected a list of stages, found " + render(study));
-  } else {
-    std::set<std::string> known_sets;
-    for (const auto& s : spec.controllers) known_sets.insert(s.name);
-    auto check_set = [&](const YAML::Node& at, const std::string& path, const std::string& name) {
-      if (!known_sets.count(name)) {
-        std::vector<std::string> names(known_sets.begin(), known_sets.end());
-        r.error(at, path, "unknown controller set '" + name + "'; defined so far: " + join(names));
-      }
-    };
-    for (std::size_t i = 0; i < study.size(); ++i) {
-      const YAML::Node s = study[i];
-      const std::string path = "study[" + std::to_string(i) + "]";
-      StageSpec st;
-      st.key_path = path;
-      st.mark = mark_of(s, file);
-      if (!r.expect_map(s, path, "a stage")) continue;
-      const auto kind = r.scalar(s, "stage", path, true);
-      if (!kind) continue;
-      if (*kind == "calibrate" || *kind == "compare") {
-        st.kind = *kind == "calibrate" ? StageKind::kCalibrate : StageKind::kCompare;
-        if (st.kind == StageKind::kCompare) {
-          r.check_keys(s, path, {"stage", "controllers", "cases"});
-          read_compare_cases(r, s, path, spec, st);
-        } else {
-          r.check_keys(s, path, {"stage", "controllers"});
-        }
-        if (!s["controllers"].IsDefined()) {
-          r.error(s, path + ".controllers", "required key 'controllers' is missing");
-        } else {
-          st.sets = r.names(s["controllers"], path + ".controllers");
-          for (std::size_t k = 0; k < st.sets.size(); ++k)
-            check_set(s["controllers"].IsSequence() ? s["controllers"][k] : s["controllers"],
-                      path + ".controllers", st.sets[k]);
-        }
-      } else if (*kind == "tune" || *kind == "tune_sequential") {
-        st.kind = *kind == "tune" ? StageKind::kTune : StageKind::kTuneSequential;
-        r.check_keys(s, path,
-                     {"stage", "from", "as", "joints", "candidate", "optimizer", "cost_on", "cases",
-                      "aggregate", "alpha", "failed_case_cost"});
-        read_tune_cases(r, s, path, spec, st);
-        if (auto c = r.scalar(s, "cost_on", path, false)) {
-          if (*c == "tuned_joints")
-            st.objective_on_tuned_joints = true;
-          else if (*c == "all_joints")
-            st.objective_on_tuned_joints = false;
-          else
-            r.error(s["cost_on"], path + ".cost_on",
-                    "unknown value '" + *c + "'; allowed: tuned_joints, all_joints");
-        }
-        if (auto f = r.scalar(s, "from", path, true)) {
-          st.from = *f;
-          check_set(s["from"], path + ".from", st.from);
-        }
-        st.output = r.scalar(s, "as", path, false).value_or("tuned");
-        if (const std::string why = file_name_problem(st.output); !why.empty())
-          r.error(s["as"].IsDefined() ? s["as"] : s, path + ".as",
-                  file_name_error("a controller set's name", why));
-        if (known_sets.count(st.output) && st.output != st.from)
-          r.error(
-              s["as"].IsDefined() ? s["as"] : s, path + ".as",
-              "controller set '" + st.output + "' already exists; name the tuned set with 'as:'");
-        known_sets.insert(st.output);
-        if (!s["joints"].IsDefined())
-          r.error(s, path + ".joints", "required key 'joints' is missing");
-        else
-          st.joints = r.names(s["joints"], path + ".joints");
-        if (st.kind == StageKind::kTune && st.joints.size() > 1)
-          r.error(s["joints"], path + ".joints",
-                  "a 'tune' stage tunes one controller on its joints together; for joint-by-joint "
-                  "tuning use stage: tune_sequential");
-        const YAML::Node cand = s["candidate"];
-        if (!cand.IsDefined()) {
-          r.error(s, path + ".candidate", "required key 'candidate' is missing");
-        } else {
-          st.candidate = r.component(cand, path + ".candidate", {"search", "seed_from_baseline"});
-          if (cand.IsMap()) {
-            if (auto b = r.number<bool>(cand, "seed_from_baseline", path + ".candidate", false,
-                                        "true or false"))
-              st.seed_from_baseline = *b;
-            const YAML::Node search = cand["search"];
-            const std::string spath = path + ".candidate.search";
-            if (!search.IsDefined()) {
-              r.error(cand, spath, "required key 'search' is missing (parameter: [lower, upper])");
-            } else if (r.expect_map(search, spath, "parameter ranges")) {
-              for (auto it = search.begin(); it != search.end(); ++it) {
-                SearchParamSpec p;
-                p.name = it->first.Scalar();
-                p.mark = mark_of(it->second, file);
-                const std::string ppath = spath + "." + p.name;
-                const YAML::Node range = it->second;
-                const bool shape_ok =
-                    range.IsSequence() && (range.size() == 2 || range.size() == 3);
-                double lo = 0, hi = 0;
-                if (!shape_ok || !YAML::convert<double>::decode(range[0], lo) ||
-                    !YAML::convert<double>::decode(range[1], hi)) {
-                  r.error(range, ppath,
-                          "expected [lower, upper] or [lower, upper, log], found " + render(range));
-                  continue;
-                }
-                if (range.size() == 3) {
-                  const std::string scale = range[2].Scalar();
-                  if (scale == "log")
-                    p.log = true;
-                  else if (scale != "linear")
-                    r.error(range[2], ppath, "unknown scale '" + scale + "'; allowed: linear, log");
-                }
-                p.lower = lo;
-                p.upper = hi;
-                if (!std::isfinite(lo) || !std::isfinite(hi))
-                  r.error(range, ppath,
-                          "range " + render(range) +
-                              " has a bound that is not a finite number; a search needs a box");
-                else if (!(lo < hi))
-                  r.error(range, ppath,
-                          "empty range " + render(range) +
-                              "; the lower bound must be below the upper bound");
-                else if (p.log && lo <= 0)
-                  r.error(range, ppath,
-                          "log range " + render(range) + " needs a positive lower bound");
-                st.search.push_back(p);
-              }
-              if (search.size() == 0) r.error(search, spath, "the search block is empty");
-            }
-          }
-        }
-        const YAML::Node opt = s["optimizer"];
-        if (!opt.IsDefined()) {
-          r.error(s, path + ".optimizer", "required key 'optimizer' is missing");
-        } else {
-          st.optimizer = r.component(opt, path + ".optimizer", {"evaluations", "batch"});
-          if (opt.IsMap()) {
-            if (auto n = r.number<std::int64_t>(opt, "evaluations", path + ".optimizer", false,
-                                                "an integer")) {
-              if (*n < 1)
-                r.error(opt["evaluations"], path + ".optimizer.evaluations",
-                        "value " + std::to_string(*n) + " is out of range; allowed: >= 1");
-              st.evaluations = *n;
-            }
-            if (auto q = r.number<std::int64_t>(opt, "batch", path + ".optimizer", false,
-                                                "an integer")) {
-              if (*q < 1)
-                r.error(opt["batch"], path + ".optimizer.batch",
-                        "value " + std::to_string(*q) + " is out of range; allowed: >= 1");
-              st.batch = *q;
-            }
-          }
-        }
-      } else {
-        r.error(
-            s["stage"], path + ".stage",
-            "unknown stage '" + *kind + "'; allowed: calibrate, tune, tune_sequential, compare");
-        continue;
-      }
-      spec.study.push_back(std::move(st));
-    }
+    return;
   }
-  if (!r.problems.empty()) throw InputError(r.problems);
+  if (!study.IsSequence()) {
+    r.error(study, "study", "expected a list of stages, found " + render(study));
+    return;
+  }
+  StudyReader in{r, spec, {}};
+  for (const auto& s : spec.controllers) in.known_sets.insert(s.name);
+  for (std::size_t i = 0; i < study.size(); ++i)
+    if (auto st = read_stage(in, study[i], "study[" + std::to_string(i) + "]"))
+      spec.study.push_back(std::move(*st));
+}
+
+// Numbers the stages' trial factories: 0 is the spec's plant, then every stage's cases in order.
+void number_case_factories(Spec& spec) {
   std::size_t next_factory = 1;
   for (auto& st : spec.study) {
     st.first_case_factory = next_factory;
     next_factory += st.cases.size();
   }
+}
+
+}  // namespace
+
+Spec load_spec(const fs::path& file_in) {
+  Spec spec;
+  const YAML::Node root = read_document(file_in, spec);
+  SpecReader r(file_in.string());
+  read_header(r, root, spec);
+  read_plant_objective_episode(r, root, spec);
+  read_controller_sets(r, root, spec);
+  read_study(r, root, spec);
+  if (!r.problems.empty()) throw InputError(r.problems);
+  number_case_factories(spec);
   return spec;
 }
 
