@@ -11,6 +11,7 @@
 #include "comparable_summary.hpp"
 #include "spec/spec.hpp"
 #include "store/journal.hpp"
+#include "study_runner.hpp"
 #include "test_support.hpp"
 
 namespace simtune {
@@ -47,19 +48,7 @@ nlohmann::json comparable(const nlohmann::json& s) { return testing::comparable_
 
 nlohmann::json run_study(const std::string& text, const std::filesystem::path& dir,
                          std::size_t jobs, bool resume = false) {
-  testing::TempDir spec_dir;
-  // The spec hash is of the file's bytes, so the same text gives the same hash wherever it is.
-  const auto file = spec_dir.write("study.yaml", text);
-  auto registry = testing::test_and_first_party_registry();
-  Spec spec = load_spec(file);
-  validate_spec(spec, *registry);
-  RunOptions o;
-  o.out_dir = dir;
-  o.jobs = jobs;
-  o.resume = resume;
-  o.progress = false;
-  Study study(spec, *registry, o);
-  return study.run();
+  return testing::run_study_text(text, dir, jobs, resume);
 }
 
 TEST(Study, TuneAndCompareWritesSummaryJournalAndTraces) {

@@ -362,7 +362,8 @@ int cmd_run(const GlobalOptions& g, const std::string& spec_file, const std::str
                     << t.str();
         }
     }
-    if (st["stage"] == "tune" || st["stage"] == "tune_sequential") {
+    if (st["stage"] == "tune" || st["stage"] == "tune_sequential" ||
+        st["stage"] == "tune_coupled") {
       Table t;
       t.header = {"joint", "best J", "trial", "failures", "best parameters"};
       t.right_align = {false, true, true, true, false};

@@ -32,7 +32,7 @@ EXIT_OK, EXIT_PARTIAL, EXIT_BAD_INPUT, EXIT_NO_MATPLOTLIB = 0, 1, 2, 3
 
 # The study's load-bearing joints ([STUDY] in docs/sources.md): the paper plots these three.
 STUDY_JOINTS = ["shoulder_pan", "shoulder_lift", "elbow"]
-TUNE_STAGES = ("tune", "tune_sequential")
+TUNE_STAGES = ("tune", "tune_sequential", "tune_coupled")
 # Lines longer than this are reduced to a min/max envelope before plotting: keeps peaks, keeps the
 # SVG files small.
 MAX_PLOT_POINTS = 4000
@@ -712,7 +712,7 @@ def stage_section(stage):
     index, kind = stage.get("index", "?"), stage.get("stage", "?")
     lines.append(f"### Stage {index}: {kind}")
     lines.append("")
-    if kind == "tune_sequential" and isinstance(stage.get("joints"), list):
+    if kind in TUNE_STAGES and isinstance(stage.get("joints"), list):
         rows = []
         for j in stage["joints"]:
             rows.append([j.get("joint", "?"), j.get("best_cost"), j.get("trials"),

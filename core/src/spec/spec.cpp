@@ -21,6 +21,8 @@ const char* to_string(StageKind kind) {
       return "tune";
     case StageKind::kTuneSequential:
       return "tune_sequential";
+    case StageKind::kTuneCoupled:
+      return "tune_coupled";
     case StageKind::kCompare:
       return "compare";
   }
@@ -307,6 +309,25 @@ std::vector<PlantCase> read_case_source(SpecReader& r, const YAML::Node& node,
     out.push_back(std::move(pc));
   }
   return out;
+}
+
+// A tune_coupled stage puts one candidate on each of its joints, all in one search space: it
+// needs two joints or more, each named once (a joint named twice would get two candidates).
+void check_coupled_joints(SpecReader& r, const YAML::Node& s, const std::string& path,
+                          const std::vector<std::string>& joints) {
+  const YAML::Node at = s["joints"].IsDefined() ? s["joints"] : s;
+  if (s["joints"].IsDefined() && joints.size() < 2)
+    r.error(at, path + ".joints",
+            "a 'tune_coupled' stage tunes one candidate per joint in one search space and needs "
+            "at least two joints, found " +
+                std::to_string(joints.size()) + "; for one joint use stage: tune");
+  std::set<std::string> seen;
+  for (const auto& j : joints)
+    if (!seen.insert(j).second)
+      r.error(at, path + ".joints",
+              "joint '" + j +
+                  "' is named twice; a 'tune_coupled' stage puts one candidate on "
+                  "each joint");
 }
 
 // A tune stage's `cases:`, `aggregate:`, `alpha:` and `failed_case_cost:`, checked together.
@@ -713,7 +734,8 @@ void read_optimizer(SpecReader& r, const YAML::Node& s, StageSpec& st) {
   read_optimizer_count(r, opt, path, "batch", st.batch);
 }
 
-// stage: tune (one controller on its joints) and stage: tune_sequential (joint by joint).
+// stage: tune (one controller on its joints), stage: tune_sequential (joint by joint) and
+// stage: tune_coupled (one candidate per joint, in one search space).
 void read_tune_stage(StudyReader& in, const YAML::Node& s, StageSpec& st) {
   SpecReader& r = in.r;
   const std::string& path = st.key_path;
@@ -730,7 +752,9 @@ void read_tune_stage(StudyReader& in, const YAML::Node& s, StageSpec& st) {
   if (st.kind == StageKind::kTune && st.joints.size() > 1)
     r.error(s["joints"], path + ".joints",
             "a 'tune' stage tunes one controller on its joints together; for joint-by-joint "
-            "tuning use stage: tune_sequential");
+            "tuning use stage: tune_sequential, for one candidate per joint in one search space "
+            "stage: tune_coupled");
+  if (st.kind == StageKind::kTuneCoupled) check_coupled_joints(r, s, path, st.joints);
   read_candidate(r, s, st);
   read_optimizer(r, s, st);
 }
@@ -745,6 +769,7 @@ constexpr StageKindReader kStageKinds[] = {
     {"calibrate", StageKind::kCalibrate, read_calibrate_stage},
     {"tune", StageKind::kTune, read_tune_stage},
     {"tune_sequential", StageKind::kTuneSequential, read_tune_stage},
+    {"tune_coupled", StageKind::kTuneCoupled, read_tune_stage},
     {"compare", StageKind::kCompare, read_compare_stage},
 };
 
@@ -1003,7 +1028,7 @@ void check_held_out_cases(const Spec& spec, std::vector<Diagnostic>& problems) {
   };
   std::vector<Training> training;
   for (const auto& st : spec.study) {
-    const bool tunes = st.kind == StageKind::kTune || st.kind == StageKind::kTuneSequential;
+    const bool tunes = is_tune_stage(st.kind);
     if (tunes && st.cases.empty())
       training.push_back({to_json(spec.plant.params),
                           "the spec's plant (" + st.key_path + " tunes on it: it has no cases)"});
@@ -1042,7 +1067,7 @@ void validate_spec(Spec& spec, const Registry& registry) {
       validate_component(e.component, SIMTUNE_KIND_CONTROLLER, registry, spec.dir, problems);
   bool needs_objective = false;
   for (auto& st : spec.study) {
-    if (st.kind == StageKind::kTune || st.kind == StageKind::kTuneSequential) {
+    if (is_tune_stage(st.kind)) {
       validate_component(st.candidate, SIMTUNE_KIND_CONTROLLER, registry, spec.dir, problems);
       validate_component(st.optimizer, SIMTUNE_KIND_OPTIMIZER, registry, spec.dir, problems);
       if (st.candidate.record) {

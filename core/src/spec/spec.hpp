@@ -58,7 +58,13 @@ struct PlantCase : CaseSpec {
   std::int64_t seeds = 1;
 };
 
-enum class StageKind { kCalibrate, kTune, kTuneSequential, kCompare };
+// tune: one candidate over the stage's joint; tune_sequential: joint by joint, each from the
+// previous best; tune_coupled: one candidate per joint, all their parameters in one search space.
+enum class StageKind { kCalibrate, kTune, kTuneSequential, kTuneCoupled, kCompare };
+// The stages that tune a candidate (and so need a candidate, an optimizer and an objective).
+constexpr bool is_tune_stage(StageKind k) {
+  return k == StageKind::kTune || k == StageKind::kTuneSequential || k == StageKind::kTuneCoupled;
+}
 
 // How a multi-case tune stage turns a candidate's per-episode costs into the one the optimiser
 // sees: their mean, their maximum, or their CVaR at level alpha (the mean of the worst

@@ -34,6 +34,8 @@ Study::Study(const Spec& spec, const Registry& registry, RunOptions options)
         problems.push_back({st.mark, st.key_path + ".joints",
                             "unknown joint '" + j + "'; the plant's joints are: " + known});
       }
+  for (std::size_t i = 0; i < spec_.study.size(); ++i)
+    if (is_tune_stage(spec_.study[i].kind)) check_optimizer_fits(registry_, spec_, i, problems);
   if (!problems.empty()) throw InputError(std::move(problems));
 }
 
@@ -111,6 +113,7 @@ nlohmann::json Study::run_stage(std::size_t index) {
       break;
     case StageKind::kTune:
     case StageKind::kTuneSequential:
+    case StageKind::kTuneCoupled:
       result = run_tune_stage(context, state_);
       break;
     case StageKind::kCompare:

@@ -49,6 +49,9 @@ SIMTUNE_API Calibration calibrate_controller(const TrialFactory& factory,
 // One joint group of a tune stage as the study evaluates it: the candidate's parameters seeded
 // from the controller it replaces (init.kp/ki/kd from its linear gains), the search space with
 // the candidate's own values as the first guess.
+// A tune_coupled stage's candidate is one such candidate per joint (`parts`, in the stage's
+// order); its space is theirs concatenated, dimensions named "<joint>.<parameter>", and `seeded`
+// maps each joint to its gains.
 struct TuningCandidate {
   std::string label;  // "shoulder_lift", or joints joined by '+'
   std::vector<std::string> joints;
@@ -57,6 +60,7 @@ struct TuningCandidate {
   nlohmann::json seeded;  // the gains seeded, {} when none
   std::vector<Dimension> dims;
   SearchSpace space;
+  std::vector<TuningCandidate> parts;  // tune_coupled: one per joint; empty otherwise
 };
 SIMTUNE_API TuningCandidate prepare_candidate(const TrialFactory& factory, const StageSpec& stage,
                                               const ResolvedSet& current,
@@ -67,6 +71,18 @@ SIMTUNE_API ResolvedController candidate_controller(const TuningCandidate& candi
                                                     const StageSpec& stage,
                                                     std::span<const double> physical,
                                                     std::string* invalid);
+// The controllers a candidate places at a physical point: the candidate itself, or for a
+// tune_coupled candidate one per joint, each given its own slice of the point.
+SIMTUNE_API std::vector<ResolvedController> candidate_controllers(const TuningCandidate& candidate,
+                                                                  const StageSpec& stage,
+                                                                  std::span<const double> physical,
+                                                                  std::string* invalid);
+// Check time: builds the stage's optimizer and begins it on a space of the stage's dimensions
+// (a tune_coupled stage's: every search parameter once per joint) and budget, so that an
+// optimizer that cannot search that space (a Sobol' design beyond its dimensions, an initial
+// design above the budget) is an error with the optimizer's line before anything runs.
+SIMTUNE_API void check_optimizer_fits(const Registry& registry, const Spec& spec,
+                                      std::size_t stage_index, std::vector<Diagnostic>& problems);
 
 class SIMTUNE_API Study {
  public:

@@ -1,7 +1,8 @@
-// The tune and tune_sequential stages. For each group of joints (a tune stage's joints together,
-// tune_sequential's one at a time, each starting from the previous best) the candidate takes the
-// group over from the set being tuned; the optimiser asks in batches, the executor evaluates,
-// every trial is journaled before the optimiser is told, and the best point is kept.
+// The tune, tune_sequential and tune_coupled stages. For each group of joints (a tune stage's
+// joint, tune_sequential's one at a time, each starting from the previous best; tune_coupled's all
+// together, one candidate per joint in one search space) the candidate takes the group over from
+// the set being tuned; the optimiser asks in batches, the executor evaluates, every trial is
+// journaled before the optimiser is told, and the best point is kept.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -59,7 +60,7 @@ auto call_optimizer(const std::string& name, const char* call, Call&& f) -> decl
 // The joints one optimiser run tunes together.
 std::vector<std::vector<std::string>> tuning_groups(const StageSpec& stage) {
   std::vector<std::vector<std::string>> groups;
-  if (stage.kind == StageKind::kTune)
+  if (stage.kind == StageKind::kTune || stage.kind == StageKind::kTuneCoupled)
     groups.push_back(stage.joints);
   else
     for (const auto& j : stage.joints) groups.push_back({j});
@@ -94,6 +95,51 @@ struct Tally {
   }
 };
 
+// The stage's optimizer, begun on `space` with the stage's budget; its parameter and input errors
+// become diagnostics at the optimizer's line.
+Instance<Optimizer> begin_optimizer(const Registry& registry, const Spec& spec,
+                                    std::size_t stage_index, const StageSpec& stage,
+                                    const SearchSpace& space, const std::string& label) {
+  const std::string& name = stage.optimizer.plugin;
+  auto optimizer = call_optimizer(name, "could not be built", [&] {
+    return registry.create<Optimizer>(*stage.optimizer.record, stage.optimizer.params);
+  });
+  // A coupled stage's dimension is the user's search block times the joints: say so.
+  std::string coupled;
+  if (stage.kind == StageKind::kTuneCoupled)
+    coupled = " (a tune_coupled stage searches " + std::to_string(stage.search.size()) +
+              " parameters x " + std::to_string(stage.joints.size()) +
+              " joints = " + std::to_string(space.size()) + " dimensions)";
+  try {
+    call_optimizer(name, "begin", [&] {
+      optimizer->begin(space, static_cast<std::size_t>(stage.evaluations),
+                       derive_seed(spec.seed, {stage_index, hash_name(label), 7}));
+    });
+  } catch (const ParameterError& e) {
+    throw InputError(
+        {{stage.optimizer.mark, stage.optimizer.key_path + "." + e.key(), e.what() + coupled}});
+  } catch (const InputError& e) {
+    std::vector<Diagnostic> ds;
+    for (auto d : e.diagnostics()) {
+      if (d.mark.line == 0) d.mark = stage.optimizer.mark;
+      d.key_path = stage.key_path + "." + d.key_path;
+      d.message += coupled;
+      ds.push_back(d);
+    }
+    throw InputError(ds);
+  }
+  return optimizer;
+}
+
+// The names of a stage's search dimensions: the search block's, or for tune_coupled the search
+// block once per joint, "<joint>.<parameter>".
+std::vector<Dimension> search_dimensions(const StageSpec& stage, const std::string& joint_prefix) {
+  std::vector<Dimension> dims;
+  for (const auto& p : stage.search)
+    dims.push_back({joint_prefix + p.name, p.lower, p.upper, p.log});
+  return dims;
+}
+
 class TuneStage {
  public:
   TuneStage(const StageContext& ctx, ResolvedSet start)
@@ -103,7 +149,6 @@ class TuneStage {
         current_(std::move(start)),
         episodes_(case_episodes(ctx.stage)) {
     current_.name = stage_.output;
-    for (const auto& p : stage_.search) dims_.push_back({p.name, p.lower, p.upper, p.log});
   }
 
   [[nodiscard]] bool failed() const { return failed_; }
@@ -130,34 +175,10 @@ class TuneStage {
   }
 
  private:
-  Instance<Optimizer> start_optimizer(const SearchSpace& space, const TuningCandidate& t) const {
-    const std::string& name = stage_.optimizer.plugin;
-    auto optimizer = call_optimizer(name, "could not be built", [&] {
-      return ctx_.registry.create<Optimizer>(*stage_.optimizer.record, stage_.optimizer.params);
-    });
-    try {
-      call_optimizer(name, "begin", [&] {
-        optimizer->begin(space, static_cast<std::size_t>(stage_.evaluations),
-                         derive_seed(ctx_.spec.seed, {ctx_.index, hash_name(t.label), 7}));
-      });
-    } catch (const ParameterError& e) {
-      throw InputError(
-          {{stage_.optimizer.mark, stage_.optimizer.key_path + "." + e.key(), e.what()}});
-    } catch (const InputError& e) {
-      std::vector<Diagnostic> ds;
-      for (auto d : e.diagnostics()) {
-        if (d.mark.line == 0) d.mark = stage_.optimizer.mark;
-        d.key_path = stage_.key_path + "." + d.key_path;
-        ds.push_back(d);
-      }
-      throw InputError(ds);
-    }
-    return optimizer;
-  }
-
   nlohmann::json tune(const TuningCandidate& target) {
     const SearchSpace& space = target.space;
-    auto optimizer = start_optimizer(space, target);
+    auto optimizer =
+        begin_optimizer(ctx_.registry, ctx_.spec, ctx_.index, stage_, space, target.label);
     const std::string& optimizer_name = stage_.optimizer.plugin;
     Tally tally;
     for (std::int64_t t = 0; t < stage_.evaluations;) {
@@ -198,13 +219,15 @@ class TuneStage {
       const std::int64_t trial = first_trial + static_cast<std::int64_t>(b);
       nlohmann::json& params = batch_params[b];
       params = nlohmann::json::object();
-      for (std::size_t d = 0; d < dims_.size(); ++d) params[dims_[d].name] = ev.physical[d];
+      for (std::size_t d = 0; d < target.dims.size(); ++d)
+        params[target.dims[d].name] = ev.physical[d];
       if (auto saved = replayed(target, trial, ev.physical)) {
         ev.record = *saved;
         continue;
       }
       std::string invalid;
-      ResolvedController rc = candidate_controller(target, stage_, ev.physical, &invalid);
+      const std::vector<ResolvedController> placed =
+          candidate_controllers(target, stage_, ev.physical, &invalid);
       if (!invalid.empty()) {
         TrialResult res;
         res.outcome = Outcome::failure(FailureReason::kInvalidParameters, invalid);
@@ -216,7 +239,7 @@ class TuneStage {
       for (std::size_t e = 0; e < per_candidate; ++e) {
         TrialTask& task = tasks.emplace_back();
         task.set = current_;
-        task.set.members.push_back(rc);
+        for (const ResolvedController& rc : placed) task.set.members.push_back(rc);
         if (episodes_.empty()) {
           task.seed = episode_seed(ctx_.spec);
         } else {
@@ -307,11 +330,12 @@ class TuneStage {
     auto saved = ctx_.journal.find(static_cast<std::int64_t>(ctx_.index), target.label, trial, "",
                                    stage_.output);
     if (!saved) return saved;
-    for (std::size_t d = 0; d < dims_.size(); ++d) {
-      const double was = saved->parameters.value(dims_[d].name, std::nan(""));
+    const std::vector<Dimension>& dims = target.dims;
+    for (std::size_t d = 0; d < dims.size(); ++d) {
+      const double was = saved->parameters.value(dims[d].name, std::nan(""));
       if (!(std::abs(was - physical[d]) <= 1e-12 * std::max(1.0, std::abs(was))))
         throw RuntimeFailure("cannot resume: trial " + std::to_string(trial) + " of " +
-                             target.label + " in the journal has " + dims_[d].name + " = " +
+                             target.label + " in the journal has " + dims[d].name + " = " +
                              short_number(was) + " but the optimiser now proposes " +
                              short_number(physical[d]) +
                              " (was the journal written by another version?)");
@@ -370,14 +394,25 @@ class TuneStage {
       jr["note"] = "no feasible candidate; the joint keeps its previous controller";
       return jr;
     }
-    ResolvedController rc = candidate_controller(target, stage_, tally.best_x, nullptr);
+    std::vector<ResolvedController> placed =
+        candidate_controllers(target, stage_, tally.best_x, nullptr);
     nlohmann::json best_params = nlohmann::json::object();
-    for (std::size_t d = 0; d < dims_.size(); ++d) best_params[dims_[d].name] = tally.best_x[d];
+    for (std::size_t d = 0; d < target.dims.size(); ++d)
+      best_params[target.dims[d].name] = tally.best_x[d];
     jr["best_cost"] = tally.best;
     jr["best_trial"] = tally.best_trial;
     jr["best_parameters"] = best_params;
-    jr["parameters"] = to_json(rc.params);
-    current_.members.push_back(std::move(rc));
+    if (target.parts.empty()) {
+      jr["parameters"] = to_json(placed.front().params);
+    } else {
+      // One candidate per joint: each joint's parameters under its name.
+      jr["coupled_joints"] = target.joints;
+      nlohmann::json per_joint = nlohmann::json::object();
+      for (std::size_t k = 0; k < placed.size(); ++k)
+        per_joint[target.joints[k]] = to_json(placed[k].params);
+      jr["parameters"] = per_joint;
+    }
+    for (ResolvedController& rc : placed) current_.members.push_back(std::move(rc));
     return jr;
   }
 
@@ -398,7 +433,6 @@ class TuneStage {
   const StageContext& ctx_;
   const StageSpec& stage_;
   const PlantInfo& info_;
-  std::vector<Dimension> dims_;
   ResolvedSet current_;
   std::vector<CaseEpisode> episodes_;  // empty: the spec's plant alone
   std::size_t total_trials_ = 0;
@@ -407,11 +441,10 @@ class TuneStage {
   bool failed_ = false;
 };
 
-}  // namespace
-
-TuningCandidate prepare_candidate(const TrialFactory& factory, const StageSpec& stage,
-                                  const ResolvedSet& current,
-                                  const std::vector<std::string>& group) {
+// One candidate over `group` (a tune stage's joint, or one joint of the others).
+TuningCandidate prepare_one_candidate(const TrialFactory& factory, const StageSpec& stage,
+                                      const ResolvedSet& current,
+                                      const std::vector<std::string>& group) {
   const PlantInfo& info = factory.plant_info();
   TuningCandidate tc;
   tc.joints = group;
@@ -447,7 +480,7 @@ TuningCandidate prepare_candidate(const TrialFactory& factory, const StageSpec& 
       }
     }
   }
-  for (const auto& p : stage.search) tc.dims.push_back({p.name, p.lower, p.upper, p.log});
+  tc.dims = search_dimensions(stage, "");
   tc.space = SearchSpace(tc.dims);
   // First point: the candidate's own values (e.g. the ZN-equivalent point), clamped into the box.
   std::vector<double> guess;
@@ -456,6 +489,35 @@ TuningCandidate prepare_candidate(const TrialFactory& factory, const StageSpec& 
     guess.push_back(std::clamp(v, d.lower, d.upper));
   }
   tc.space.initial_guesses.push_back(tc.space.to_unit(guess));
+  return tc;
+}
+
+}  // namespace
+
+TuningCandidate prepare_candidate(const TrialFactory& factory, const StageSpec& stage,
+                                  const ResolvedSet& current,
+                                  const std::vector<std::string>& group) {
+  if (stage.kind != StageKind::kTuneCoupled)
+    return prepare_one_candidate(factory, stage, current, group);
+  // One candidate per joint, each seeded from the controller it replaces in `current`; the
+  // first point is every joint's own first point (unit coordinates are per dimension).
+  TuningCandidate tc;
+  tc.joints = group;
+  tc.base_params = stage.candidate.params;
+  tc.seeded = nlohmann::json::object();
+  std::vector<double> guess;
+  for (const auto& j : group) {
+    TuningCandidate part = prepare_one_candidate(factory, stage, current, {j});
+    tc.label += (tc.label.empty() ? "" : "+") + j;
+    tc.channels.insert(tc.channels.end(), part.channels.begin(), part.channels.end());
+    for (const Dimension& d : search_dimensions(stage, j + ".")) tc.dims.push_back(d);
+    const auto& g = part.space.initial_guesses.front();
+    guess.insert(guess.end(), g.begin(), g.end());
+    tc.seeded[j] = part.seeded;
+    tc.parts.push_back(std::move(part));
+  }
+  tc.space = SearchSpace(tc.dims);
+  tc.space.initial_guesses.push_back(guess);
   return tc;
 }
 
@@ -476,6 +538,43 @@ ResolvedController candidate_controller(const TuningCandidate& tc, const StageSp
     rc.params.set(tc.dims[d].name, v);
   }
   return rc;
+}
+
+std::vector<ResolvedController> candidate_controllers(const TuningCandidate& tc,
+                                                      const StageSpec& stage,
+                                                      std::span<const double> physical,
+                                                      std::string* invalid) {
+  if (tc.parts.empty()) return {candidate_controller(tc, stage, physical, invalid)};
+  std::vector<ResolvedController> out;
+  std::size_t first = 0;
+  for (const TuningCandidate& part : tc.parts) {
+    std::string why;
+    out.push_back(candidate_controller(part, stage, physical.subspan(first, part.dims.size()),
+                                       invalid ? &why : nullptr));
+    if (!why.empty()) *invalid += part.label + ": " + why;
+    first += part.dims.size();
+  }
+  return out;
+}
+
+void check_optimizer_fits(const Registry& registry, const Spec& spec, std::size_t stage_index,
+                          std::vector<Diagnostic>& problems) {
+  const StageSpec& stage = spec.study[stage_index];
+  if (!stage.optimizer.record) return;
+  std::vector<Dimension> dims;
+  if (stage.kind == StageKind::kTuneCoupled)
+    for (const auto& j : stage.joints)
+      for (const Dimension& d : search_dimensions(stage, j + ".")) dims.push_back(d);
+  else
+    dims = search_dimensions(stage, "");
+  SearchSpace space(dims);
+  // A first point, as the stage gives one (its value does not matter here).
+  space.initial_guesses.emplace_back(dims.size(), 0.5);
+  try {
+    (void)begin_optimizer(registry, spec, stage_index, stage, space, "check");
+  } catch (const InputError& e) {
+    for (const auto& d : e.diagnostics()) problems.push_back(d);
+  }
 }
 
 nlohmann::json run_tune_stage(const StageContext& ctx, StudyState& state) {
