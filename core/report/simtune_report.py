@@ -405,6 +405,9 @@ def plot_cost_vs_iteration(figures, runs):
     fig, axes = plt.subplots(rows, cols, figsize=(4.6 * cols, 3.4 * rows), squeeze=False)
     for ax in axes.flat[n:]:
         ax.set_visible(False)
+    # With several tuned sets (e.g. sequential and coupled tuning in one spec), each panel says
+    # which set it tunes.
+    sets = {run[0].get("controller_set") for run in runs.values() if run}
     for ax, ((stage_index, stage, joint), run) in zip(axes.flat, runs.items()):
         iterations = list(range(1, len(run) + 1))
         costs = [t["cost"] if t["ok"] else None for t in run]
@@ -424,6 +427,10 @@ def plot_cost_vs_iteration(figures, runs):
                     markeredgewidth=2, transform=ax.get_xaxis_transform(), clip_on=False,
                     label=f"failed ({len(failed)})")
         title = joint or f"stage {stage_index}"
+        if "+" in title:  # one search over several joints (tune, tune_coupled)
+            title = f"{title.count('+') + 1} joints together"
+        if len(sets) > 1 and run[0].get("controller_set"):
+            title = f"{run[0]['controller_set']}: {title}"
         if by:
             title += f" (best {fmt(by[-1])})"
         ax.set_title(title, fontsize=10)
