@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <map>
 #include <set>
+#include <vector>
 
 #include "comparable_summary.hpp"
 #include "spec/spec.hpp"
@@ -56,6 +58,27 @@ Spec load(const std::string& text, testing::TempDir& dir, const Registry& regist
 nlohmann::json run_study(const std::string& text, const std::filesystem::path& out,
                          std::size_t jobs, bool resume = false) {
   return testing::run_study_text(text, out, jobs, resume);
+}
+
+// The rows of a query on a run's journal, every column as text (as any SQLite client reads it).
+std::vector<std::vector<std::string>> journal_rows(const std::filesystem::path& run,
+                                                   const char* sql) {
+  std::vector<std::vector<std::string>> rows;
+  sqlite3* db = nullptr;
+  EXPECT_EQ(sqlite3_open_v2((run / "journal.sqlite").c_str(), &db, SQLITE_OPEN_READONLY, nullptr),
+            SQLITE_OK);
+  sqlite3_stmt* q = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(db, sql, -1, &q, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+  while (q && sqlite3_step(q) == SQLITE_ROW) {
+    auto& row = rows.emplace_back();
+    for (int c = 0; c < sqlite3_column_count(q); ++c) {
+      const unsigned char* t = sqlite3_column_text(q, c);
+      row.emplace_back(t ? reinterpret_cast<const char*>(t) : "");
+    }
+  }
+  sqlite3_finalize(q);
+  sqlite3_close(db);
+  return rows;
 }
 
 TEST(CoupledTune, EachJointGetsItsOwnSliceAndReachesItsOwnKnownOptimum) {
@@ -113,21 +136,12 @@ study:
   std::set<std::string> names;
   for (const auto& [k, v] : group["best_parameters"].items()) names.insert(k);
   EXPECT_EQ(names, (std::set<std::string>{"c.kp", "c.kd", "a.kp", "a.kd", "b.kp", "b.kd"}));
-  sqlite3* db = nullptr;
-  ASSERT_EQ(sqlite3_open_v2((out.path() / "run" / "journal.sqlite").c_str(), &db,
-                            SQLITE_OPEN_READONLY, nullptr),
-            SQLITE_OK);
-  sqlite3_stmt* q = nullptr;
-  ASSERT_EQ(sqlite3_prepare_v2(db,
-                               "SELECT joint, parameters FROM trials WHERE stage = 'tune_coupled' "
-                               "ORDER BY trial",
-                               -1, &q, nullptr),
-            SQLITE_OK);
   int rows = 0;
-  while (sqlite3_step(q) == SQLITE_ROW) {
-    EXPECT_STREQ(reinterpret_cast<const char*>(sqlite3_column_text(q, 0)), "c+a+b");
-    const auto params =
-        nlohmann::json::parse(reinterpret_cast<const char*>(sqlite3_column_text(q, 1)));
+  for (const auto& row : journal_rows(out.path() / "run",
+                                      "SELECT joint, parameters FROM trials WHERE stage = "
+                                      "'tune_coupled' ORDER BY trial")) {
+    EXPECT_EQ(row[0], "c+a+b");
+    const auto params = nlohmann::json::parse(row[1]);
     EXPECT_EQ(params.size(), 6u) << params;
     if (rows == 0)  // the first point: the candidate's own values on every joint
       for (const char* j : {"a", "b", "c"}) {
@@ -136,8 +150,6 @@ study:
       }
     ++rows;
   }
-  sqlite3_finalize(q);
-  sqlite3_close(db);
   EXPECT_EQ(rows, 4);
   EXPECT_EQ(s["sets"]["tuned"].size(), 3u) << "the baseline drives nothing and leaves the set";
 }
@@ -189,6 +201,46 @@ TEST(CoupledTune, SameResultsWhateverTheThreadCountAndAfterResume) {
   std::filesystem::remove(dir / "summary.json");
   const auto resumed = testing::comparable_summary(run_study(text, dir, 1, /*resume=*/true));
   EXPECT_EQ(one, resumed);
+}
+
+// With cases: every coupled candidate on each case, the mean to the optimiser, each case journaled;
+// the per-joint optimum is the same on both cases (the tail after 3 s is below 1e-5 of J), so the
+// search still finds kp = 1/sqrt(q) per joint; the same numbers on one thread and on two.
+TEST(CoupledTune, OnEveryCaseTheMeanToTheOptimiserSameForAnyJobs) {
+  const std::string text = integrators_spec(R"(  - stage: tune_coupled
+    from: baseline
+    joints: [a, b]
+    cases: {grid: {duration: [3.0, 5.0]}}
+    aggregate: mean
+    candidate: {plugin: test.pd, search: {kp: [0.5, 50.0, log]}}
+    optimizer: {plugin: nlopt, evaluations: 40}
+)");
+  testing::TempDir out;
+  const auto one = run_study(text, out.path() / "one", 1);
+  const auto two = run_study(text, out.path() / "two", 2);
+  EXPECT_EQ(testing::comparable_summary(one), testing::comparable_summary(two));
+  const auto& best = one["stages"][0]["joints"][0]["best_parameters"];
+  EXPECT_NEAR(best["a.kp"].get<double>(), 2.0, 0.05 * 2.0) << best;
+  EXPECT_NEAR(best["b.kp"].get<double>(), 10.0, 0.05 * 10.0) << best;
+
+  std::map<std::int64_t, std::vector<double>> case_costs;
+  std::map<std::int64_t, double> aggregate;
+  for (const auto& row : journal_rows(out.path() / "one",
+                                      "SELECT trial, case_name, cost FROM trials WHERE stage = "
+                                      "'tune_coupled' AND ok = 1 ORDER BY id")) {
+    const std::int64_t trial = std::stoll(row[0]);
+    if (row[1].empty())
+      aggregate[trial] = std::stod(row[2]);
+    else
+      case_costs[trial].push_back(std::stod(row[2]));
+  }
+  ASSERT_EQ(aggregate.size(), 40u);
+  for (const auto& [trial, cost] : aggregate) {
+    ASSERT_EQ(case_costs[trial].size(), 2u) << "trial " << trial;
+    // (SQLite's text of a real has 15 significant digits.)
+    EXPECT_NEAR(cost, (case_costs[trial][0] + case_costs[trial][1]) / 2, 1e-12 * cost)
+        << "trial " << trial;
+  }
 }
 
 // The first error that loading, validating and the Study's checks find in `text`.
