@@ -380,7 +380,9 @@ int cmd_run(const GlobalOptions& g, const std::string& spec_file, const std::str
       }
       std::cout << "\nTuning (" << st["candidate"].get<std::string>() << " with "
                 << st["optimizer"].get<std::string>() << ", " << st["evaluations"].get<int>()
-                << " evaluations per joint):\n"
+                << (st["stage"] == "tune_coupled" ? " evaluations of one search over the joints"
+                                                  : " evaluations per joint")
+                << ", set " << st["as"].get<std::string>() << "):\n"
                 << t.str();
     }
   }
