@@ -48,8 +48,13 @@ StudyStageProblem::StudyStageProblem(const Parameters& params) {
     const bool tune = kind == StageKind::kTune || kind == StageKind::kTuneSequential;
     if (wanted < 0 ? tune && !found : static_cast<std::int64_t>(i) == wanted) {
       if (!tune)
-        throw ParameterError("stage", "study[" + std::to_string(i) + "] of '" + file +
-                                          "' is not a tune or tune_sequential stage");
+        throw ParameterError(
+            "stage", "study[" + std::to_string(i) + "] of '" + file +
+                         "' is not a tune or tune_sequential stage" +
+                         (kind == StageKind::kTuneCoupled
+                              ? " (a tune_coupled stage searches several joints at once; this "
+                                "problem is one joint's search)"
+                              : ""));
       found = i;
     }
   }
