@@ -57,10 +57,10 @@ std::string file_safe(const std::string& name) {
 }
 
 // The bench's own result of (case, set, seed index 0), from its summary.
-const nlohmann::json* bench_result(const nlohmann::json& summary, const std::string& case_name,
-                                   const std::string& set) {
-  for (const auto& r : summary["results"])
-    if (r["case"] == case_name && r["controller_set"] == set && r["seed_index"] == 0) return &r;
+const CaseEpisodeSummary* bench_result(const BenchSummary& summary, const std::string& case_name,
+                                       const std::string& set) {
+  for (const auto& r : summary.results)
+    if (r.case_name == case_name && r.controller_set == set && r.seed_index == 0) return &r;
   return nullptr;
 }
 
@@ -68,7 +68,7 @@ const nlohmann::json* bench_result(const nlohmann::json& summary, const std::str
 
 void record_bench_traces(const Suite& suite, const std::vector<BenchEntry>& entries,
                          const Registry& registry, const std::vector<std::size_t>& cases,
-                         const fs::path& out_dir, const nlohmann::json& summary, std::size_t jobs) {
+                         const fs::path& out_dir, const BenchSummary& summary, std::size_t jobs) {
   if (cases.empty()) return;
   const std::vector<Spec> specs = suite_case_specs(suite);
   std::vector<std::unique_ptr<TrialFactory>> factories;  // one per selected case
@@ -102,14 +102,12 @@ void record_bench_traces(const Suite& suite, const std::vector<BenchEntry>& entr
                        {"cost", o.ok ? nlohmann::json(o.cost) : nlohmann::json(nullptr)},
                        {"reason", to_string(o.reason)},
                        {"message", o.message}};
-      if (const nlohmann::json* r = bench_result(summary, sc.name, set)) {
-        const bool same =
-            (*r)["ok"] == o.ok &&
-            (!o.ok || ((*r)["cost"].is_number() && (*r)["cost"].get<double>() == o.cost));
+      if (const CaseEpisodeSummary* r = bench_result(summary, sc.name, set)) {
+        const bool same = r->ok == o.ok && (!o.ok || (r->cost && *r->cost == o.cost));
         if (!same)
           std::cerr << "warning: the traced episode of case " << cases[k] << " (" << sc.name
                     << "), set " << set << " gave " << outcomes[set].dump() << ", the bench gave "
-                    << r->dump()
+                    << nlohmann::json(*r).dump()
                     << ": a plugin is not deterministic, or the bench lost that trial\n";
       }
     }

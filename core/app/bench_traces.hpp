@@ -21,7 +21,7 @@ std::vector<std::size_t> select_trace_cases(const Suite& suite,
 // deterministic, so either a plugin is not, or the bench's trial was lost (a crashed MPI worker).
 void record_bench_traces(const Suite& suite, const std::vector<BenchEntry>& entries,
                          const Registry& registry, const std::vector<std::size_t>& cases,
-                         const std::filesystem::path& out_dir, const nlohmann::json& summary,
+                         const std::filesystem::path& out_dir, const BenchSummary& summary,
                          std::size_t jobs);
 
 }  // namespace simtune::cli

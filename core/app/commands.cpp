@@ -226,19 +226,22 @@ bool prepare(const GlobalOptions& g, const std::string& spec_file, Registry& reg
   return true;
 }
 
-void print_compare_table(const nlohmann::json& compare) {
-  if (!compare.is_object() || compare.empty()) return;
+// The latest compare result of every set, `order` first (the last compare stage's sets, so the
+// change column reads its second set against its first, the stage's baseline).
+void print_compare_table(const std::map<std::string, EpisodeSummary>& compare,
+                         const std::vector<std::string>& order) {
+  if (compare.empty()) return;
   std::vector<std::string> sets;
-  for (const auto& [name, _] : compare.items()) sets.push_back(name);
-  // Put "baseline" first if present, so the change column reads tuned vs baseline.
-  std::stable_partition(sets.begin(), sets.end(),
-                        [](const std::string& s) { return s == "baseline"; });
+  for (const auto& name : order)
+    if (compare.count(name) && std::find(sets.begin(), sets.end(), name) == sets.end())
+      sets.push_back(name);
+  for (const auto& [name, _] : compare)
+    if (std::find(sets.begin(), sets.end(), name) == sets.end()) sets.push_back(name);
   std::vector<std::string> rows;
   for (const auto& s : sets)
-    if (compare[s].contains("metrics"))
-      for (const auto& [k, _] : compare[s]["metrics"].items())
-        if (k.rfind("cost.", 0) == 0 && std::find(rows.begin(), rows.end(), k) == rows.end())
-          rows.push_back(k);
+    for (const auto& [k, _] : compare.at(s).metrics.items())
+      if (k.rfind("cost.", 0) == 0 && std::find(rows.begin(), rows.end(), k) == rows.end())
+        rows.push_back(k);
   Table t;
   t.header = {"J"};
   for (const auto& s : sets) t.header.push_back(s);
@@ -246,9 +249,9 @@ void print_compare_table(const nlohmann::json& compare) {
   t.right_align = std::vector<bool>(t.header.size(), true);
   t.right_align[0] = false;
   auto value = [&](const std::string& set, const std::string& row) {
-    const auto& e = compare[set];
-    if (row == "total") return e["cost"].is_number() ? e["cost"].get<double>() : std::nan("");
-    const auto& m = e["metrics"];
+    const EpisodeSummary& e = compare.at(set);
+    if (row == "total") return e.cost.value_or(std::nan(""));
+    const auto& m = e.metrics;
     return m.contains(row) && m[row].is_number() ? m[row].get<double>() : std::nan("");
   };
   rows.push_back("total");
@@ -264,6 +267,52 @@ void print_compare_table(const nlohmann::json& compare) {
   std::cout << "\nCost J per joint (" << sets[0] << (sets.size() >= 2 ? " vs " + sets[1] : "")
             << "):\n"
             << t.str();
+}
+
+// What `simtune run` prints of its summary: calibration tables, tuning results, the compare table.
+void print_run_summary(const RunSummary& summary, const fs::path& out_dir) {
+  std::vector<std::string> compare_order;
+  for (const StageResult& st : summary.stages) {
+    if (const auto* cal = std::get_if<CalibrateStageSummary>(&st.body))
+      for (const auto& [set, members] : cal->results)
+        for (const CalibrationSummary& m : members) {
+          const auto& rep = m.report;
+          if (!rep.is_object() || !rep.contains("table")) continue;
+          const Table t = report_table(rep["table"]);
+          if (t.header.empty()) continue;
+          std::cout << "\nCalibration of " << set << " (" << m.plugin << "):\n" << t.str();
+        }
+    if (const auto* tune = std::get_if<TuneStageSummary>(&st.body)) {
+      Table t;
+      t.header = {"joint", "best J", "trial", "failures", "best parameters"};
+      t.right_align = {false, true, true, true, false};
+      for (const TunedGroupSummary& j : tune->joints) {
+        std::string params;
+        for (const auto& [k, v] : j.best_parameters)
+          params += (params.empty() ? "" : ", ") + k + "=" + format_number(v, 4);
+        t.rows.push_back({j.joint, j.best_cost ? format_number(*j.best_cost) : "-",
+                          j.best_trial ? std::to_string(*j.best_trial + 1) : "-",
+                          std::to_string(j.failures), params});
+      }
+      std::cout << "\nTuning (" << tune->candidate << " with " << tune->optimizer << ", "
+                << tune->evaluations
+                << (st.stage == "tune_coupled" ? " evaluations of one search over the joints"
+                                               : " evaluations per joint")
+                << ", set " << tune->as << "):\n"
+                << t.str();
+    }
+    if (const auto* compare = std::get_if<CompareStageSummary>(&st.body))
+      compare_order = compare->controllers;
+  }
+  print_compare_table(summary.compare, compare_order);
+  const std::int64_t calibration_episodes = summary.calibration_episodes.value_or(0);
+  std::cout << "\n"
+            << summary.trials << " trials"
+            << (calibration_episodes > 0
+                    ? " and " + std::to_string(calibration_episodes) + " calibration episodes"
+                    : std::string())
+            << " in " << format_number(summary.wall_seconds, 4) << " s; results in "
+            << out_dir.string() << "\n";
 }
 }  // namespace
 
@@ -334,7 +383,7 @@ int cmd_run(const GlobalOptions& g, const std::string& spec_file, const std::str
                                 std::vector<const TrialFactory*> factories, std::size_t n) {
       return make_isolated_executor(std::move(factories), n, timeout);
     };
-  nlohmann::json summary;
+  RunSummary summary;
   bool failed = false;
   try {
     Study study(spec, registry, options);
@@ -349,52 +398,7 @@ int cmd_run(const GlobalOptions& g, const std::string& spec_file, const std::str
     std::cerr << "error: " << terminal_safe(e.what(), true) << '\n';
     return kExitFailed;
   }
-  for (const auto& st : summary["stages"]) {
-    if (st["stage"] == "calibrate") {
-      for (const auto& [set, members] : st["results"].items())
-        for (const auto& m : members) {
-          const auto& rep = m["report"];
-          if (!rep.is_object() || !rep.contains("table")) continue;
-          const Table t = report_table(rep["table"]);
-          if (t.header.empty()) continue;
-          std::cout << "\nCalibration of " << set << " (" << m["plugin"].get<std::string>()
-                    << "):\n"
-                    << t.str();
-        }
-    }
-    if (st["stage"] == "tune" || st["stage"] == "tune_sequential" ||
-        st["stage"] == "tune_coupled") {
-      Table t;
-      t.header = {"joint", "best J", "trial", "failures", "best parameters"};
-      t.right_align = {false, true, true, true, false};
-      for (const auto& j : st["joints"]) {
-        std::string params;
-        if (j.contains("best_parameters"))
-          for (const auto& [k, v] : j["best_parameters"].items())
-            params += (params.empty() ? "" : ", ") + k + "=" + format_number(v.get<double>(), 4);
-        t.rows.push_back(
-            {j["joint"].get<std::string>(),
-             j["best_cost"].is_number() ? format_number(j["best_cost"].get<double>()) : "-",
-             j.contains("best_trial") ? std::to_string(j["best_trial"].get<int>() + 1) : "-",
-             std::to_string(j["failures"].get<int>()), params});
-      }
-      std::cout << "\nTuning (" << st["candidate"].get<std::string>() << " with "
-                << st["optimizer"].get<std::string>() << ", " << st["evaluations"].get<int>()
-                << (st["stage"] == "tune_coupled" ? " evaluations of one search over the joints"
-                                                  : " evaluations per joint")
-                << ", set " << st["as"].get<std::string>() << "):\n"
-                << t.str();
-    }
-  }
-  print_compare_table(summary["compare"]);
-  const auto calibration_episodes = summary.value("calibration_episodes", std::int64_t{0});
-  std::cout << "\n"
-            << summary["trials"].get<std::int64_t>() << " trials"
-            << (calibration_episodes > 0
-                    ? " and " + std::to_string(calibration_episodes) + " calibration episodes"
-                    : std::string())
-            << " in " << format_number(summary["wall_seconds"].get<double>(), 4)
-            << " s; results in " << options.out_dir.string() << "\n";
+  print_run_summary(summary, options.out_dir);
   return failed ? kExitFailed : kExitOk;
 }
 
@@ -477,7 +481,7 @@ int cmd_bench(const GlobalOptions& g, const std::string& suite_file,
   std::cerr << "simtune: bench '" << suite.name << "': " << suite.cases.size() << " cases x "
             << suite.seeds << " seeds x " << entries.size() << " controller sets into "
             << options.out_dir.string() << '\n';
-  nlohmann::json summary;
+  BenchSummary summary;
   try {
     summary = run_bench(suite, entries, registry, options);
     if (!traced.empty())
@@ -493,7 +497,7 @@ int cmd_bench(const GlobalOptions& g, const std::string& suite_file,
     return kExitFailed;
   }
   if (g.json) {
-    std::cout << summary["table"].dump(2) << '\n';
+    std::cout << nlohmann::json(summary.table).dump(2) << '\n';
     return kExitOk;
   }
   Table t;
@@ -503,7 +507,7 @@ int cmd_bench(const GlobalOptions& g, const std::string& suite_file,
               "J mean",
               "J median",
               "J worst",
-              "vs " + summary["baseline"].get<std::string>(),
+              "vs " + summary.baseline,
               "IAE",
               "overshoot",
               "settling [s]",
@@ -511,29 +515,26 @@ int cmd_bench(const GlobalOptions& g, const std::string& suite_file,
               "peak torque"};
   t.right_align = std::vector<bool>(t.header.size(), true);
   t.right_align[0] = false;
-  auto num = [](const nlohmann::json& row, const char* key) {
-    return row.contains(key) && row[key].is_number() ? format_number(row[key].get<double>(), 4)
-                                                     : std::string("-");
+  auto num = [](const std::optional<double>& v) {
+    return v ? format_number(*v, 4) : std::string("-");
   };
-  for (const auto& row : summary["table"]) {
-    t.rows.push_back({row["controller_set"].get<std::string>(),
-                      std::to_string(row["trials"].get<std::int64_t>()),
-                      std::to_string(row["failures"].get<std::int64_t>()), num(row, "cost_mean"),
-                      num(row, "cost_median"), num(row, "cost_worst"),
-                      row.contains("cost_change_vs_baseline")
-                          ? format_percent(row["cost_change_vs_baseline"].get<double>())
-                          : "-",
-                      num(row, "iae_mean"), num(row, "overshoot_mean"),
-                      num(row, "settling_time_mean"), num(row, "peak_error_after_events_mean"),
-                      num(row, "peak_effort_max")});
+  auto metric = [&](const BenchTableRow& row, const char* key) {
+    const auto it = row.metrics.find(key);
+    return num(it == row.metrics.end() ? std::nullopt : std::optional<double>(it->second));
+  };
+  bool any_failed = false;
+  for (const BenchTableRow& row : summary.table) {
+    t.rows.push_back(
+        {row.controller_set, std::to_string(row.trials), std::to_string(row.failures),
+         num(row.cost_mean), num(row.cost_median), num(row.cost_worst),
+         row.cost_change_vs_baseline ? format_percent(*row.cost_change_vs_baseline) : "-",
+         metric(row, "iae_mean"), metric(row, "overshoot_mean"), metric(row, "settling_time_mean"),
+         metric(row, "peak_error_after_events_mean"), metric(row, "peak_effort_max")});
+    any_failed = any_failed || row.failures > 0;
   }
   std::cout << t.str() << '\n'
-            << summary["trials"].get<std::int64_t>() << " trials in "
-            << format_number(summary["wall_seconds"].get<double>(), 4) << " s; results in "
-            << options.out_dir.string() << '\n';
-  bool any_failed = false;
-  for (const auto& row : summary["table"])
-    any_failed = any_failed || row["failures"].get<int>() > 0;
+            << summary.trials << " trials in " << format_number(summary.wall_seconds, 4)
+            << " s; results in " << options.out_dir.string() << '\n';
   return any_failed ? kExitFailed : kExitOk;
 }
 

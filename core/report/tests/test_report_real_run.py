@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """simtune report on what simtune writes: a real `simtune run` of a small spec
 (tests/specs/two_loops_gp_ei.yaml: two first-order loops, one tuned by gp_ei) and a real
-`simtune bench` of its controller sets. Their summary.json files are validated against
+`simtune bench` of its controller sets (tests/specs/two_loops_suite.yaml). Their summary.json files are validated against
 docs/schemas (python3-jsonschema), the report is written from them, and the journal is read
 through the report's own loader, not a copy of the table definition.
 
@@ -25,25 +25,6 @@ SCRIPT = os.path.join(os.path.dirname(HERE), "simtune_report.py")
 SIMTUNE = None
 ROOT = None
 
-SUITE = """suite_version: 1
-name: two-loops-bench
-seed: 3
-plant:
-  plugin: lti.process
-  preset: {name: none}
-  A: [-1.0, 0.0, 0.0, -0.5]
-  B: [1.0, 0.0, 0.0, 1.0]
-  C: [1.0, 0.0, 0.0, 1.0]
-  inputs: 2
-  channels: [a, b]
-  duration: 4.0
-  control_period: 0.01
-  reference.step_time: 0.5
-  integrator.method: exact_zoh
-objective: {plugin: iae_cost}
-grid:
-  reference.step_size: [[1.0, 1.0], [0.5, 2.0]]
-"""
 
 
 def load_report_module():
@@ -72,9 +53,7 @@ class RealRunTest(unittest.TestCase):
         spec = os.path.join(ROOT, "tests", "specs", "two_loops_gp_ei.yaml")
         run = simtune("run", spec, "--out", cls.run_dir, "--jobs", "2")
         assert run.returncode == 0, run.stdout + run.stderr
-        suite = os.path.join(cls.tmp.name, "suite.yaml")
-        with open(suite, "w", encoding="utf-8") as f:
-            f.write(SUITE)
+        suite = os.path.join(ROOT, "tests", "specs", "two_loops_suite.yaml")
         bench = simtune("bench", suite, "--controllers", cls.run_dir, "--out", cls.bench_dir)
         assert bench.returncode == 0, bench.stdout + bench.stderr
         with open(os.path.join(cls.run_dir, "summary.json"), encoding="utf-8") as f:

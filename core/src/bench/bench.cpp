@@ -17,7 +17,7 @@
 #include "spec/cases.hpp"
 #include "spec/file_names.hpp"
 #include "store/journal.hpp"
-#include "store/summary_file.hpp"
+#include "store/summary.hpp"
 #include "store/trial_record.hpp"
 #include "study/case_table.hpp"
 #include "study/seeds.hpp"
@@ -184,16 +184,21 @@ std::vector<BenchEntry> load_bench_controllers(const std::vector<std::string>& a
             {{summary_file.string(), 0, 0}, "", std::string("unreadable: ") + e.what()});
         continue;
       }
-      if (!summary.contains("sets") || !summary["sets"].is_object()) {
-        problems.push_back(
-            {{summary_file.string(), 0, 0},
-             "sets",
-             "the run directory holds no controller sets (did the run finish a stage?)"});
+      SetsSummary sets;
+      try {
+        sets = sets_of_summary(summary);
+      } catch (const nlohmann::json::exception& e) {
+        problems.push_back({{summary_file.string(), 0, 0},
+                            "sets",
+                            summary.contains("sets")
+                                ? std::string("malformed controller sets: ") + e.what()
+                                : std::string("the run directory holds no controller sets (did the "
+                                              "run finish a stage?)")});
         continue;
       }
-      for (const auto& [name, members] : summary["sets"].items()) {
+      for (const auto& [name, members] : sets) {
         try {
-          out.push_back({set_from_json(name, members, registry, info, summary_file.string()),
+          out.push_back({resolve_set(name, members, registry, info, summary_file.string()),
                          p.filename().string()});
         } catch (const InputError& e) {
           for (const auto& d : e.diagnostics()) problems.push_back(d);
@@ -260,8 +265,72 @@ std::uint64_t bench_episode_seed(const Suite& suite, std::size_t case_index,
                                   static_cast<std::uint64_t>(seed_index)});
 }
 
-nlohmann::json run_bench(const Suite& suite, const std::vector<BenchEntry>& entries,
-                         const Registry& registry, const BenchOptions& options_in) {
+namespace {
+
+// Per set, over every case and seed: trials, failures, the cost's mean, median and worst, the
+// mean of the tracking metrics and the largest peak effort, and the change of the mean cost
+// against the baseline set's.
+std::vector<BenchTableRow> bench_table(const std::vector<BenchEntry>& entries,
+                                       const std::vector<TrialRecord>& records,
+                                       const std::string& baseline) {
+  const std::vector<std::pair<std::string, bool>> families = {{"iae", false},
+                                                              {"overshoot", true},
+                                                              {"settling_time", true},
+                                                              {"peak_error_after_events", true},
+                                                              {"peak_effort", true}};
+  std::vector<BenchTableRow> table;
+  std::map<std::string, double> mean_cost;
+  for (const auto& e : entries) {
+    std::vector<double> costs;
+    std::int64_t failures = 0;
+    std::map<std::string, std::vector<double>> fam;
+    for (const auto& r : records) {
+      if (r.controller_set != e.set.name) continue;
+      if (!r.ok) {
+        ++failures;
+        continue;
+      }
+      costs.push_back(r.cost);
+      for (const auto& [f, use_max] : families) {
+        const double v = metric_family(r.metrics, f, use_max);
+        if (std::isfinite(v)) fam[f].push_back(v);
+      }
+    }
+    BenchTableRow& row = table.emplace_back();
+    row.controller_set = e.set.name;
+    row.origin = e.origin;
+    row.trials = static_cast<std::int64_t>(costs.size()) + failures;
+    row.failures = failures;
+    const CostStatistics stats = cost_statistics(costs);
+    row.cost_mean = stats.mean;
+    row.cost_median = stats.median;
+    row.cost_worst = stats.worst;
+    if (stats.mean) mean_cost[e.set.name] = *stats.mean;
+    for (const auto& [f, use_max] : families) {
+      const auto& v = fam[f];
+      if (v.empty()) continue;
+      if (f == "peak_effort") {
+        row.metrics[f + "_max"] = *std::max_element(v.begin(), v.end());
+      } else {
+        double s = 0;
+        for (double x : v) s += x;
+        row.metrics[f + "_mean"] = s / static_cast<double>(v.size());
+      }
+    }
+  }
+  for (auto& row : table) {
+    const std::string& n = row.controller_set;
+    if (mean_cost.count(n) && mean_cost.count(baseline) && mean_cost[baseline] != 0)
+      row.cost_change_vs_baseline =
+          (mean_cost[n] - mean_cost[baseline]) / std::abs(mean_cost[baseline]);
+  }
+  return table;
+}
+
+}  // namespace
+
+BenchSummary run_bench(const Suite& suite, const std::vector<BenchEntry>& entries,
+                       const Registry& registry, const BenchOptions& options_in) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   BenchOptions options = options_in;
@@ -270,7 +339,6 @@ nlohmann::json run_bench(const Suite& suite, const std::vector<BenchEntry>& entr
   fs::create_directories(options.out_dir, ec);
   if (ec) throw RuntimeFailure("cannot create " + options.out_dir.string() + ": " + ec.message());
   // The journal is keyed to the suite and to the controller sets compared.
-  nlohmann::json sets_json = nlohmann::json::object();
   std::string names;
   for (const auto& e : entries) names += e.set.name + ";";
   const std::string key = fnv1a_hex(suite.hash + names);
@@ -293,7 +361,6 @@ nlohmann::json run_bench(const Suite& suite, const std::vector<BenchEntry>& entr
   std::vector<std::unique_ptr<TrialFactory>> factories;
   for (const Spec& s : specs) factories.push_back(std::make_unique<TrialFactory>(s, registry));
   const PlantInfo& info = factories.front()->plant_info();
-  for (const auto& e : entries) sets_json[e.set.name] = describe_set(e.set, info);
 
   struct Job {
     std::size_t c, s, k;  // case, set, seed index
@@ -365,105 +432,31 @@ nlohmann::json run_bench(const Suite& suite, const std::vector<BenchEntry>& entr
     throw InputError(
         {{{"", 0, 0}, "--baseline", "no controller set named '" + baseline + "'; sets: " + list}});
   }
-  const std::vector<std::pair<std::string, bool>> families = {{"iae", false},
-                                                              {"overshoot", true},
-                                                              {"settling_time", true},
-                                                              {"peak_error_after_events", true},
-                                                              {"peak_effort", true}};
-  nlohmann::json table = nlohmann::json::array();
-  std::map<std::string, double> mean_cost;
-  for (const auto& e : entries) {
-    std::vector<double> costs;
-    std::int64_t failures = 0;
-    std::map<std::string, std::vector<double>> fam;
-    for (const auto& r : records) {
-      if (r.controller_set != e.set.name) continue;
-      if (!r.ok) {
-        ++failures;
-        continue;
-      }
-      costs.push_back(r.cost);
-      for (const auto& [f, use_max] : families) {
-        const double v = metric_family(r.metrics, f, use_max);
-        if (std::isfinite(v)) fam[f].push_back(v);
-      }
-    }
-    nlohmann::json row = {{"controller_set", e.set.name},
-                          {"origin", e.origin},
-                          {"trials", static_cast<std::int64_t>(costs.size()) + failures},
-                          {"failures", failures}};
-    if (!costs.empty()) {
-      std::vector<double> sorted = costs;
-      std::sort(sorted.begin(), sorted.end());
-      double sum = 0;
-      for (double v : costs) sum += v;
-      const std::size_t n = sorted.size();
-      row["cost_mean"] = sum / static_cast<double>(n);
-      row["cost_median"] = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
-      row["cost_worst"] = sorted.back();
-      mean_cost[e.set.name] = sum / static_cast<double>(n);
-    } else {
-      row["cost_mean"] = row["cost_median"] = row["cost_worst"] = nullptr;
-    }
-    for (const auto& [f, use_max] : families) {
-      const auto& v = fam[f];
-      if (v.empty()) continue;
-      if (f == "peak_effort")
-        row[f + "_max"] = *std::max_element(v.begin(), v.end());
-      else {
-        double s = 0;
-        for (double x : v) s += x;
-        row[f + "_mean"] = s / static_cast<double>(v.size());
-      }
-    }
-    table.push_back(std::move(row));
-  }
-  for (auto& row : table) {
-    const std::string n = row["controller_set"];
-    if (mean_cost.count(n) && mean_cost.count(baseline) && mean_cost[baseline] != 0)
-      row["cost_change_vs_baseline"] =
-          (mean_cost[n] - mean_cost[baseline]) / std::abs(mean_cost[baseline]);
-  }
-  nlohmann::json results = nlohmann::json::array();
-  for (const auto& r : records)
-    results.push_back({{"case", r.case_name},
-                       {"controller_set", r.controller_set},
-                       {"seed_index", r.trial},
-                       {"ok", r.ok},
-                       {"cost", r.ok ? nlohmann::json(r.cost) : nlohmann::json(nullptr)},
-                       {"reason", r.reason},
-                       {"message", r.message}});
-  nlohmann::json cases = nlohmann::json::array();
+  BenchSummary summary;
+  summary.name = suite.name;
+  summary.description = suite.description;
+  summary.suite_file = suite.file.string();
+  summary.spec_hash = key;
+  summary.seed = suite.seed;
+  summary.seeds = suite.seeds;
+  summary.simtune_version = kVersion;
+  summary.plant.plugin = suite.plant.plugin;
+  for (const auto& c : info.channels) summary.plant.channels.push_back({c.name, c.effort_limit});
+  summary.objective = {suite.objective.plugin, to_json(suite.objective.params)};
+  summary.baseline = baseline;
   for (const auto& c : suite.cases) {
-    nlohmann::json o = nlohmann::json::object();
-    for (const auto& [k, v] : c.overrides) o[k] = flow_text(v);
-    cases.push_back({{"name", c.name}, {"overrides", o}});
+    BenchCaseSummary& cs = summary.cases.emplace_back();
+    cs.name = c.name;
+    for (const auto& [k, v] : c.overrides) cs.overrides[k] = flow_text(v);
   }
-  nlohmann::json channels = nlohmann::json::array();
-  for (const auto& c : info.channels)
-    channels.push_back({{"name", c.name}, {"effort_limit", c.effort_limit}});
-  nlohmann::json summary = {
-      {"kind", "bench"},
-      {"summary_version", kSummaryVersion},
-      {"name", suite.name},
-      {"description", suite.description},
-      {"suite_file", suite.file.string()},
-      {"spec_hash", key},
-      {"seed", suite.seed},
-      {"seeds", suite.seeds},
-      {"simtune_version", kVersion},
-      {"plant", {{"plugin", suite.plant.plugin}, {"channels", channels}}},
-      {"objective",
-       {{"plugin", suite.objective.plugin}, {"parameters", to_json(suite.objective.params)}}},
-      {"baseline", baseline},
-      {"cases", cases},
-      {"table", table},
-      {"results", results},
-      {"sets", sets_json},
-      {"trials", journal.count()},
-      {"jobs", options.jobs},
-      {"wall_seconds", std::chrono::duration<double>(Clock::now() - t0).count()}};
-  write_summary_file(options.out_dir, summary);
+  summary.table = bench_table(entries, records, baseline);
+  for (const auto& r : records)
+    summary.results.push_back(CaseEpisodeSummary::of(r, r.trial, std::nullopt));
+  for (const auto& e : entries) summary.sets[e.set.name] = describe_set(e.set, info);
+  summary.trials = journal.count();
+  summary.jobs = options.jobs;
+  summary.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  write_summary(options.out_dir, summary);
   return summary;
 }
 

@@ -10,6 +10,7 @@
 #include "exec/executor.hpp"
 #include "spec/cases.hpp"
 #include "spec/spec.hpp"
+#include "store/summary.hpp"
 #include "trial/trial.hpp"
 
 namespace simtune {
@@ -68,7 +69,7 @@ SIMTUNE_API std::vector<BenchEntry> load_bench_controllers(const std::vector<std
                                                            const PlantInfo& info);
 
 // Runs the benchmark and returns the summary (also DIR/summary.json, DIR/journal.sqlite).
-SIMTUNE_API nlohmann::json run_bench(const Suite& suite, const std::vector<BenchEntry>& entries,
-                                     const Registry& registry, const BenchOptions& options);
+SIMTUNE_API BenchSummary run_bench(const Suite& suite, const std::vector<BenchEntry>& entries,
+                                   const Registry& registry, const BenchOptions& options);
 
 }  // namespace simtune

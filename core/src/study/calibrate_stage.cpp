@@ -120,14 +120,13 @@ std::uint64_t calibration_seed(const Spec& spec, std::size_t stage_index,
   return derive_seed(spec.seed, {stage_index, hash_name(set_name), member});
 }
 
-nlohmann::json run_calibrate_stage(const StageContext& ctx, StudyState& state) {
-  nlohmann::json out;
-  out["controllers"] = ctx.stage.sets;
-  nlohmann::json reports = nlohmann::json::object();
+CalibrateStageSummary run_calibrate_stage(const StageContext& ctx, StudyState& state) {
+  CalibrateStageSummary out;
+  out.controllers = ctx.stage.sets;
   const PlantInfo& info = ctx.factory.plant_info();
   for (const auto& name : ctx.stage.sets) {
     ResolvedSet& set = state.sets.at(name);
-    nlohmann::json set_reports = nlohmann::json::array();
+    std::vector<CalibrationSummary>& set_reports = out.results[name];
     for (std::size_t m = 0; m < set.members.size(); ++m) {
       auto& member = set.members[m];
       auto controller = ctx.registry.create<Controller>(*member.record, member.params);
@@ -146,16 +145,11 @@ nlohmann::json run_calibrate_stage(const StageContext& ctx, StudyState& state) {
       member.calibration = result.at("report");
       if (result.at("report").is_object() && result.at("report").contains("summary"))
         ctx.progress("  " + result.at("report").at("summary").dump(), true);
-      set_reports.push_back({{"member", m},
-                             {"plugin", member.record->name},
-                             {"report", result.at("report")},
-                             {"parameters", result.at("parameters")},
-                             {"episodes", result.value("episodes", std::int64_t{0})},
-                             {"wall_seconds", result.value("wall_seconds", 0.0)}});
+      set_reports.push_back({m, member.record->name, result.at("report"), result.at("parameters"),
+                             result.value("episodes", std::int64_t{0}),
+                             result.value("wall_seconds", 0.0)});
     }
-    reports[name] = set_reports;
   }
-  out["results"] = reports;
   return out;
 }
 

@@ -27,14 +27,27 @@ double mean_of(const std::vector<double>& v) {
 }
 }  // namespace
 
-nlohmann::json case_table(const std::vector<CaseOutcome>& outcomes,
-                          const std::vector<std::string>& sets, const std::string& baseline) {
+CostStatistics cost_statistics(const std::vector<double>& costs) {
+  CostStatistics out;
+  if (costs.empty()) return out;
+  std::vector<double> sorted = costs;
+  std::sort(sorted.begin(), sorted.end());
+  const std::size_t n = sorted.size();
+  out.mean = mean_of(costs);
+  out.median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+  out.worst = sorted.back();
+  return out;
+}
+
+std::vector<CaseTableRow> case_table(const std::vector<CaseOutcome>& outcomes,
+                                     const std::vector<std::string>& sets,
+                                     const std::string& baseline) {
   std::map<std::string, const CaseOutcome*> baseline_on;
   for (const auto& o : outcomes)
     if (o.set == baseline) baseline_on[o.case_label] = &o;
   const std::vector<std::pair<std::string, bool>> families = {
       {"iae", false}, {"peak_error_after_events", true}, {"saturated_fraction", true}};
-  nlohmann::json table = nlohmann::json::array();
+  std::vector<CaseTableRow> table;
   for (const auto& set : sets) {
     std::vector<double> costs;
     std::map<std::string, std::vector<double>> fam;
@@ -70,35 +83,29 @@ nlohmann::json case_table(const std::vector<CaseOutcome>& outcomes,
         ++ties;
       }
     }
-    nlohmann::json row = {{"controller_set", set}, {"episodes", episodes}, {"failures", failures}};
-    if (costs.empty()) {
-      row["cost_mean"] = row["cost_median"] = row["cost_worst"] = nullptr;
-    } else {
-      std::vector<double> sorted = costs;
-      std::sort(sorted.begin(), sorted.end());
-      const std::size_t n = sorted.size();
-      row["cost_mean"] = mean_of(costs);
-      row["cost_median"] = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
-      row["cost_worst"] = sorted.back();
-    }
+    CaseTableRow& row = table.emplace_back();
+    row.controller_set = set;
+    row.episodes = episodes;
+    row.failures = failures;
+    const CostStatistics stats = cost_statistics(costs);
+    row.cost_mean = stats.mean;
+    row.cost_median = stats.median;
+    row.cost_worst = stats.worst;
     for (const auto& [f, use_max] : families)
-      if (!fam[f].empty()) row[f + "_mean"] = mean_of(fam[f]);
+      if (!fam[f].empty()) row.metric_means[f + "_mean"] = mean_of(fam[f]);
     if (set != baseline) {
-      row["wins"] = wins;
-      row["losses"] = losses;
-      row["ties"] = ties;
+      row.wins = wins;
+      row.losses = losses;
+      row.ties = ties;
     }
-    table.push_back(std::move(row));
   }
-  double base_mean = std::nan("");
+  std::optional<double> base_mean;
   for (const auto& row : table)
-    if (row["controller_set"] == baseline && row["cost_mean"].is_number())
-      base_mean = row["cost_mean"].get<double>();
+    if (row.controller_set == baseline) base_mean = row.cost_mean;
   for (auto& row : table)
-    if (row["controller_set"] != baseline && row["cost_mean"].is_number() &&
-        std::isfinite(base_mean) && base_mean != 0)
-      row["cost_change_vs_baseline"] =
-          (row["cost_mean"].get<double>() - base_mean) / std::abs(base_mean);
+    if (row.controller_set != baseline && row.cost_mean && base_mean && std::isfinite(*base_mean) &&
+        *base_mean != 0)
+      row.cost_change_vs_baseline = (*row.cost_mean - *base_mean) / std::abs(*base_mean);
   return table;
 }
 

@@ -4,8 +4,11 @@
 // limit, and wins and losses against a baseline set episode by episode.
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "store/summary.hpp"
 
 namespace simtune {
 
@@ -22,12 +25,19 @@ struct CaseOutcome {
 // use_max, the maximum) of every "family.<joint>"; NaN when there is none.
 double metric_family(const nlohmann::json& metrics, const std::string& family, bool use_max);
 
+// The mean, median and worst of some costs; none of them when there are none.
+struct CostStatistics {
+  std::optional<double> mean, median, worst;
+};
+CostStatistics cost_statistics(const std::vector<double>& costs);
+
 // One row per set, in `sets` order: episodes, failures, cost_mean/median/worst (null when every
 // episode failed), iae_mean, peak_error_after_events_mean, saturated_fraction_mean (the worst
 // joint's fraction of the episode at its effort limit, averaged), and, for every set but the
 // baseline, cost_change_vs_baseline (of the means) and wins/losses/ties against the baseline on
 // the same episode (a failed episode loses to a successful one).
-nlohmann::json case_table(const std::vector<CaseOutcome>& outcomes,
-                          const std::vector<std::string>& sets, const std::string& baseline);
+std::vector<CaseTableRow> case_table(const std::vector<CaseOutcome>& outcomes,
+                                     const std::vector<std::string>& sets,
+                                     const std::string& baseline);
 
 }  // namespace simtune

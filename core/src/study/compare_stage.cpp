@@ -17,7 +17,7 @@ namespace {
 // Every set of the stage on every episode of its cases (the case's seeds, the same for every
 // set), through the executor; each episode journaled under its case's name; one table per role
 // (train, held_out, or "cases" when the stage names no roles) against the stage's first set.
-nlohmann::json compare_on_cases(const StageContext& ctx, StudyState& state) {
+CompareCasesSummary compare_on_cases(const StageContext& ctx, StudyState& state) {
   const StageSpec& stage = ctx.stage;
   const std::vector<CaseEpisode> episodes = case_episodes(stage);
   std::vector<TrialTask> tasks;
@@ -29,9 +29,10 @@ nlohmann::json compare_on_cases(const StageContext& ctx, StudyState& state) {
       task.seed = case_episode_seed(ctx.spec, stage.cases[e.case_index].name, e.seed_index);
     }
   ctx.executor.evaluate(tasks);
+  CompareCasesSummary out;
+  out.baseline = stage.sets.front();
   std::map<std::string, std::vector<CaseOutcome>> by_role;
   std::vector<std::string> roles;
-  nlohmann::json results = nlohmann::json::array();
   for (std::size_t t = 0; t < tasks.size(); ++t) {
     const CaseEpisode& e = episodes[t % episodes.size()];
     const PlantCase& pc = stage.cases[e.case_index];
@@ -49,39 +50,28 @@ nlohmann::json compare_on_cases(const StageContext& ctx, StudyState& state) {
     const std::string role = pc.role.empty() ? "cases" : pc.role;
     if (!by_role.count(role)) roles.push_back(role);
     by_role[role].push_back({e.label, set, r.ok, r.ok ? r.cost : 0.0, r.metrics});
-    results.push_back({{"case", pc.name},
-                       {"role", role},
-                       {"seed_index", e.seed_index},
-                       {"controller_set", set},
-                       {"ok", r.ok},
-                       {"cost", r.ok ? nlohmann::json(r.cost) : nlohmann::json(nullptr)},
-                       {"reason", r.reason},
-                       {"message", r.message}});
+    out.results.push_back(CaseEpisodeSummary::of(r, e.seed_index, role));
   }
-  nlohmann::json tables = nlohmann::json::object();
   for (const auto& role : roles) {
-    tables[role] = case_table(by_role[role], stage.sets, stage.sets.front());
-    for (const auto& row : tables[role]) {
-      std::string line = ctx.tag(role) + " " + row["controller_set"].get<std::string>() + ": ";
-      line += row["cost_mean"].is_number()
-                  ? "mean J = " + short_number(row["cost_mean"].get<double>())
-                  : std::string("every episode failed");
-      if (row.contains("wins"))
-        line += ", " + std::to_string(row["wins"].get<std::int64_t>()) + " wins / " +
-                std::to_string(row["losses"].get<std::int64_t>()) + " losses vs " +
-                stage.sets.front();
+    std::vector<CaseTableRow>& table = out.tables[role];
+    table = case_table(by_role[role], stage.sets, stage.sets.front());
+    for (const CaseTableRow& row : table) {
+      std::string line = ctx.tag(role) + " " + row.controller_set + ": ";
+      line += row.cost_mean ? "mean J = " + short_number(*row.cost_mean)
+                            : std::string("every episode failed");
+      if (row.wins)
+        line += ", " + std::to_string(*row.wins) + " wins / " + std::to_string(*row.losses) +
+                " losses vs " + stage.sets.front();
       ctx.progress(line, true);
     }
   }
-  nlohmann::json names = nlohmann::json::object();
-  for (const auto& c : stage.cases) names[c.role.empty() ? "cases" : c.role].push_back(c.name);
-  return {
-      {"baseline", stage.sets.front()}, {"names", names}, {"tables", tables}, {"results", results}};
+  for (const auto& c : stage.cases) out.names[c.role.empty() ? "cases" : c.role].push_back(c.name);
+  return out;
 }
 
 }  // namespace
 
-nlohmann::json run_compare_stage(const StageContext& ctx, StudyState& state) {
+CompareStageSummary run_compare_stage(const StageContext& ctx, StudyState& state) {
   const auto t0 = Clock::now();
   const StageSpec& stage = ctx.stage;
   std::vector<TrialRecord> records(stage.sets.size());
@@ -100,31 +90,23 @@ nlohmann::json run_compare_stage(const StageContext& ctx, StudyState& state) {
     r.parameters = describe_set(state.sets.at(name), ctx.factory.plant_info());
     fill_result(r, res);
   });
-  nlohmann::json out;
-  out["controllers"] = stage.sets;
-  nlohmann::json results = nlohmann::json::object();
+  CompareStageSummary out;
+  out.controllers = stage.sets;
   for (std::size_t i = 0; i < stage.sets.size(); ++i) {
     const auto& r = records[i];
     ctx.journal.record(r);
     if (ctx.options.write_traces)
       write_trace_csv(traces[i],
                       ctx.options.out_dir / "traces" / ("compare_" + r.controller_set + ".csv"));
-    nlohmann::json entry = {{"ok", r.ok},
-                            {"cost", r.ok ? nlohmann::json(r.cost) : nlohmann::json(nullptr)},
-                            {"reason", r.reason},
-                            {"message", r.message},
-                            {"metrics", r.metrics}};
     if (!r.ok) state.had_failures = true;
-    results[r.controller_set] = entry;
-    state.compare[r.controller_set] = entry;
+    out.results[r.controller_set] = state.compare[r.controller_set] = EpisodeSummary::of(r);
     ctx.progress(
         ctx.tag() + " " + r.controller_set + ": " +
             (r.ok ? "J = " + short_number(r.cost) : "failed (" + r.reason + "): " + r.message),
         true);
   }
-  out["results"] = results;
-  if (!stage.cases.empty()) out["cases"] = compare_on_cases(ctx, state);
-  out["wall_seconds"] = seconds_since(t0);
+  if (!stage.cases.empty()) out.cases = compare_on_cases(ctx, state);
+  out.wall_seconds = seconds_since(t0);
   return out;
 }
 

@@ -13,6 +13,7 @@
 #include "plugin/registry.hpp"
 #include "spec/spec.hpp"
 #include "store/journal.hpp"
+#include "store/summary.hpp"
 #include "trial/trial.hpp"
 
 namespace simtune {
@@ -26,7 +27,7 @@ struct StudyState {
   std::vector<std::string> set_order;
   bool had_failures = false;
   std::int64_t calibration_episodes = 0;  // episodes run by calibrations (not journal trials)
-  nlohmann::json compare = nlohmann::json::object();
+  std::map<std::string, EpisodeSummary> compare;  // the latest compare result of each set
 
   // Adds a set or replaces the one of that name (keeping its place).
   void put(ResolvedSet set);
@@ -50,9 +51,9 @@ struct StageContext {
   void progress(const std::string& line, bool final_line) const;
 };
 
-nlohmann::json run_calibrate_stage(const StageContext& context, StudyState& state);
-nlohmann::json run_tune_stage(const StageContext& context, StudyState& state);
-nlohmann::json run_compare_stage(const StageContext& context, StudyState& state);
+CalibrateStageSummary run_calibrate_stage(const StageContext& context, StudyState& state);
+TuneStageSummary run_tune_stage(const StageContext& context, StudyState& state);
+CompareStageSummary run_compare_stage(const StageContext& context, StudyState& state);
 
 // One episode of a stage's cases: case `case_index` (its trial factory) on seed `seed_index`;
 // `label` names it in the journal ("case", or "case#k" when a case has several seeds).

@@ -4,7 +4,7 @@
 #include "exec/parallel.hpp"
 #include "params/params_json.hpp"
 #include "simtune/version.hpp"
-#include "store/summary_file.hpp"
+#include "store/summary.hpp"
 #include "trial/set_json.hpp"
 
 namespace simtune {
@@ -72,60 +72,62 @@ void Study::open_run_directory() {
                                      : make_local_executor(factories, options_.jobs);
 }
 
-// What the summary says before any stage ran: the run, the plant and the objective.
-nlohmann::json Study::summary_header() const {
+// What the summary says before any stage ran: the run, the plant, the objective and the sets as
+// the spec gives them.
+RunSummary Study::summary_header() const {
   const PlantInfo& info = factory_.plant_info();
-  nlohmann::json summary;
-  summary["kind"] = "run";
-  summary["summary_version"] = kSummaryVersion;
-  summary["name"] = spec_.name;
-  summary["description"] = spec_.description;
-  summary["spec_file"] = spec_.file.string();
-  summary["spec_hash"] = spec_.hash;
-  summary["seed"] = spec_.seed;
-  summary["simtune_version"] = kVersion;
-  summary["abi_version"] = kAbiVersion;
-  nlohmann::json channels = nlohmann::json::array();
+  RunSummary summary;
+  summary.name = spec_.name;
+  summary.description = spec_.description;
+  summary.spec_file = spec_.file.string();
+  summary.spec_hash = spec_.hash;
+  summary.seed = spec_.seed;
+  summary.simtune_version = kVersion;
+  summary.abi_version = static_cast<int>(kAbiVersion);
+  summary.plant.plugin = spec_.plant.plugin;
+  summary.plant.parameters = to_json(spec_.plant.params);
   for (const auto& c : info.channels)
-    channels.push_back({{"name", c.name},
-                        {"effort_limit", c.effort_limit},
-                        {"position_min", c.position_min},
-                        {"position_max", c.position_max}});
-  nlohmann::json events = nlohmann::json::array();
-  for (const auto& e : info.events) events.push_back({{"time", e.time}, {"label", e.label}});
-  summary["plant"] = {{"plugin", spec_.plant.plugin}, {"parameters", to_json(spec_.plant.params)},
-                      {"channels", channels},         {"control_period", info.control_period},
-                      {"duration", info.duration},    {"events", events}};
-  summary["objective"] = {{"plugin", spec_.objective.plugin},
-                          {"parameters", to_json(spec_.objective.params)}};
-  summary["stages"] = nlohmann::json::array();
+    summary.plant.channels.push_back({c.name, c.effort_limit, c.position_min, c.position_max});
+  summary.plant.control_period = info.control_period;
+  summary.plant.duration = info.duration;
+  for (const auto& e : info.events) summary.plant.events.push_back({e.time, e.label});
+  summary.objective = {spec_.objective.plugin, to_json(spec_.objective.params)};
+  summary.sets = sets_summary();
   return summary;
 }
 
-nlohmann::json Study::run_stage(std::size_t index) {
+// The controller sets known so far, in summary form.
+SetsSummary Study::sets_summary() const {
+  SetsSummary sets;
+  for (const auto& name : state_.set_order)
+    sets[name] = describe_set(state_.sets.at(name), factory_.plant_info());
+  return sets;
+}
+
+StageResult Study::run_stage(std::size_t index) {
   const StageSpec& stage = spec_.study[index];
   const StageContext context{spec_,      registry_, factory_, *journal_,
                              *executor_, options_,  index,    stage};
-  nlohmann::json result;
+  StageResult result;
+  result.index = index;
+  result.stage = to_string(stage.kind);
   switch (stage.kind) {
     case StageKind::kCalibrate:
-      result = run_calibrate_stage(context, state_);
+      result.body = run_calibrate_stage(context, state_);
       break;
     case StageKind::kTune:
     case StageKind::kTuneSequential:
     case StageKind::kTuneCoupled:
-      result = run_tune_stage(context, state_);
+      result.body = run_tune_stage(context, state_);
       break;
     case StageKind::kCompare:
-      result = run_compare_stage(context, state_);
+      result.body = run_compare_stage(context, state_);
       break;
   }
-  result["index"] = index;
-  result["stage"] = to_string(stage.kind);
   return result;
 }
 
-nlohmann::json Study::run() {
+RunSummary Study::run() {
   try {
     return run_stages();
   } catch (...) {
@@ -159,40 +161,37 @@ void Study::discard_if_nothing_recorded() noexcept {
   }
 }
 
-nlohmann::json Study::run_stages() {
+RunSummary Study::run_stages() {
   const auto t0 = Clock::now();
   open_run_directory();
-  nlohmann::json summary = summary_header();
+  RunSummary summary = summary_header();
   for (std::size_t i = 0; i < spec_.study.size(); ++i) {
     try {
-      summary["stages"].push_back(run_stage(i));
+      summary.stages.push_back(run_stage(i));
     } catch (const RuntimeFailure& e) {
       // The run stops, but its summary says how far it got and why (the journal keeps the rest).
-      summary["stages"].push_back({{"index", i},
-                                   {"stage", to_string(spec_.study[i].kind)},
-                                   {"failed", true},
-                                   {"error", e.what()}});
-      summary["failed"] = true;
-      summary["trials"] = journal_->count();
-      summary["calibration_episodes"] = state_.calibration_episodes;
-      summary["wall_seconds"] = seconds_since(t0);
-      write_summary_file(options_.out_dir, summary);
+      StageResult& failed = summary.stages.emplace_back();
+      failed.index = i;
+      failed.stage = to_string(spec_.study[i].kind);
+      failed.error = e.what();
+      summary.failed = true;
+      summary.trials = journal_->count();
+      summary.calibration_episodes = state_.calibration_episodes;
+      summary.wall_seconds = seconds_since(t0);
+      write_summary(options_.out_dir, summary);
       throw;
     }
-    summary["compare"] = state_.compare;
-    summary["trials"] = journal_->count();
-    summary["wall_seconds"] = seconds_since(t0);
-    nlohmann::json sets = nlohmann::json::object();
-    for (const auto& name : state_.set_order)
-      sets[name] = describe_set(state_.sets.at(name), factory_.plant_info());
-    summary["sets"] = sets;
-    write_summary_file(options_.out_dir, summary);  // after every stage: a killed run keeps it
+    summary.compare = state_.compare;
+    summary.trials = journal_->count();
+    summary.wall_seconds = seconds_since(t0);
+    summary.sets = sets_summary();
+    write_summary(options_.out_dir, summary);  // after every stage: a killed run keeps it
   }
-  summary["failed"] = state_.had_failures;
-  summary["wall_seconds"] = seconds_since(t0);
-  summary["trials"] = journal_->count();
-  summary["calibration_episodes"] = state_.calibration_episodes;
-  write_summary_file(options_.out_dir, summary);
+  summary.failed = state_.had_failures;
+  summary.wall_seconds = seconds_since(t0);
+  summary.trials = journal_->count();
+  summary.calibration_episodes = state_.calibration_episodes;
+  write_summary(options_.out_dir, summary);
   return summary;
 }
 

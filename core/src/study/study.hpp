@@ -91,16 +91,17 @@ class SIMTUNE_API Study {
   // Runs every stage; returns the summary (also written to DIR/summary.json). Throws InputError
   // for bad input discovered late (e.g. an unknown joint) and RuntimeFailure for failures that
   // stop the study (e.g. calibration found no oscillation).
-  nlohmann::json run();
+  RunSummary run();
   // True when something failed (a compare set failed, a tuning stage found no feasible point).
   [[nodiscard]] bool had_failures() const { return state_.had_failures; }
 
  private:
   void open_run_directory();
-  nlohmann::json run_stages();
+  RunSummary run_stages();
   void discard_if_nothing_recorded() noexcept;
-  [[nodiscard]] nlohmann::json summary_header() const;
-  nlohmann::json run_stage(std::size_t index);
+  [[nodiscard]] RunSummary summary_header() const;
+  [[nodiscard]] SetsSummary sets_summary() const;
+  StageResult run_stage(std::size_t index);
 
   const Spec& spec_;
   const Registry& registry_;

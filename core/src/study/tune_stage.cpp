@@ -153,29 +153,27 @@ class TuneStage {
 
   [[nodiscard]] bool failed() const { return failed_; }
 
-  nlohmann::json run(StudyState& state) {
-    nlohmann::json out;
-    out["from"] = stage_.from;
-    out["as"] = stage_.output;
-    out["candidate"] = stage_.candidate.plugin;
-    out["optimizer"] = stage_.optimizer.plugin;
-    out["evaluations"] = stage_.evaluations;
-    if (!episodes_.empty()) out["cases"] = cases_summary();
+  TuneStageSummary run(StudyState& state) {
+    TuneStageSummary out;
+    out.from = stage_.from;
+    out.as = stage_.output;
+    out.candidate = stage_.candidate.plugin;
+    out.optimizer = stage_.optimizer.plugin;
+    out.evaluations = stage_.evaluations;
+    if (!episodes_.empty()) out.cases = cases_summary();
     const auto groups = tuning_groups(stage_);
     total_trials_ = groups.size() * static_cast<std::size_t>(stage_.evaluations);
     t0_ = Clock::now();
-    nlohmann::json joint_results = nlohmann::json::array();
     for (const auto& group : groups)
-      joint_results.push_back(tune(prepare_candidate(ctx_.factory, stage_, current_, group)));
+      out.joints.push_back(tune(prepare_candidate(ctx_.factory, stage_, current_, group)));
     drop_members_that_drive_nothing();
     state.put(current_);
-    out["joints"] = joint_results;
-    out["wall_seconds"] = seconds_since(t0_);
+    out.wall_seconds = seconds_since(t0_);
     return out;
   }
 
  private:
-  nlohmann::json tune(const TuningCandidate& target) {
+  TunedGroupSummary tune(const TuningCandidate& target) {
     const SearchSpace& space = target.space;
     auto optimizer =
         begin_optimizer(ctx_.registry, ctx_.spec, ctx_.index, stage_, space, target.label);
@@ -312,15 +310,13 @@ class TuneStage {
   }
 
   // What the summary says about a multi-case stage's cases.
-  [[nodiscard]] nlohmann::json cases_summary() const {
-    nlohmann::json names = nlohmann::json::array();
-    for (const auto& c : stage_.cases) names.push_back(c.name);
-    nlohmann::json out = {{"names", names},
-                          {"episodes_per_candidate", episodes_.size()},
-                          {"aggregate", to_string(stage_.aggregate)}};
-    if (stage_.aggregate == Aggregate::kCvar) out["alpha"] = stage_.alpha;
-    out["failed_case"] = stage_.failed_case_cost ? nlohmann::json(*stage_.failed_case_cost)
-                                                 : nlohmann::json("fails the candidate");
+  [[nodiscard]] TuneCasesSummary cases_summary() const {
+    TuneCasesSummary out;
+    for (const auto& c : stage_.cases) out.names.push_back(c.name);
+    out.episodes_per_candidate = episodes_.size();
+    out.aggregate = to_string(stage_.aggregate);
+    if (stage_.aggregate == Aggregate::kCvar) out.alpha = stage_.alpha;
+    out.failed_case = stage_.failed_case_cost;
     return out;
   }
 
@@ -380,37 +376,33 @@ class TuneStage {
   }
 
   // The group's summary entry; the best candidate joins the set being tuned.
-  nlohmann::json group_result(const TuningCandidate& target, const Tally& tally) {
-    nlohmann::json jr = {{"joint", target.label},
-                         {"trials", stage_.evaluations},
-                         {"failures", tally.failures},
-                         {"seeded_from", target.seeded}};
-    nlohmann::json hist = nlohmann::json::array();
-    for (double h : tally.history) hist.push_back(std::isfinite(h) ? nlohmann::json(h) : nullptr);
-    jr["history"] = hist;
+  TunedGroupSummary group_result(const TuningCandidate& target, const Tally& tally) {
+    TunedGroupSummary jr;
+    jr.joint = target.label;
+    jr.trials = stage_.evaluations;
+    jr.failures = tally.failures;
+    jr.seeded_from = target.seeded;
+    for (double h : tally.history)
+      jr.history.push_back(std::isfinite(h) ? std::optional<double>(h) : std::nullopt);
     if (tally.best_trial < 0) {
       failed_ = true;
-      jr["best_cost"] = nullptr;
-      jr["note"] = "no feasible candidate; the joint keeps its previous controller";
+      jr.note = "no feasible candidate; the joint keeps its previous controller";
       return jr;
     }
     std::vector<ResolvedController> placed =
         candidate_controllers(target, stage_, tally.best_x, nullptr);
-    nlohmann::json best_params = nlohmann::json::object();
     for (std::size_t d = 0; d < target.dims.size(); ++d)
-      best_params[target.dims[d].name] = tally.best_x[d];
-    jr["best_cost"] = tally.best;
-    jr["best_trial"] = tally.best_trial;
-    jr["best_parameters"] = best_params;
+      jr.best_parameters[target.dims[d].name] = tally.best_x[d];
+    jr.best_cost = tally.best;
+    jr.best_trial = tally.best_trial;
     if (target.parts.empty()) {
-      jr["parameters"] = to_json(placed.front().params);
+      jr.parameters = to_json(placed.front().params);
     } else {
       // One candidate per joint: each joint's parameters under its name.
-      jr["coupled_joints"] = target.joints;
-      nlohmann::json per_joint = nlohmann::json::object();
+      jr.coupled_joints = target.joints;
+      jr.parameters = nlohmann::json::object();
       for (std::size_t k = 0; k < placed.size(); ++k)
-        per_joint[target.joints[k]] = to_json(placed[k].params);
-      jr["parameters"] = per_joint;
+        jr.parameters[target.joints[k]] = to_json(placed[k].params);
     }
     for (ResolvedController& rc : placed) current_.members.push_back(std::move(rc));
     return jr;
@@ -577,9 +569,9 @@ void check_optimizer_fits(const Registry& registry, const Spec& spec, std::size_
   }
 }
 
-nlohmann::json run_tune_stage(const StageContext& ctx, StudyState& state) {
+TuneStageSummary run_tune_stage(const StageContext& ctx, StudyState& state) {
   TuneStage stage(ctx, state.sets.at(ctx.stage.from));
-  nlohmann::json out = stage.run(state);
+  TuneStageSummary out = stage.run(state);
   if (stage.failed()) state.had_failures = true;
   return out;
 }

@@ -6,48 +6,42 @@
 
 namespace simtune {
 
-nlohmann::json describe_set(const ResolvedSet& set, const PlantInfo& info) {
-  nlohmann::json members = nlohmann::json::array();
+SetSummary describe_set(const ResolvedSet& set, const PlantInfo& info) {
+  SetSummary members;
   for (const auto& m : set.members) {
-    nlohmann::json joints = nlohmann::json::array();
-    for (std::size_t c : m.channels) joints.push_back(info.channels[c].name);
-    nlohmann::json entry = {
-        {"plugin", m.record->name}, {"joints", joints}, {"parameters", to_json(m.params)}};
-    if (!m.calibration.is_null()) entry["calibration"] = m.calibration;
-    members.push_back(std::move(entry));
+    SetMemberSummary& entry = members.emplace_back();
+    entry.plugin = m.record->name;
+    for (std::size_t c : m.channels) entry.joints.push_back(info.channels[c].name);
+    entry.parameters = to_json(m.params);
+    entry.calibration = m.calibration;
   }
   return members;
 }
 
-ResolvedSet set_from_json(const std::string& name, const nlohmann::json& members,
-                          const Registry& registry, const PlantInfo& info,
-                          const std::string& origin) {
+ResolvedSet resolve_set(const std::string& name, const SetSummary& members,
+                        const Registry& registry, const PlantInfo& info,
+                        const std::string& origin) {
   ResolvedSet set;
   set.name = name;
-  if (!members.is_array())
-    throw InputError({{{origin, 0, 0}, "sets." + name, "expected a list of controllers"}});
   for (std::size_t i = 0; i < members.size(); ++i) {
-    const auto& m = members[i];
+    const SetMemberSummary& m = members[i];
     const std::string path = "sets." + name + "[" + std::to_string(i) + "]";
     ResolvedController rc;
     try {
-      rc.record = &registry.find(SIMTUNE_KIND_CONTROLLER, m.at("plugin").get<std::string>());
-      rc.params = parameters_from_json(m.at("parameters"), rc.record->schema, origin,
-                                       path + ".parameters.");
-      for (const auto& j : m.at("joints")) {
-        const auto jn = j.get<std::string>();
-        std::size_t c = 0;
-        while (c < info.channels.size() && info.channels[c].name != jn) ++c;
-        if (c == info.channels.size())
-          throw InputError({{{origin, 0, 0},
-                             path + ".joints",
-                             "joint '" + jn + "' does not exist in this plant"}});
-        rc.channels.push_back(c);
-      }
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError({{{origin, 0, 0}, path, std::string("malformed controller: ") + e.what()}});
+      rc.record = &registry.find(SIMTUNE_KIND_CONTROLLER, m.plugin);
     } catch (const PluginLoadError& e) {
       throw InputError({{{origin, 0, 0}, path + ".plugin", e.what()}});
+    }
+    rc.params =
+        parameters_from_json(m.parameters, rc.record->schema, origin, path + ".parameters.");
+    for (const auto& jn : m.joints) {
+      std::size_t c = 0;
+      while (c < info.channels.size() && info.channels[c].name != jn) ++c;
+      if (c == info.channels.size())
+        throw InputError({{{origin, 0, 0},
+                           path + ".joints",
+                           "joint '" + jn + "' does not exist in this plant"}});
+      rc.channels.push_back(c);
     }
     set.members.push_back(std::move(rc));
   }
@@ -65,7 +59,8 @@ nlohmann::json task_to_json(const TrialTask& task, const PlantInfo& info) {
 TrialTask task_from_json(const nlohmann::json& j, const Registry& registry, const PlantInfo& info) {
   TrialTask t;
   t.factory = j.at("factory").get<std::size_t>();
-  t.set = set_from_json(j.at("set_name").get<std::string>(), j.at("set"), registry, info, "task");
+  t.set = resolve_set(j.at("set_name").get<std::string>(), j.at("set").get<SetSummary>(), registry,
+                      info, "task");
   t.seed = j.at("seed").get<std::uint64_t>();
   t.objective_joints = j.at("objective_joints").get<std::vector<std::string>>();
   return t;

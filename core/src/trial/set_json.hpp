@@ -5,15 +5,17 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "store/summary.hpp"
 #include "trial/trial.hpp"
 
 namespace simtune {
 
-SIMTUNE_API nlohmann::json describe_set(const ResolvedSet& set, const PlantInfo& info);
-// Reads a set written by describe_set (summary.json "sets") back, against the registry.
-SIMTUNE_API ResolvedSet set_from_json(const std::string& name, const nlohmann::json& members,
-                                      const Registry& registry, const PlantInfo& info,
-                                      const std::string& origin);
+SIMTUNE_API SetSummary describe_set(const ResolvedSet& set, const PlantInfo& info);
+// Rebuilds a set that describe_set described (summary.json "sets") against the registry; throws
+// InputError naming `origin` and the key path of what it cannot use.
+SIMTUNE_API ResolvedSet resolve_set(const std::string& name, const SetSummary& members,
+                                    const Registry& registry, const PlantInfo& info,
+                                    const std::string& origin);
 
 // Wire format of a task (factory index, set, seed, objective joints) and of a trial's result.
 // task_from_json rebuilds the set against the registry.
