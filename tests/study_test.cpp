@@ -219,6 +219,23 @@ TEST(Journal, ForeignFileIsRefusedAndLeftUntouched) {
   EXPECT_EQ(first, "this is not a database, it is a text file");
 }
 
+// The journal knows its files: the database and SQLite's companions (open in WAL mode, the
+// database has -wal and -shm next to it). Other files in the folder stay.
+TEST(Journal, RemoveFilesDeletesTheDatabaseAndItsCompanionsOnly) {
+  testing::TempDir out;
+  const auto file = out.path() / "journal.sqlite";
+  const auto neighbour = out.write("journal.sqlite.notes", "kept\n");
+  Journal j = Journal::create(file, "h", 1, "run");
+  ASSERT_TRUE(j.records_nothing());
+  ASSERT_TRUE(std::filesystem::exists(file));
+  ASSERT_TRUE(std::filesystem::exists(file.string() + "-wal"));
+  out.write("journal.sqlite-journal", "a rollback journal left by another SQLite\n");
+  j.remove_files();
+  for (const char* suffix : {"", "-wal", "-shm", "-journal"})
+    EXPECT_FALSE(std::filesystem::exists(file.string() + suffix)) << suffix;
+  EXPECT_TRUE(std::filesystem::exists(neighbour));
+}
+
 TEST(Journal, RecordsOnceAndNeverOverwrites) {
   testing::TempDir out;
   Journal j = Journal::create(out.path() / "j.sqlite", "h", 1, "run");

@@ -186,6 +186,15 @@ Journal::~Journal() {
   if (db_) sqlite3_close(db_);
 }
 
+void Journal::remove_files() noexcept {
+  std::lock_guard lock(mutex_);
+  if (db_) sqlite3_close(db_);
+  db_ = nullptr;
+  std::error_code ec;
+  for (const char* suffix : {"", "-wal", "-shm", "-journal"})
+    std::filesystem::remove(file_.string() + suffix, ec);
+}
+
 void Journal::exec(const std::string& sql) const {
   char* err = nullptr;
   if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {

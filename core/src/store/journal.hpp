@@ -95,6 +95,10 @@ class SIMTUNE_API Journal {
                                                                const std::string& controller_set,
                                                                std::int64_t entry) const;
   [[nodiscard]] const std::filesystem::path& file() const { return file_; }
+  // Closes the journal and deletes its files: the database and SQLite's companions next to it
+  // (-wal, -shm, -journal). For a run that recorded nothing (records_nothing()); the journal is
+  // closed afterwards and is only to be destroyed.
+  void remove_files() noexcept;
 
  private:
   Journal(std::filesystem::path file, sqlite3* db);

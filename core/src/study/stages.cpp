@@ -2,7 +2,6 @@
 
 #include <unistd.h>
 
-#include <cstdio>
 #include <iostream>
 
 #include "study/seeds.hpp"
@@ -46,12 +45,6 @@ void StageContext::progress(const std::string& line, bool final_line) const {
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-std::string short_number(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
 }
 
 // Every evaluation episode of a run uses the same seed: the objective is then a deterministic

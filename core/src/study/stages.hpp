@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "errors/number_text.hpp"
 #include "exec/executor.hpp"
 #include "plugin/registry.hpp"
 #include "spec/spec.hpp"
@@ -67,7 +68,5 @@ std::vector<CaseEpisode> case_episodes(const StageSpec& stage);
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0);
-// A number as six significant digits, for progress lines and messages.
-std::string short_number(double v);
 
 }  // namespace simtune

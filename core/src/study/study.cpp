@@ -148,11 +148,10 @@ void Study::discard_if_nothing_recorded() noexcept {
     return;
   }
   executor_.reset();
+  journal_->remove_files();
   journal_.reset();
   std::error_code ec;
-  for (const char* name : {"journal.sqlite", "journal.sqlite-wal", "journal.sqlite-shm",
-                           "journal.sqlite-journal", "summary.json"})
-    fs::remove(options_.out_dir / name, ec);
+  fs::remove(options_.out_dir / "summary.json", ec);
   fs::remove(options_.out_dir / "traces", ec);  // only if empty
   lock_.reset();
   if (created_out_dir_) {

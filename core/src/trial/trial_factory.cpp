@@ -1,21 +1,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 
+#include "errors/number_text.hpp"
 #include "trial/trial.hpp"
 
 namespace simtune {
-
-namespace {
-
-std::string short_number(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
-}  // namespace
 
 TrialFactory::TrialFactory(const Spec& spec, const Registry& registry)
     : spec_(spec), registry_(registry) {
