@@ -90,6 +90,26 @@ TEST(Episode, UnstableGainsEndAsDivergedNotCrash) {
   EXPECT_LT(r.end_time, 50.0);
 }
 
+// The loop's own divergence guard, for plants without one: a position more than
+// episode.divergence_margin (default pi) beyond the channel's limits (the oscillator's are +-1e3)
+// ends the episode as diverged; the spring pulls the mass inwards, so only the start can be out.
+TEST(Episode, DivergenceMarginDefaultsToPiBeyondTheLimits) {
+  const auto start_at = [](double x0, const EpisodeOptions& opts) {
+    Rig rig(params({{"duration", 0.05}, {"stiffness", 0.0}, {"damping", 0.0}, {"x0", x0}}),
+            params({{"kp", std::vector<double>{0.0}}, {"kd", std::vector<double>{0.0}}}));
+    return run_episode(*rig.plant, rig.controllers, opts, 1, nullptr);
+  };
+  const EpisodeOptions defaults;
+  EXPECT_TRUE(start_at(1e3 + 3.14, defaults).ok);
+  const auto out = start_at(1e3 + 3.15, defaults);
+  EXPECT_EQ(out.reason, FailureReason::kDiverged) << out.message;
+  EXPECT_NE(out.message.find("far outside its limits"), std::string::npos) << out.message;
+  EXPECT_EQ(start_at(-1e3 - 3.15, defaults).reason, FailureReason::kDiverged);
+  EpisodeOptions wider;
+  wider.divergence_margin = 4.0;
+  EXPECT_TRUE(start_at(1e3 + 3.15, wider).ok);
+}
+
 TEST(Episode, SaturationBeyondTheAllowedTimeFails) {
   Rig rig(params({{"duration", 5.0}, {"effort_limit", 1.0}}), params({{"bias", 5.0}}));
   EpisodeOptions opts;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -50,12 +51,22 @@ class SIMTUNE_API ControllerSet {
   std::vector<double> scratch_;  // efforts of one member before the owner filter
 };
 
-struct EpisodeOptions {
-  double duration = 0;                 // [s]; 0 = the plant's scenario duration
-  std::int64_t record_every = 1;       // record every k-th tick
-  double max_saturation_time = 1e300;  // [s] of continuous saturation on any channel
-  double divergence_margin = 3.14159;  // [rad] beyond a channel's position limits
-  double trial_timeout = 0;            // [s] wall time; 0 = none
+// What a spec's or a suite's `episode:` block sets (docs/spec.md), with its defaults: the one
+// place they are declared.
+struct EpisodeSettings {
+  std::int64_t record_every = 1;       // record one sample per this many control ticks
+  double max_saturation_time = 1e300;  // [s] continuous saturation before the trial fails
+  // [rad] The loop's own divergence guard, for every plant: an observed position this far beyond
+  // its channel's limits ends the episode as diverged. A plant may guard its own model more
+  // tightly on its true state (the Simbody plant's divergence.joint_margin, 0.5 rad), which then
+  // fires first; this one stops a runaway plant that has no guard (docs/architecture.md).
+  double divergence_margin = std::numbers::pi;
+  double trial_timeout = 0;  // [s] wall time per trial; 0 = none
+};
+
+// One episode's settings: the spec's, and what the caller decides (its length, recording).
+struct EpisodeOptions : EpisodeSettings {
+  double duration = 0;  // [s]; 0 = the plant's scenario duration
   bool record = true;
 };
 

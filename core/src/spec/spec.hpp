@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "episode/episode.hpp"
 #include "plugin/registry.hpp"
 #include "simtune/error.hpp"
 #include "simtune/parameters.hpp"
@@ -99,13 +100,6 @@ struct StageSpec {
   std::optional<double> failed_case_cost;
   // Trial factory of cases[0] (factories: 0 = the spec's plant, then every stage's cases in order).
   std::size_t first_case_factory = 0;
-};
-
-struct EpisodeSettings {
-  std::int64_t record_every = 1;       // record one sample per this many control ticks
-  double max_saturation_time = 1e300;  // [s] continuous saturation before the trial fails
-  double divergence_margin = 3.14159;  // [rad] beyond a joint's limits that counts as diverged
-  double trial_timeout = 0;            // [s] wall time per trial; 0 = none
 };
 
 struct Spec {

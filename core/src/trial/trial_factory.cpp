@@ -69,10 +69,7 @@ std::size_t TrialFactory::channel_index(const std::string& joint) const {
 
 EpisodeOptions TrialFactory::episode_options() const {
   EpisodeOptions o;
-  o.record_every = spec_.episode.record_every;
-  o.max_saturation_time = spec_.episode.max_saturation_time;
-  o.divergence_margin = spec_.episode.divergence_margin;
-  o.trial_timeout = spec_.episode.trial_timeout;
+  static_cast<EpisodeSettings&>(o) = spec_.episode;
   return o;
 }
 

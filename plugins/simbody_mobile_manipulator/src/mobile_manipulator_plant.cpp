@@ -115,7 +115,9 @@ Schema MobileManipulatorPlant::schema() {
   s.boolean("collision.stop_on_contact", false,
             "end the episode with StepCode::kCollision at the first contact");
   s.real("divergence.joint_margin", 0.5,
-         "declare divergence when a joint passes its position limit by more than this")
+         "the plant's own divergence guard: a joint's true position this far past its URDF "
+         "limit ends the episode (the model has no end stops); tighter than the episode's "
+         "divergence_margin, which guards any plant")
       .with_unit("rad")
       .with_bounds(0.0, 1e3);
   return s;
@@ -231,7 +233,7 @@ MobileManipulatorPlant::MobileManipulatorPlant(const Parameters& params) {
   settings.rotor_inertia = params.reals_for("rotor_inertia", n);
   settings.merge_fixed_joints = params.string("fixed_joints") == "merge";
   simulation_ = std::make_unique<SimbodySimulation>(robot_, &scenario_.base, &actuators_, settings);
-  joint_margin_ = params.real("divergence.joint_margin");
+  model_limit_margin_ = params.real("divergence.joint_margin");
 
   const double collision_rate = params.real("collision.rate");
   stop_on_contact_ = params.boolean("collision.stop_on_contact");
@@ -310,8 +312,8 @@ StepStatus MobileManipulatorPlant::step(std::span<const double> effort) {
       return fail(StepCode::kNonFinite, "joint state is not finite");
     }
     const ChannelInfo& ch = info_.channels[c];
-    if (q_true_[c] < ch.position_min - joint_margin_ ||
-        q_true_[c] > ch.position_max + joint_margin_) {
+    if (q_true_[c] < ch.position_min - model_limit_margin_ ||
+        q_true_[c] > ch.position_max + model_limit_margin_) {
       std::snprintf(detail_, sizeof(detail_), "joint %s at %.3f rad is far outside [%.3f, %.3f]",
                     ch.name.c_str(), q_true_[c], ch.position_min, ch.position_max);
       return fail(StepCode::kJointLimit, detail_);

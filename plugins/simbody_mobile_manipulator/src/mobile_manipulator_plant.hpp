@@ -57,7 +57,9 @@ class MobileManipulatorPlant final : public Plant {
   ReferenceMode reference_mode_ = ReferenceMode::kScenario;
   double payload_mass_ = 0;
   bool has_payload_ = false;
-  double joint_margin_ = 0.5;
+  // The model's own divergence guard (divergence.joint_margin) on the true joint state: the URDF
+  // has no end stops, so far past a limit the arm is no longer the modelled one.
+  double model_limit_margin_ = 0.5;
   std::string integrator_method_;
   double accuracy_ = 1e-6;
   int substeps_ = 1;
