@@ -30,8 +30,6 @@ import sys
 
 EXIT_OK, EXIT_PARTIAL, EXIT_BAD_INPUT, EXIT_NO_MATPLOTLIB = 0, 1, 2, 3
 
-# The study's load-bearing joints ([STUDY] in docs/sources.md): the paper plots these three.
-STUDY_JOINTS = ["shoulder_pan", "shoulder_lift", "elbow"]
 TUNE_STAGES = ("tune", "tune_sequential", "tune_coupled")
 # Lines longer than this are reduced to a min/max envelope before plotting: keeps peaks, keeps the
 # SVG files small.
@@ -220,6 +218,42 @@ def trace_channels(trace):
     return [name[:-2] for name in trace if name.endswith(".q") and name[:-2] + ".q_ref" in trace]
 
 
+def tuned_joints(summary):
+    """The joints the run's tune stages tuned, in the order they were tuned (a group of joints
+    tuned together is labelled 'a+b' in the summary)."""
+    joints = []
+    for stage in summary.get("stages") or []:
+        if not isinstance(stage, dict) or stage.get("stage") not in TUNE_STAGES:
+            continue
+        for group in stage.get("joints") or []:
+            label = group.get("joint") if isinstance(group, dict) else None
+            if isinstance(label, str):
+                joints += [j for j in label.split("+") if j and j not in joints]
+    return joints
+
+
+def baseline_set(summary):
+    """The set others are measured against: a bench's declared baseline, a run's first compare
+    stage's first set (the stage's baseline, as in its case tables); None when there is none."""
+    if isinstance(summary.get("baseline"), str):
+        return summary["baseline"]
+    for stage in summary.get("stages") or []:
+        if isinstance(stage, dict) and stage.get("stage") == "compare":
+            listed = stage.get("controllers")
+            if isinstance(listed, list) and listed and isinstance(listed[0], str):
+                return listed[0]
+    return None
+
+
+def baseline_first(names, baseline):
+    """`names` with the baseline (if among them) moved to the front."""
+    names = list(names)
+    if baseline in names:
+        names.remove(baseline)
+        names.insert(0, baseline)
+    return names
+
+
 def load_compare_traces(run_dir, summary):
     """{set name: trace} for the compare stage in the stage's order, baseline first, plus problems
     found."""
@@ -237,9 +271,7 @@ def load_compare_traces(run_dir, summary):
                 name = file[len("compare_"):-len(".csv")]
                 if name not in names:
                     names.append(name)
-    if "baseline" in names:
-        names.remove("baseline")
-        names.insert(0, "baseline")
+    names = baseline_first(names, baseline_set(summary))
     traces, problems = {}, []
     for name in names:
         path = os.path.join(traces_dir, f"compare_{name}.csv")
@@ -339,14 +371,14 @@ def channel_limits(summary):
     return limits
 
 
-def plotted_joints(traces):
-    """The study's three joints where the traces have them, else the first three channels."""
+def plotted_joints(traces, summary):
+    """The tuned joints (tuned_joints) that the traces have, else the first three channels."""
     channels = []
     for trace in traces.values():
         for ch in trace_channels(trace):
             if ch not in channels:
                 channels.append(ch)
-    chosen = [j for j in STUDY_JOINTS if j in channels]
+    chosen = [j for j in tuned_joints(summary) if j in channels]
     return chosen or channels[:3]
 
 
@@ -612,14 +644,6 @@ def short_case_label(case):
     return " ".join(parts)
 
 
-def ordered_sets(costs, baseline):
-    sets = list(costs)
-    if baseline in sets:
-        sets.remove(baseline)
-        sets.insert(0, baseline)
-    return sets
-
-
 def median(values):
     values = sorted(values)
     if not values:
@@ -630,7 +654,7 @@ def median(values):
 
 def plot_bench(figures, costs, baseline):
     plt = figures.plt
-    sets = ordered_sets(costs, baseline)
+    sets = baseline_first(costs, baseline)
     # Box plot over cases (finite costs only; failures counted in the labels).
     fig, ax = plt.subplots(figsize=(max(5, 1.6 * len(sets) + 2), 4))
     data, labels = [], []
@@ -756,11 +780,8 @@ def tuning_table(runs):
                      "best at iteration", "best vs first"], rows)
 
 
-def compare_section(compare, joints):
-    names = list(compare)
-    if "baseline" in names:
-        names.remove("baseline")
-        names.insert(0, "baseline")
+def compare_section(compare, joints, baseline):
+    names = baseline_first(compare, baseline)
     metric_maps = []
     for n in names:
         entry = compare[n] if isinstance(compare[n], dict) else {}
@@ -839,7 +860,7 @@ def case_roles_section(cases):
 
 def bench_case_table(costs, baseline):
     """Median cost per case and controller set, with the change against the baseline set."""
-    sets = ordered_sets(costs, baseline)
+    sets = baseline_first(costs, baseline)
     has_baseline = baseline in costs
     header = ["case"] + sets + [f"{s} vs {baseline}" for s in sets if has_baseline and
                                 s != baseline]
@@ -964,7 +985,7 @@ def figure_lines(figures, name):
 
 def write_report(run_dir, summary, trials, traces, trace_problems, figures, notes):
     kind = summary.get("kind", "run")
-    joints = plotted_joints(traces) if traces else STUDY_JOINTS
+    joints = plotted_joints(traces, summary) if traces else tuned_joints(summary)
     title = md_text(summary.get("name", os.path.basename(run_dir)))
     lines = [f"# simtune {md_text(kind)} report: {title}", ""]
     info = [["kind", kind], ["name", summary.get("name")], ["seed", summary.get("seed")],
@@ -1006,7 +1027,7 @@ def write_report(run_dir, summary, trials, traces, trace_problems, figures, note
         lines += ["## Comparison", ""]
         compare = summary.get("compare") or {}
         if compare:
-            lines += compare_section(compare, joints)
+            lines += compare_section(compare, joints, baseline_set(summary))
         for stage in stages:
             if isinstance(stage, dict) and isinstance(stage.get("cases"), dict) \
                     and stage.get("stage") == "compare":
@@ -1099,7 +1120,7 @@ def main(argv=None):
                and isinstance(st.get("cases"), dict) for st in summary.get("stages") or []):
             draw("case costs", plot_case_costs, summary.get("stages") or [])
         traces, trace_problems = load_compare_traces(run_dir, summary)
-        joints = plotted_joints(traces)
+        joints = plotted_joints(traces, summary)
         if traces and joints:
             events = scenario_events(summary)
             draw("joint angles", plot_angles, traces, joints, events)

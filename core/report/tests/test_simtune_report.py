@@ -495,5 +495,47 @@ class CaseRoles(unittest.TestCase):
         self.assertEqual(drawn, [(0.5, 1.5)])  # one grey band, around the held-out case only
 
 
+class JointsAndBaselineFromTheSummary(unittest.TestCase):
+    """The plotted joints are the ones the run tuned and the baseline is the compare stage's
+    first set (a bench's declared one): nothing of the paper's study is assumed."""
+
+    SUMMARY = {"kind": "run", "name": "other-robot", "stages": [
+        {"index": 0, "stage": "tune_sequential", "joints": [{"joint": "wrist_2"},
+                                                            {"joint": "elbow"}]},
+        {"index": 1, "stage": "tune_coupled", "joints": [{"joint": "wrist_1+elbow"}]},
+        {"index": 2, "stage": "compare", "controllers": ["zn", "nlpid"]}],
+        "compare": {"nlpid": {"cost": 1.0, "metrics": {"iae": 1.0}},
+                    "zn": {"cost": 2.0, "metrics": {"iae": 3.0}}}}
+
+    def test_tuned_joints_in_tuning_order_and_groups_split(self):
+        m = report_module()
+        self.assertEqual(m.tuned_joints(self.SUMMARY), ["wrist_2", "elbow", "wrist_1"])
+        self.assertEqual(m.tuned_joints({"kind": "bench"}), [])
+
+    def test_plotted_joints_are_the_tuned_ones_the_traces_have(self):
+        m = report_module()
+        trace = {f"{j}.{s}": [0.0] for j in ["shoulder_pan", "elbow", "wrist_1", "wrist_3"]
+                 for s in ("q", "q_ref")}
+        self.assertEqual(m.plotted_joints({"zn": trace}, self.SUMMARY), ["elbow", "wrist_1"])
+        # Nothing tuned that the traces have: the first three channels.
+        self.assertEqual(m.plotted_joints({"zn": trace}, {"stages": []}),
+                         ["shoulder_pan", "elbow", "wrist_1"])
+
+    def test_baseline_is_the_compare_stages_first_set_or_the_benchs(self):
+        m = report_module()
+        self.assertEqual(m.baseline_set(self.SUMMARY), "zn")
+        self.assertEqual(m.baseline_set({"kind": "bench", "baseline": "pid", "stages": []}), "pid")
+        self.assertIsNone(m.baseline_set({"stages": []}))
+
+    def test_comparison_table_reads_against_that_baseline(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            write_summary(tmp, self.SUMMARY)
+            result = run_report(tmp)
+            self.assertEqual(result.returncode, 0, result.stderr)
+            with open(os.path.join(tmp, "report.md"), encoding="utf-8") as f:
+                header = [l for l in f.read().splitlines() if l.startswith("| metric |")]
+            self.assertEqual(header, ["| metric | zn | nlpid | nlpid vs zn |"])
+
+
 if __name__ == "__main__":
     unittest.main()
