@@ -43,12 +43,6 @@ const char* to_string(Aggregate a) {
   return "?";
 }
 
-const ControllerSetSpec* Spec::find_set(const std::string& set_name) const {
-  for (const auto& s : controllers)
-    if (s.name == set_name) return &s;
-  return nullptr;
-}
-
 SourceMark mark_of(const YAML::Node& node, const std::string& file) {
   const YAML::Mark m = node.Mark();
   if (m.line < 0) return SourceMark{file, 0, 0};

@@ -114,8 +114,6 @@ struct Spec {
   ComponentSpec objective;
   EpisodeSettings episode;
   std::vector<StageSpec> study;
-
-  [[nodiscard]] const ControllerSetSpec* find_set(const std::string& name) const;
 };
 
 // One spec per stage case, in the order of the stages and their cases: trial factory
