@@ -73,11 +73,14 @@ def write_trace(path, zeta, nlpid, duration=6.0, dt=1e-3):
 
 def create_journal(path):
     db = sqlite3.connect(path)
+    # The journal's own table (core/src/store/journal.cpp), its UNIQUE key included: a fixture
+    # that could hold two rows the journal cannot would test a report of an impossible run.
     db.execute("CREATE TABLE trials(id INTEGER PRIMARY KEY, stage_index INTEGER NOT NULL, stage "
                "TEXT NOT NULL, trial INTEGER NOT NULL, joint TEXT NOT NULL, controller_set TEXT "
                "NOT NULL, case_name TEXT NOT NULL, parameters TEXT NOT NULL, ok INTEGER NOT NULL, "
                "cost REAL, reason TEXT NOT NULL, message TEXT NOT NULL, metrics TEXT NOT NULL, "
-               "wall_seconds REAL NOT NULL)")
+               "wall_seconds REAL NOT NULL, "
+               "UNIQUE(stage_index, joint, trial, case_name, controller_set))")
     return db
 
 
@@ -128,8 +131,13 @@ def make_run_dir(root, with_traces=True, with_journal=True):
                   "channels": [{"name": n, "effort_limit": l}
                                for n, l in zip(UR5_JOINTS, LIMITS)]},
         "stages": [
-            {"index": 0, "stage": "calibrate", "controllers": "baseline",
-             "gains": {"shoulder_pan": {"kp": 200, "ki": 10, "kd": 5}}},
+            # The writer's shape (docs/schemas/run_summary.schema.json, calibrate_stage).
+            {"index": 0, "stage": "calibrate", "controllers": ["baseline"],
+             "results": {"baseline": [
+                 {"member": 0, "plugin": "pid", "wall_seconds": 1.5, "episodes": 9,
+                  "parameters": {"kp": [200.0], "ki": [10.0], "kd": [5.0]},
+                  "report": {"table": {"header": ["joint", "Ku"],
+                                       "rows": [["shoulder_pan", "333.3"]]}}}]}},
             {"index": 1, "stage": "tune_sequential",
              "joints": [{"joint": j, "best_cost": best.get(j, (None,))[0],
                          "best_parameters": {"kp_min": 0.5, "tau_p": 3.0}, "trials": 20}
@@ -248,7 +256,9 @@ class ReportOnRunDirectory(unittest.TestCase):
 
     def test_calibrate_stage_details_are_kept(self):
         self.assertIn("### Stage 0: calibrate", self.report)
-        self.assertIn('"shoulder_pan"', self.report)
+        section = self.report.split("### Stage 0: calibrate", 1)[1].split("### Stage 1", 1)[0]
+        self.assertIn('"shoulder_pan"', section)
+        self.assertIn('"kp"', section)
 
 
 class ReportOnBenchDirectory(unittest.TestCase):
