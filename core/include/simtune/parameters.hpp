@@ -47,8 +47,10 @@ struct ParamSpec {
   std::vector<std::string> allowed;  // for kEnum (and optional for kString)
   bool tunable = false;              // may appear in a `search:` block
   Scale scale = Scale::kLinear;      // suggested scale when tuned
-  // For tunables: the name of the linear-PID gain ("kp", "ki", "kd") that this parameter is
-  // naturally expressed relative to; lets a study seed search ranges from Ziegler-Nichols gains.
+  // Description only: the linear gain ("kp", "ki", "kd") this parameter is a multiple of when its
+  // plugin reads it relative to the seeded gains (nonlinear_pid's `relative: true`); printed by
+  // `simtune describe` and checked to be one of those names, otherwise not acted on by the core
+  // (seeding is `seeded_by`).
   std::string relative_to;
   // The linear gain ("kp", "ki" or "kd") that a tune stage writes into this parameter when the
   // candidate replaces a controller exposing linear gains (ExposesLinearGains); empty = none.

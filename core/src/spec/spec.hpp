@@ -84,7 +84,8 @@ struct StageSpec {
   std::vector<std::string> joints;
   ComponentSpec candidate;  // tune*: the controller placed on the joint(s)
   std::vector<SearchParamSpec> search;
-  bool seed_from_baseline = true;  // pass the replaced controller's linear gains as init.*
+  // Write the replaced controller's linear gains into the candidate's seeded_by parameters.
+  bool seed_from_baseline = true;
   ComponentSpec optimizer;
   std::int64_t evaluations = 20;
   std::int64_t batch = 1;  // points asked at once

@@ -47,11 +47,10 @@ SIMTUNE_API Calibration calibrate_controller(const TrialFactory& factory,
                                              std::int64_t* episodes = nullptr);
 
 // One joint group of a tune stage as the study evaluates it: the candidate's parameters seeded
-// from the controller it replaces (init.kp/ki/kd from its linear gains), the search space with
-// the candidate's own values as the first guess.
-// A tune_coupled stage's candidate is one such candidate per joint (`parts`, in the stage's
-// order); its space is theirs concatenated, dimensions named "<joint>.<parameter>", and `seeded`
-// maps each joint to its gains.
+// from the controller it replaces (its seeded_by parameters from that controller's linear gains),
+// the search space with the candidate's own values as the first guess. A tune_coupled stage's
+// candidate is one such candidate per joint (`parts`, in the stage's order); its space is theirs
+// concatenated, dimensions named "<joint>.<parameter>", and `seeded` maps each joint to its gains.
 struct TuningCandidate {
   std::string label;  // "shoulder_lift", or joints joined by '+'
   std::vector<std::string> joints;
