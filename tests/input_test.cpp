@@ -145,6 +145,25 @@ TEST(YamlText, TextTheParserCannotReadOnIsRefusedAtItsPlaceWithoutHanging) {
   EXPECT_TRUE(check_yaml_text("a: 1\n---\n---\nb: 2\n", "f.yaml").empty());
 }
 
+TEST(YamlText, AnAliasInsideItsOwnAnchorIsRefusedAsACycle) {
+  // yaml-cpp builds these as nodes that contain themselves; walking one never ends.
+  for (const auto& [text, line, column] :
+       std::vector<std::tuple<std::string, int, int>>{{"a: &x {b: *x}\n", 1, 11},
+                                                      {"a: &x\n  b:\n    c: [1, *x]\n", 3, 12},
+                                                      {"- &l [1, 2, *l]\n", 1, 13}}) {
+    SCOPED_TRACE(text);
+    const auto problems = check_yaml_text(text, "f.yaml");
+    ASSERT_EQ(problems.size(), 1u);
+    EXPECT_EQ(problems[0].mark.line, line);
+    EXPECT_EQ(problems[0].mark.column, column);
+    EXPECT_NE(problems[0].message.find("refers to the map or list it is part of"),
+              std::string::npos)
+        << problems[0].message;
+  }
+  // An alias after its anchored collection has closed is an ordinary reuse.
+  EXPECT_TRUE(check_yaml_text("a: &x {b: 1}\nc: *x\nd: {e: *x}\n", "f.yaml").empty());
+}
+
 TEST(YamlText, AliasesAreCheckedOnceNotExpanded) {
   // A billion-laughs document: expanding the aliases would take 10^9 visits.
   std::string text = "l0: &l0 [x, x, x, x, x, x, x, x, x, x]\n";

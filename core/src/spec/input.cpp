@@ -72,19 +72,34 @@ class StructureCheck final : public YAML::EventHandler {
   }
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { value(mark, "~"); }
-  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { value(mark, "*alias"); }
+  // An alias inside the very map or list its anchor names makes the document a cycle: yaml-cpp
+  // builds it as a node that contains itself, and any walk of it (the loaders flatten nested maps)
+  // never ends (found by the spec fuzzer: `a: &x {b: *x}`, a stack overflow).
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    for (const Frame& f : frames_) {
+      if (anchor != YAML::NullAnchor && f.anchor == anchor) {
+        out_.push_back({mark_of(mark), f.path,
+                        "this alias refers to the map or list it is part of (its anchor is at "
+                        "line " +
+                            std::to_string(f.line) +
+                            "), which would make it contain itself; copy the values instead"});
+        break;
+      }
+    }
+    value(mark, "*alias");
+  }
   void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
                 const std::string& text) override {
     value(mark, text);
   }
-  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
                        YAML::EmitterStyle::value) override {
-    open(mark, false);
+    open(mark, false, anchor);
   }
   void OnSequenceEnd() override { close(); }
-  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
                   YAML::EmitterStyle::value) override {
-    open(mark, true);
+    open(mark, true, anchor);
   }
   void OnMapEnd() override { close(); }
 
@@ -92,9 +107,11 @@ class StructureCheck final : public YAML::EventHandler {
   struct Frame {
     bool map = false;
     std::string path;
-    bool expecting_key = true;  // maps: the next event is a key
-    std::size_t index = 0;      // lists: the next item's index
-    std::string key;            // maps: the key whose value comes next
+    YAML::anchor_t anchor = YAML::NullAnchor;  // the anchor this collection defines, if any
+    int line = 0;                              // where it starts (1-based)
+    bool expecting_key = true;                 // maps: the next event is a key
+    std::size_t index = 0;                     // lists: the next item's index
+    std::string key;                           // maps: the key whose value comes next
     std::map<std::string, int> first_line;
   };
 
@@ -124,7 +141,7 @@ class StructureCheck final : public YAML::EventHandler {
 
   void value(const YAML::Mark& mark, const std::string& text) { path_of_next(mark, &text); }
 
-  void open(const YAML::Mark& mark, bool map) {
+  void open(const YAML::Mark& mark, bool map, YAML::anchor_t anchor) {
     const bool is_key = !frames_.empty() && frames_.back().map && frames_.back().expecting_key;
     std::string path = path_of_next(mark, nullptr);
     if (is_key) path = frames_.back().path + ".<complex key>";
@@ -137,6 +154,8 @@ class StructureCheck final : public YAML::EventHandler {
     Frame f;
     f.map = map;
     f.path = std::move(path);
+    f.anchor = anchor;
+    f.line = static_cast<int>(mark.line) + 1;
     frames_.push_back(std::move(f));
   }
 
