@@ -1,5 +1,5 @@
 # simbody_mobile_manipulator: the study's plant (UR5 + MiR100 + BH282 + drill) on Simbody (the
-# Release build of scripts/setup.sh, cmake/SimtuneSimbody.cmake), urdfdom, FCL, yaml-cpp and
+# Release build of scripts/setup.sh, cmake/SimtuneSimbody.cmake), urdfdom, FCL and
 # Boost.Odeint. The implementation is a static library shared by the plugin module, the physics
 # tests and bench/plant.
 find_package(urdfdom REQUIRED CONFIG)
@@ -27,7 +27,7 @@ target_include_directories(simtune_mobile_manipulator_impl PUBLIC
 target_include_directories(simtune_mobile_manipulator_impl SYSTEM PUBLIC ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(simtune_mobile_manipulator_impl
   PUBLIC simtune::core simtune::build_options Eigen3::Eigen
-  PRIVATE ${urdfdom_LIBRARIES} console_bridge::console_bridge fcl yaml-cpp)
+  PRIVATE ${urdfdom_LIBRARIES} console_bridge::console_bridge fcl)
 # Simbody with the NDEBUG setting of the library found (PUBLIC: tests and bench include it too).
 simtune_use_simbody(simtune_mobile_manipulator_impl)
 # Simbody 3.7's headers are not valid C++20 (ambiguous reversed operator== on its index types):

@@ -16,6 +16,7 @@
 #include "simtune/version.hpp"
 #include "spec/cases.hpp"
 #include "spec/file_names.hpp"
+#include "spec/spec_reader.hpp"
 #include "store/journal.hpp"
 #include "store/summary.hpp"
 #include "store/trial_record.hpp"
@@ -27,35 +28,6 @@ namespace simtune {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-ComponentSpec component_of(const YAML::Node& node, const std::string& path, const std::string& file,
-                           std::vector<Diagnostic>& problems) {
-  ComponentSpec c;
-  c.key_path = path;
-  c.mark = mark_of(node, file);
-  if (!node.IsMap()) {
-    problems.push_back({c.mark, path, "expected a component with 'plugin:' and parameters"});
-    return c;
-  }
-  if (!node["plugin"].IsDefined() || !node["plugin"].IsScalar()) {
-    problems.push_back({c.mark, path + ".plugin", "required key 'plugin' is missing"});
-    return c;
-  }
-  c.plugin = node["plugin"].Scalar();
-  for (auto it = node.begin(); it != node.end(); ++it) {
-    const std::string key = it->first.Scalar();
-    if (key == "plugin") continue;
-    if (it->second.IsMap())
-      flatten_yaml(it->second, key + ".", c.raw);
-    else
-      c.raw.emplace_back(key, it->second);
-  }
-  return c;
-}
-
-}  // namespace
-
 Suite load_suite(const fs::path& file_in, const Registry& registry) {
   Suite suite;
   std::error_code ec;
@@ -65,62 +37,49 @@ Suite load_suite(const fs::path& file_in, const Registry& registry) {
   suite.dir = suite.file.parent_path();
   const std::string text = read_input_file(file, "suite");
   suite.hash = fnv1a_hex(text);
-  if (auto problems = check_yaml_text(text, file); !problems.empty())
-    throw InputError(std::move(problems));
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(
-        {{{file, e.mark.line + 1, e.mark.column + 1}, "", "YAML syntax error: " + e.msg}});
-  }
-  std::vector<Diagnostic> problems;
+  // The spec's reader: the same messages for the same mistakes in both file kinds.
+  SpecReader r(file, "suite");
+  const YAML::Node root = yaml_node(r.parse(text, file));
+  std::vector<Diagnostic>& problems = r.problems;
   if (!root.IsMap()) throw InputError({{{file, 1, 1}, "", "a suite is a YAML map"}});
-  const std::vector<std::string> allowed = {"suite_version", "name",  "description", "seed",
-                                            "seeds",         "plant", "objective",   "episode",
-                                            "grid",          "cases"};
-  for (auto it = root.begin(); it != root.end(); ++it) {
-    const std::string k = it->first.Scalar();
-    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      problems.push_back(
-          {mark_of(it->first, file), k, "unknown key '" + k + "'; allowed: " + list});
-    }
-  }
+  r.check_keys(root, "",
+               {"suite_version", "name", "description", "seed", "seeds", "plant", "objective",
+                "episode", "grid", "cases"});
   int version = 0;
   if (!root["suite_version"].IsDefined() ||
       !YAML::convert<int>::decode(root["suite_version"], version) || version != 1)
-    problems.push_back(
-        {mark_of(root["suite_version"].IsDefined() ? root["suite_version"] : root, file),
-         "suite_version", "expected suite_version: 1"});
-  suite.name = root["name"].IsDefined() ? root["name"].Scalar() : suite.file.stem().string();
+    r.error(root["suite_version"].IsDefined() ? root["suite_version"] : root, "suite_version",
+            "expected suite_version: 1");
+  suite.name = r.scalar(root, "name", "", false).value_or(suite.file.stem().string());
   if (const std::string why = file_name_problem(suite.name); !why.empty())
-    problems.push_back(
-        {mark_of(root["name"].IsDefined() ? root["name"] : root, file), "name",
-         file_name_error("a suite's name (the suite file's name when 'name' is not given)", why)});
-  if (root["description"].IsDefined()) suite.description = root["description"].Scalar();
-  if (root["seed"].IsDefined() && !YAML::convert<std::uint64_t>::decode(root["seed"], suite.seed))
-    problems.push_back({mark_of(root["seed"], file), "seed",
-                        "expected a non-negative integer, found " + flow_text(root["seed"])});
-  if (root["seeds"].IsDefined() &&
-      (!YAML::convert<std::int64_t>::decode(root["seeds"], suite.seeds) || suite.seeds < 1))
-    problems.push_back(
-        {mark_of(root["seeds"], file), "seeds",
-         "expected a positive integer (episodes per case), found " + flow_text(root["seeds"])});
+    r.error(
+        root["name"].IsDefined() ? root["name"] : root, "name",
+        file_name_error("a suite's name (the suite file's name when 'name' is not given)", why));
+  suite.description = r.scalar(root, "description", "", false).value_or("");
+  suite.seed = r.number<std::uint64_t>(root, "seed", "", false, "a non-negative integer")
+                   .value_or(suite.seed);
+  if (auto seeds = r.number<std::int64_t>(root, "seeds", "", false,
+                                          "a positive integer (episodes per case)")) {
+    if (*seeds < 1)
+      r.error(root["seeds"], "seeds",
+              "value " + std::to_string(*seeds) +
+                  " is out of range; allowed: >= 1 (episodes per case)");
+    else
+      suite.seeds = *seeds;
+  }
   if (root["plant"].IsDefined())
-    suite.plant = component_of(root["plant"], "plant", file, problems);
+    suite.plant = r.component(root["plant"], "plant", {});
   else
-    problems.push_back({{file, 1, 1}, "plant", "required key 'plant' is missing"});
+    r.error(root, "plant", "required key 'plant' is missing");
   if (root["objective"].IsDefined())
-    suite.objective = component_of(root["objective"], "objective", file, problems);
+    suite.objective = r.component(root["objective"], "objective", {});
   else
-    problems.push_back({{file, 1, 1}, "objective", "required key 'objective' is missing"});
+    r.error(root, "objective", "required key 'objective' is missing");
   // The same reader as a spec's episode block: unknown keys and out-of-range values are errors.
   if (const YAML::Node ep = root["episode"]; ep.IsDefined())
     read_episode_settings(ep, file, suite.episode, problems);
 
-  for (CaseSpec& c : read_cases(root, file, "", problems)) {
+  for (CaseSpec& c : read_cases(r, root, "")) {
     SuiteCase sc;
     static_cast<CaseSpec&>(sc) = std::move(c);
     suite.cases.push_back(std::move(sc));

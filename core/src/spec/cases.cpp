@@ -1,6 +1,7 @@
 #include "spec/cases.hpp"
 
 #include "spec/spec.hpp"
+#include "spec/spec_reader.hpp"
 
 namespace simtune {
 
@@ -52,22 +53,21 @@ std::string case_value_text(const YAML::Node& n) {
   return flow_text(n);
 }
 
-std::vector<CaseSpec> read_cases(const YAML::Node& root, const std::string& file,
-                                 const std::string& path, std::vector<Diagnostic>& problems) {
+std::vector<CaseSpec> read_cases(SpecReader& r, const YAML::Node& root, const std::string& path) {
+  const std::string& file = r.file();
   std::vector<CaseSpec> cases;
   const fs::path dir = fs::absolute(fs::path(file)).lexically_normal().parent_path();
   if (const YAML::Node grid = root["grid"]; grid.IsDefined()) {
     if (!grid.IsMap()) {
-      problems.push_back(
-          {mark_of(grid, file), prefixed(path, "grid"), "expected a map of parameter: [values]"});
+      r.error(grid, prefixed(path, "grid"), "expected a map of parameter: [values]");
     } else {
       std::vector<std::pair<std::string, YAML::Node>> axes;
       flatten_yaml(grid, "", axes);
       std::vector<CaseSpec> combos(1);
       for (const auto& [key, values] : axes) {
         if (!values.IsSequence() || values.size() == 0) {
-          problems.push_back({mark_of(values, file), prefixed(path, "grid." + key),
-                              "expected a non-empty list of values, found " + flow_text(values)});
+          r.error(values, prefixed(path, "grid." + key),
+                  "expected a non-empty list of values, found " + flow_text(values));
           continue;
         }
         std::vector<CaseSpec> next;
@@ -87,28 +87,21 @@ std::vector<CaseSpec> read_cases(const YAML::Node& root, const std::string& file
   }
   if (const YAML::Node list = root["cases"]; list.IsDefined()) {
     if (!list.IsSequence()) {
-      problems.push_back({mark_of(list, file), prefixed(path, "cases"),
-                          "expected a list of {name, plant: {...}}"});
+      r.error(list, prefixed(path, "cases"), "expected a list of {name, plant: {...}}");
     } else {
       for (std::size_t i = 0; i < list.size(); ++i) {
         const std::string cpath = prefixed(path, "cases[" + std::to_string(i) + "]");
         CaseSpec c;
         c.mark = mark_of(list[i], file);
         if (!list[i].IsMap() || !list[i]["name"].IsDefined() || !list[i]["name"].IsScalar()) {
-          problems.push_back({c.mark, cpath, "expected {name: ..., plant: {parameter: value}}"});
+          r.add({c.mark, cpath, "expected {name: ..., plant: {parameter: value}}"});
           continue;
         }
-        for (auto it = list[i].begin(); it != list[i].end(); ++it) {
-          const std::string key = it->first.Scalar();
-          if (key != "name" && key != "plant")
-            problems.push_back({mark_of(it->first, file), cpath + "." + key,
-                                "unknown key '" + key + "' in a case; allowed: name, plant"});
-        }
+        r.check_keys(list[i], cpath, {"name", "plant"});
         c.name = list[i]["name"].Scalar();
         if (list[i]["plant"].IsDefined()) {
           if (!list[i]["plant"].IsMap())
-            problems.push_back(
-                {mark_of(list[i]["plant"], file), cpath + ".plant", "expected a map"});
+            r.expect_map(list[i]["plant"], cpath + ".plant", "the case's plant parameters");
           else
             flatten_yaml(list[i]["plant"], "", c.overrides);
         }
@@ -121,10 +114,9 @@ std::vector<CaseSpec> read_cases(const YAML::Node& root, const std::string& file
   for (std::size_t i = 0; i < cases.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
       if (cases[j].name == cases[i].name) {
-        problems.push_back({cases[i].mark, prefixed(path, "cases"),
-                            "duplicate case name '" + cases[i].name + "' (first at line " +
-                                std::to_string(cases[j].mark.line) +
-                                "); every case needs its own name"});
+        r.add({cases[i].mark, prefixed(path, "cases"),
+               "duplicate case name '" + cases[i].name + "' (first at line " +
+                   std::to_string(cases[j].mark.line) + "); every case needs its own name"});
         break;
       }
   return cases;

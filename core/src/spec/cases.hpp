@@ -24,12 +24,13 @@ struct CaseSpec {
   std::string role;           // compare stages: "train" or "held_out"; "" elsewhere
 };
 
+class SpecReader;
+
 // Reads the `grid:` and `cases:` keys of `node` (a suite's root or an inline case block) in
 // that order: the grid's every combination, then the list. Problems (a grid axis without values,
-// a case without a name, unknown keys in a case, duplicate names) go to `problems`, with `path`
-// as the key-path prefix ("" for a suite, "study[1].cases" for a stage).
-std::vector<CaseSpec> read_cases(const YAML::Node& node, const std::string& file,
-                                 const std::string& path, std::vector<Diagnostic>& problems);
+// a case without a name, unknown keys in a case, duplicate names) go to the reader of the file,
+// with `path` as the key-path prefix ("" for a suite, "study[1].cases" for a stage).
+std::vector<CaseSpec> read_cases(SpecReader& r, const YAML::Node& node, const std::string& path);
 
 // Nested maps as dotted keys ("payload.mass"), as plugins' parameters are named.
 void flatten_yaml(const YAML::Node& node, const std::string& prefix,

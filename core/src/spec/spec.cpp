@@ -8,6 +8,7 @@
 #include "params/params_json.hpp"
 #include "simtune/input.hpp"
 #include "spec/file_names.hpp"
+#include "spec/spec_reader.hpp"
 
 namespace simtune {
 
@@ -65,128 +66,10 @@ std::string fnv1a_hex(const std::string& bytes) {
 
 namespace {
 
-std::string render(const YAML::Node& node) {
-  if (!node.IsDefined() || node.IsNull()) return "null";
-  if (node.IsScalar()) return "'" + node.Scalar() + "'";
-  YAML::Emitter e;
-  e << YAML::Flow << node;
-  return e.c_str();
-}
+// A value as messages show it, and a list of names: InputNode's and InputReader's way.
+std::string render(const YAML::Node& node) { return input_node(node, "", "").shown(); }
 
-std::string join(const std::vector<std::string>& items) {
-  std::string out;
-  for (const auto& s : items) out += (out.empty() ? "" : ", ") + s;
-  return out;
-}
-
-// Reads the structure of a spec, collecting every problem.
-class SpecReader {
- public:
-  explicit SpecReader(std::string file) : file_(std::move(file)) {}
-
-  std::vector<Diagnostic> problems;
-
-  void error(const YAML::Node& at, const std::string& path, const std::string& message) {
-    problems.push_back({mark_of(at, file_), path, message});
-  }
-
-  bool expect_map(const YAML::Node& node, const std::string& path, const std::string& what) {
-    if (node.IsMap()) return true;
-    error(node, path, "expected " + what + " (a map), found " + render(node));
-    return false;
-  }
-
-  void check_keys(const YAML::Node& node, const std::string& path,
-                  const std::vector<std::string>& allowed) {
-    for (auto it = node.begin(); it != node.end(); ++it) {
-      const std::string key = it->first.Scalar();
-      bool known = false;
-      for (const auto& a : allowed) known = known || a == key;
-      if (!known)
-        error(it->first, join_path(path, key),
-              "unknown key '" + key + "'; allowed: " + join(allowed));
-    }
-  }
-
-  static std::string join_path(const std::string& path, const std::string& key) {
-    return path.empty() ? key : path + "." + key;
-  }
-
-  std::optional<std::string> scalar(const YAML::Node& map, const std::string& key,
-                                    const std::string& path, bool required) {
-    const YAML::Node n = map[key];
-    if (!n.IsDefined()) {
-      if (required) error(map, join_path(path, key), "required key '" + key + "' is missing");
-      return std::nullopt;
-    }
-    if (!n.IsScalar()) {
-      error(n, join_path(path, key), "expected a single value, found " + render(n));
-      return std::nullopt;
-    }
-    return n.Scalar();
-  }
-
-  template <class T>
-  std::optional<T> number(const YAML::Node& map, const std::string& key, const std::string& path,
-                          bool required, const char* what) {
-    const YAML::Node n = map[key];
-    if (!n.IsDefined()) {
-      if (required) error(map, join_path(path, key), "required key '" + key + "' is missing");
-      return std::nullopt;
-    }
-    T value{};
-    if (!n.IsScalar() || !YAML::convert<T>::decode(n, value)) {
-      error(n, join_path(path, key), std::string("expected ") + what + ", found " + render(n));
-      return std::nullopt;
-    }
-    return value;
-  }
-
-  std::vector<std::string> names(const YAML::Node& node, const std::string& path) {
-    std::vector<std::string> out;
-    if (node.IsScalar()) {
-      out.push_back(node.Scalar());
-    } else if (node.IsSequence()) {
-      for (std::size_t i = 0; i < node.size(); ++i) {
-        if (!node[i].IsScalar())
-          error(node[i], path + "[" + std::to_string(i) + "]",
-                "expected a name, found " + render(node[i]));
-        else
-          out.push_back(node[i].Scalar());
-      }
-    } else {
-      error(node, path, "expected a name or a list of names, found " + render(node));
-    }
-    return out;
-  }
-
-  // `plugin:` plus parameters; `core_keys` are read by the core, not the plugin.
-  ComponentSpec component(const YAML::Node& node, const std::string& path,
-                          const std::vector<std::string>& core_keys) {
-    ComponentSpec c;
-    c.key_path = path;
-    c.mark = mark_of(node, file_);
-    if (!expect_map(node, path, "a component with 'plugin:' and its parameters")) return c;
-    if (auto p = scalar(node, "plugin", path, true)) c.plugin = *p;
-    for (auto it = node.begin(); it != node.end(); ++it) {
-      const std::string key = it->first.Scalar();
-      if (key == "plugin") continue;
-      bool is_core = false;
-      for (const auto& k : core_keys) is_core = is_core || k == key;
-      if (is_core) continue;
-      if (it->second.IsMap())
-        flatten_yaml(it->second, key + ".", c.raw);
-      else
-        c.raw.emplace_back(key, it->second);
-    }
-    return c;
-  }
-
-  const std::string& file() const { return file_; }
-
- private:
-  std::string file_;
-};
+std::string join(const std::vector<std::string>& items) { return InputReader::joined(items); }
 
 // The episodes per case of a suite or an inline case block (`seeds:`, default 1).
 std::int64_t read_seeds(SpecReader& r, const YAML::Node& node, const std::string& path) {
@@ -220,7 +103,7 @@ std::vector<PlantCase> read_case_source(SpecReader& r, const YAML::Node& node,
     from_suite = true;
   } else if (node.IsMap()) {
     r.check_keys(node, path, {"grid", "cases", "seeds"});
-    cases = read_cases(node, r.file(), path, problems);
+    cases = read_cases(r, node, path);
     seeds = read_seeds(r, node, path);
     if (cases.empty() && !node["grid"].IsDefined() && !node["cases"].IsDefined())
       r.error(node, path, "an inline case block needs 'grid:' or 'cases:' (the suite format)");
@@ -246,10 +129,8 @@ std::vector<PlantCase> read_case_source(SpecReader& r, const YAML::Node& node,
       return {};
     }
     try {
-      const std::string text = read_input_file(file.string(), "suite");
-      if (auto bad = check_yaml_text(text, file.string()); !bad.empty()) throw InputError(bad);
-      const YAML::Node root = YAML::Load(text);
-      SpecReader sr(file.string());
+      SpecReader sr(file.string(), "suite");
+      const YAML::Node root = yaml_node(sr.load(file.string()));
       if (!root.IsMap() || !root["suite_version"].IsDefined()) {
         r.error(suite_node, path, file.string() + " is not a suite (no suite_version)");
         return {};
@@ -260,16 +141,12 @@ std::vector<PlantCase> read_case_source(SpecReader& r, const YAML::Node& node,
         r.error(suite_node, path,
                 "the suite's plant is '" + plant["plugin"].Scalar() + "' but the spec's is '" +
                     spec.plant.plugin + "'; a stage's cases override the spec's plant");
-      cases = read_cases(root, file.string(), "", problems);
+      cases = read_cases(sr, root, "");
       seeds = read_seeds(sr, root, "");
       problems.insert(problems.end(), sr.problems.begin(), sr.problems.end());
       if (cases.empty()) r.error(suite_node, path, file.string() + " has no cases");
     } catch (const InputError& e) {
       for (const auto& d : e.diagnostics()) problems.push_back(d);
-      return {};
-    } catch (const YAML::Exception& e) {
-      problems.push_back(
-          {{file.string(), e.mark.line + 1, e.mark.column + 1}, "", "YAML syntax error: " + e.msg});
       return {};
     }
     if (node.IsMap() && node["only"].IsDefined()) {
@@ -444,7 +321,7 @@ void read_episode_settings(const YAML::Node& ep, const std::string& file, Episod
 namespace {
 
 // The spec file's bytes, checked and parsed; fills the spec's file, folder and hash.
-YAML::Node read_document(const fs::path& file_in, Spec& spec) {
+YAML::Node read_document(SpecReader& r, const fs::path& file_in, Spec& spec) {
   std::error_code ec;
   if (!fs::exists(file_in, ec))
     throw InputError({{{file_in.string(), 0, 0}, "", "spec file does not exist"}});
@@ -453,14 +330,7 @@ YAML::Node read_document(const fs::path& file_in, Spec& spec) {
   const std::string file = file_in.string();
   const std::string text = read_input_file(file, "spec");
   spec.hash = fnv1a_hex(text);
-  if (auto problems = check_yaml_text(text, file); !problems.empty())
-    throw InputError(std::move(problems));
-  try {
-    return YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(
-        {{{file, e.mark.line + 1, e.mark.column + 1}, "", "YAML syntax error: " + e.msg}});
-  }
+  return yaml_node(r.parse(text, file));
 }
 
 // The top-level keys, spec_version, name, description and seed. A root that is not a map ends
@@ -819,8 +689,8 @@ void number_case_factories(Spec& spec) {
 
 Spec load_spec(const fs::path& file_in) {
   Spec spec;
-  const YAML::Node root = read_document(file_in, spec);
   SpecReader r(file_in.string());
+  const YAML::Node root = read_document(r, file_in, spec);
   read_header(r, root, spec);
   read_plant_objective_episode(r, root, spec);
   read_controller_sets(r, root, spec);
