@@ -18,6 +18,7 @@
 #include "params/params_json.hpp"
 #include "plugin/plugin_argument.hpp"
 #include "simtune/input.hpp"
+#include "simtune/input_reader.hpp"
 #include "spec/spec.hpp"
 #include "study/study.hpp"
 #include "tables.hpp"
@@ -323,9 +324,8 @@ namespace {
 // would wait forever on a FIFO and loop on text yaml-cpp 0.7 cannot read on.
 bool is_suite_file(const std::string& file) {
   try {
-    const std::string text = read_yaml_input(file, "spec");
-    const YAML::Node root = YAML::Load(text);
-    return root.IsMap() && root["suite_version"];
+    InputReader reader("spec");
+    return !reader.load(file)["suite_version"].missing();
   } catch (const std::exception&) {
     return false;
   }

@@ -489,6 +489,22 @@ if(NOT upper EQUAL 1000 OR NOT known EQUAL 1)
   expect("describe --json gives kp's upper bound 1000 and known minimum 1:\n${run_output}")
 endif()
 
+# Its own data file, read with the SDK's diagnosing reader (simtune/input_reader.hpp): a good
+# file is used; every mistake of a bad one is reported at its line with its key, exit 2.
+file(WRITE ${WORK_DIR}/optimum_good.yaml "kp: 5\nki: 0.25\n")
+run("simtune describe a problem with its own good data file" ${simtune} --plugin-path
+    ${problem_plugins} describe pi_gain_bowl:optimum_file=${WORK_DIR}/optimum_good.yaml)
+file(WRITE ${WORK_DIR}/optimum_bad.yaml "kp: 5\nki: -1\nkd: 3\n")
+execute_process(COMMAND ${simtune} --plugin-path ${problem_plugins} describe
+                        pi_gain_bowl:optimum_file=${WORK_DIR}/optimum_bad.yaml
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 2
+   OR NOT err MATCHES "optimum_bad\\.yaml:2:5: ki: value -1 is out of range; allowed: \\[0\\.001, 1000\\]"
+   OR NOT err MATCHES "optimum_bad\\.yaml:3:1: kd: unknown key 'kd'; allowed: kp, ki")
+  expect("a bad data file of a third-party plugin gives exit 2 and both problems at their "
+         "lines (exit ${rc}):\n${err}")
+endif()
+
 set(bench_args --problem pi_gain_bowl:kp_opt=5 --problems branin --seeds 3 --evaluations 15
     --optimizers gp_hybrid,nlopt_bobyqa,random_search --json)
 run("bench_optimizers --plugin-path" ${bench_optimizers} --plugin-path ${problem_plugins}
