@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "comparable_summary.hpp"
 #include "test_support.hpp"
 
 namespace simtune {
@@ -320,6 +321,52 @@ nlohmann::json comparable_summary(const std::filesystem::path& dir) {
   out["sets"] = s["sets"];
   out["trials"] = s["trials"];
   return out;
+}
+
+// `--seed N` is the spec with `seed: N` written in it: the same summary, to the last digit, as
+// the edited file (a different seed gives other numbers, so the flag is not ignored), recorded
+// in summary.json; a resume on another seed is refused, naming both (exit 1, as for any journal
+// of other inputs).
+TEST(Cli, SeedFlagEqualsTheSpecWithThatSeed) {
+  testing::TempDir tmp;
+  std::string text = kSlowStudy;
+  text.replace(text.find("substeps: 4000"), 14, "substeps: 40");
+  text.replace(text.find("evaluations: 30"), 15, "evaluations: 6");
+  std::string edited = text;
+  edited.replace(edited.find("seed: 5"), 7, "seed: 9");
+  const auto spec = tmp.write("study.yaml", text);
+  const auto spec9 = tmp.write("study9.yaml", edited);
+  auto run = [&](const std::filesystem::path& file, const std::string& dir,
+                 const std::string& extra) {
+    std::string out;
+    const int rc =
+        testing::run_command(simtune_cmd() + " run " + file.string() + " --jobs 2 --out " +
+                                 (tmp.path() / dir).string() + extra,
+                             &out);
+    EXPECT_EQ(rc, 0) << out;
+    std::ifstream in(tmp.path() / dir / "summary.json");
+    return nlohmann::json::parse(in);
+  };
+  const auto by_flag = run(spec, "flag", " --seed 9");
+  const auto by_file = run(spec9, "file", "");
+  const auto own = run(spec, "own", "");
+  EXPECT_EQ(by_flag["seed"], 9);
+  EXPECT_EQ(own["seed"], 5);
+  // The whole summary but wall times, the job count, the spec's path and its hash (the two files
+  // differ in one digit).
+  auto comparable = [](nlohmann::json j) {
+    j.erase("spec_hash");
+    return testing::comparable_summary(j);
+  };
+  EXPECT_EQ(comparable(by_flag), comparable(by_file));
+  EXPECT_NE(by_flag["sets"], own["sets"]);
+  std::string out;
+  EXPECT_EQ(testing::run_command(simtune_cmd() + " run " + spec.string() + " --resume --seed 10 " +
+                                     "--out " + (tmp.path() / "flag").string(),
+                                 &out),
+            1)
+      << out;
+  EXPECT_NE(out.find("was written with seed 9, not 10"), std::string::npos) << out;
 }
 
 TEST(Cli, KilledStudyResumesToTheUninterruptedResult) {

@@ -365,11 +365,14 @@ int cmd_check(const GlobalOptions& g, const std::string& spec_file) {
 }
 
 int cmd_run(const GlobalOptions& g, const std::string& spec_file, const std::string& out_dir,
-            bool resume, std::size_t jobs, bool traces) {
+            bool resume, std::size_t jobs, bool traces, std::optional<std::uint64_t> seed) {
   auto registry_ptr = load_registry(g);
   Registry& registry = *registry_ptr;
   Spec spec;
   if (!prepare(g, spec_file, registry, spec)) return kExitBadInput;
+  // Every seed of a run (episodes, calibration, optimisers, cases) is derived from this one when
+  // the study starts, so replacing it here is the same as editing the spec's `seed:`.
+  if (seed) spec.seed = *seed;
   RunOptions options;
   options.out_dir = out_dir.empty() ? fs::path("out") / spec.name : fs::path(out_dir);
   options.resume = resume;

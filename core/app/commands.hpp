@@ -2,6 +2,8 @@
 // The simtune subcommands. Each returns the process exit code: 0 success, 1 the work ran but
 // something failed, 2 bad input.
 #include <cstddef>
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,8 +25,9 @@ struct GlobalOptions {
 int cmd_plugins(const GlobalOptions& g);
 int cmd_describe(const GlobalOptions& g, const std::string& name);
 int cmd_check(const GlobalOptions& g, const std::string& spec_file);
+// `seed`, when given, replaces the spec's seed (simtune run --seed).
 int cmd_run(const GlobalOptions& g, const std::string& spec_file, const std::string& out_dir,
-            bool resume, std::size_t jobs, bool traces);
+            bool resume, std::size_t jobs, bool traces, std::optional<std::uint64_t> seed);
 int cmd_bench(const GlobalOptions& g, const std::string& suite_file,
               const std::vector<std::string>& controllers, const std::string& baseline,
               const std::string& out_dir, std::size_t jobs, bool resume,

@@ -53,6 +53,11 @@ int main(int argc, char** argv) {
   run->add_flag("--resume", resume, "Continue the run in --out from its journal");
   run->add_option("--jobs", jobs, "Parallel trials (default: number of cores)");
   run->add_flag("--no-traces", no_traces, "Do not write traces/*.csv");
+  std::uint64_t seed = 0;
+  auto* seed_option = run->add_option(
+      "--seed", seed,
+      "Run on this seed instead of the spec's `seed:` (every derived seed follows; recorded in "
+      "summary.json and the journal, and a --resume needs the same one)");
   run->add_flag("--isolate", g.isolate,
                 "Run each tuning trial in a forked child process: a plugin that crashes or never "
                 "returns fails that trial (killed after 1.5 x episode.trial_timeout + 1 s) "
@@ -108,7 +113,9 @@ int main(int argc, char** argv) {
     if (*plugins) return cmd_plugins(g);
     if (*describe) return cmd_describe(g, name);
     if (*check) return cmd_check(g, spec);
-    if (*run) return cmd_run(g, spec, out_dir, resume, jobs, !no_traces);
+    if (*run)
+      return cmd_run(g, spec, out_dir, resume, jobs, !no_traces,
+                     seed_option->count() > 0 ? std::optional<std::uint64_t>(seed) : std::nullopt);
     if (*bench)
       return cmd_bench(g, suite, controllers, baseline, out_dir, jobs, resume, trace_cases);
     if (*report) return cmd_report(g, dir);

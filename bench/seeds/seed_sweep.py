@@ -1,0 +1,222 @@
+#!/usr/bin/python3
+"""How much a study's result depends on its seed: runs one spec on several seeds
+(`simtune run SPEC --seed S`) and tabulates its last compare stage on each, the first set of that
+stage being the baseline, as everywhere in simtune.
+
+  bench/seeds/seed_sweep.py SPEC --seeds 1-10 --out DIR [--simtune BIN] [--jobs N]
+
+Each seed runs into DIR/seed_<S>/ (a folder that already holds a run of that seed which went
+through to its last stage, a compare stage, is read, not rerun; an unfinished one is resumed). Writes DIR/seed_sweep.json and DIR/seed_sweep.md:
+per seed the cost J of every set and each set's ratio to the baseline; per set the median, mean,
+sample standard deviation, minimum and maximum of J and of the ratio, and on how many seeds it beat
+the baseline. A set that failed on a seed has no J there (null) and counts as not beating it.
+The seed changes everything the spec derives from it: sensor noise, the calibration experiments'
+seeds, the optimisers' random designs and the episode seed (docs/architecture.md).
+
+Exit codes: 0 done, 1 a run failed to finish, 2 bad arguments or a spec simtune refuses.
+"""
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+DEFAULT_SIMTUNE = os.path.join(HERE, "..", "..", "build", "release", "bin", "simtune")
+
+
+def parse_seeds(text):
+    """'1-5,9' -> [1, 2, 3, 4, 5, 9] (in the order written, each once)."""
+    seeds = []
+    for part in text.split(","):
+        part = part.strip()
+        if not part:
+            continue
+        try:
+            if "-" in part:
+                lo, hi = (int(x) for x in part.split("-", 1))
+                if hi < lo:
+                    raise ValueError
+                values = range(lo, hi + 1)
+            else:
+                values = [int(part)]
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"--seeds: '{part}' is not a seed or a range LOW-HIGH of non-negative integers")
+        for v in values:
+            if v < 0:
+                raise argparse.ArgumentTypeError(f"--seeds: {v} is negative")
+            if v not in seeds:
+                seeds.append(v)
+    if not seeds:
+        raise argparse.ArgumentTypeError("--seeds: no seed given")
+    return seeds
+
+
+def finished(summary):
+    """A run whose stages went through to a compare stage, none of them failed (summary.json is
+    rewritten after every stage, so a stopped run's summary ends before its compare stage)."""
+    stages = summary.get("stages", [])
+    return (bool(stages) and not any(s.get("failed") for s in stages)
+            and stages[-1].get("stage") == "compare")
+
+
+def read_summary(folder):
+    path = os.path.join(folder, "summary.json")
+    if not os.path.exists(path):
+        return None
+    with open(path, encoding="utf-8") as f:
+        return json.load(f)
+
+
+def last_compare(summary):
+    """(set names with the baseline first, {set: J or None}) of the run's last compare stage."""
+    compares = [s for s in summary.get("stages", []) if s.get("stage") == "compare"]
+    if not compares:
+        raise ValueError(f"run '{summary.get('name')}' has no compare stage to tabulate")
+    stage = compares[-1]
+    costs = {}
+    for name in stage["controllers"]:
+        result = stage["results"].get(name, {})
+        costs[name] = result.get("cost") if result.get("ok") else None
+    return list(stage["controllers"]), costs
+
+
+def spread(values):
+    """Median, mean, sample standard deviation, min and max of the finite values (None: none)."""
+    v = [x for x in values if x is not None]
+    if not v:
+        return {"n": 0, "median": None, "mean": None, "sd": None, "min": None, "max": None}
+    return {
+        "n": len(v),
+        "median": statistics.median(v),
+        "mean": statistics.fmean(v),
+        "sd": statistics.stdev(v) if len(v) > 1 else None,
+        "min": min(v),
+        "max": max(v),
+    }
+
+
+def tabulate(per_seed):
+    """per_seed: [(seed, names, costs)] -> the sweep's JSON (rows and statistics)."""
+    names = per_seed[0][1]
+    for seed, other, _ in per_seed:
+        if other != names:
+            raise ValueError(f"seed {seed} compares {other}, seed {per_seed[0][0]} {names}")
+    baseline = names[0]
+    rows = []
+    for seed, _, costs in per_seed:
+        base = costs[baseline]
+        ratios = {
+            n: (costs[n] / base if costs[n] is not None and base not in (None, 0) else None)
+            for n in names[1:]
+        }
+        rows.append({"seed": seed, "cost": costs, "ratio_to_baseline": ratios})
+    sets = {}
+    for n in names:
+        entry = {"cost": spread([r["cost"][n] for r in rows])}
+        if n != baseline:
+            ratios = [r["ratio_to_baseline"][n] for r in rows]
+            entry["ratio_to_baseline"] = spread(ratios)
+            entry["seeds_better_than_baseline"] = sum(1 for x in ratios if x is not None and x < 1)
+        sets[n] = entry
+    return {"baseline": baseline, "sets_in_order": names, "seeds": [r["seed"] for r in rows],
+            "rows": rows, "sets": sets}
+
+
+def number(x, digits=4):
+    return "–" if x is None else f"{x:.{digits}g}"
+
+
+def percent(ratio):
+    return "–" if ratio is None else f"{100 * (ratio - 1):+.1f} %"
+
+
+def markdown(sweep, spec):
+    names, baseline = sweep["sets_in_order"], sweep["baseline"]
+    lines = [f"# Seed sweep of `{spec}`", "",
+             f"{len(sweep['seeds'])} seeds; baseline `{baseline}` (the last compare stage's first "
+             "set). J per seed, and each set's change against the baseline:", "",
+             "| seed | " + " | ".join(f"J {n}" for n in names) + " | " +
+             " | ".join(f"{n} vs {baseline}" for n in names[1:]) + " |",
+             "|---" * (1 + 2 * len(names) - 1) + "|"]
+    for r in sweep["rows"]:
+        lines.append(f"| {r['seed']} | " + " | ".join(number(r["cost"][n]) for n in names) +
+                     " | " + " | ".join(percent(r["ratio_to_baseline"][n]) for n in names[1:]) +
+                     " |")
+    lines += ["", "| set | J median | J min | J max | change median | change mean ± sd | "
+              "change min | change max | better than baseline |", "|---" * 9 + "|"]
+    for n in names:
+        c = sweep["sets"][n]["cost"]
+        if n == baseline:
+            lines.append(f"| {n} | {number(c['median'])} | {number(c['min'])} | "
+                         f"{number(c['max'])} | | | | | |")
+            continue
+        q = sweep["sets"][n]["ratio_to_baseline"]
+        sd = "–" if q["sd"] is None else f"{100 * q['sd']:.1f}"
+        lines.append(
+            f"| {n} | {number(c['median'])} | {number(c['min'])} | {number(c['max'])} | "
+            f"{percent(q['median'])} | {percent(q['mean'])} ± {sd} | {percent(q['min'])} | "
+            f"{percent(q['max'])} | {sweep['sets'][n]['seeds_better_than_baseline']} of "
+            f"{len(sweep['seeds'])} |")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("spec")
+    parser.add_argument("--seeds", type=parse_seeds, required=True,
+                        help="seeds to run: '1-10', '3,7,11' or both")
+    parser.add_argument("--out", required=True, help="folder for the runs and the tables")
+    parser.add_argument("--simtune", default=DEFAULT_SIMTUNE, help="the simtune binary")
+    parser.add_argument("--jobs", type=int, default=2)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as e:
+        return 2 if e.code else 0
+    if not os.path.isfile(args.spec):
+        print(f"error: {args.spec}: no such spec file", file=sys.stderr)
+        return 2
+    if not os.access(args.simtune, os.X_OK):
+        print(f"error: {args.simtune}: not an executable simtune (--simtune)", file=sys.stderr)
+        return 2
+    os.makedirs(args.out, exist_ok=True)
+    per_seed, timing = [], {}
+    for seed in args.seeds:
+        folder = os.path.join(args.out, f"seed_{seed}")
+        summary = read_summary(folder)
+        if summary is None or not finished(summary) or summary.get("seed") != seed:
+            command = [args.simtune, "run", args.spec, "--seed", str(seed), "--out", folder,
+                       "--jobs", str(args.jobs), "--no-traces"]
+            if os.path.exists(os.path.join(folder, "journal.sqlite")):
+                command.append("--resume")
+            started = time.monotonic()
+            done = subprocess.run(command, capture_output=True, text=True)
+            timing[seed] = time.monotonic() - started
+            summary = read_summary(folder)
+            # Exit 1 is a run that finished with failed trials: still a result of that seed.
+            if done.returncode == 2 or summary is None or not finished(summary):
+                sys.stderr.write(done.stdout + done.stderr)
+                print(f"error: seed {seed}: the run did not finish (exit {done.returncode})",
+                      file=sys.stderr)
+                return 2 if done.returncode == 2 else 1
+            print(f"seed {seed}: {timing[seed]:.1f} s", file=sys.stderr)
+        names, costs = last_compare(summary)
+        per_seed.append((seed, names, costs))
+    sweep = tabulate(per_seed)
+    sweep["spec"] = args.spec
+    sweep["run_wall_seconds"] = {str(k): v for k, v in timing.items()}
+    with open(os.path.join(args.out, "seed_sweep.json"), "w", encoding="utf-8") as f:
+        json.dump(sweep, f, indent=2)
+    text = markdown(sweep, args.spec)
+    with open(os.path.join(args.out, "seed_sweep.md"), "w", encoding="utf-8") as f:
+        f.write(text)
+    sys.stdout.write(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,119 @@
+#!/usr/bin/python3
+"""bench/seeds/seed_sweep.py on real runs: a small gp_ei study (tests/specs/two_loops_gp_ei.yaml)
+on three seeds. Each seed's folder holds a run of that seed, the tables hold exactly what each
+run's summary.json says, a second sweep reads the runs instead of repeating them, and bad
+arguments exit 2.
+
+  /usr/bin/python3 bench/seeds/tests/test_seed_sweep.py SIMTUNE_BINARY SOURCE_ROOT
+"""
+
+import importlib.util
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+sys.dont_write_bytecode = True
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SCRIPT = os.path.join(os.path.dirname(HERE), "seed_sweep.py")
+SIMTUNE = None
+ROOT = None
+
+
+def load_module():
+    spec = importlib.util.spec_from_file_location("seed_sweep", SCRIPT)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def sweep(*args):
+    return subprocess.run([sys.executable, SCRIPT, *args, "--simtune", SIMTUNE],
+                          capture_output=True, text=True, timeout=600)
+
+
+class SeedSweepTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory(prefix="simtune-seed-sweep-")
+        cls.out = os.path.join(cls.tmp.name, "sweep")
+        cls.spec = os.path.join(ROOT, "tests", "specs", "two_loops_gp_ei.yaml")
+        cls.first = sweep(cls.spec, "--seeds", "3,1-2", "--out", cls.out)
+        assert cls.first.returncode == 0, cls.first.stdout + cls.first.stderr
+        with open(os.path.join(cls.out, "seed_sweep.json"), encoding="utf-8") as f:
+            cls.table = json.load(f)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def summary(self, seed):
+        with open(os.path.join(self.out, f"seed_{seed}", "summary.json"), encoding="utf-8") as f:
+            return json.load(f)
+
+    def test_each_seed_runs_on_its_own_seed(self):
+        self.assertEqual(self.table["seeds"], [3, 1, 2])
+        for seed in (1, 2, 3):
+            self.assertEqual(self.summary(seed)["seed"], seed)
+        # The seed reaches the optimiser: gp_ei's random initial design tries other points.
+        histories = set()
+        for seed in (1, 2, 3):
+            tune = [s for s in self.summary(seed)["stages"] if s["stage"] == "tune"][0]
+            histories.add(tuple(tune["joints"][0]["history"]))
+        self.assertEqual(len(histories), 3)
+
+    def test_the_tables_hold_what_each_run_says(self):
+        self.assertEqual(self.table["baseline"], "baseline")
+        for row in self.table["rows"]:
+            compare = [s for s in self.summary(row["seed"])["stages"] if s["stage"] == "compare"][-1]
+            for name in ("baseline", "tuned"):
+                self.assertEqual(row["cost"][name], compare["results"][name]["cost"])
+            self.assertAlmostEqual(row["ratio_to_baseline"]["tuned"],
+                                   compare["results"]["tuned"]["cost"] /
+                                   compare["results"]["baseline"]["cost"], places=15)
+        ratios = sorted(r["ratio_to_baseline"]["tuned"] for r in self.table["rows"])
+        stats = self.table["sets"]["tuned"]["ratio_to_baseline"]
+        self.assertEqual(stats["n"], 3)
+        self.assertEqual(stats["median"], ratios[1])  # three values: the middle one
+        self.assertEqual((stats["min"], stats["max"]), (ratios[0], ratios[2]))
+        self.assertEqual(self.table["sets"]["tuned"]["seeds_better_than_baseline"],
+                         sum(1 for r in ratios if r < 1))
+        # The baseline's J does not depend on the seed here (no noise, fixed gains).
+        base = self.table["sets"]["baseline"]["cost"]
+        self.assertEqual(base["min"], base["max"])
+        with open(os.path.join(self.out, "seed_sweep.md"), encoding="utf-8") as f:
+            text = f.read()
+        self.assertIn("| 3 | ", text)
+        self.assertIn("of 3 |", text)
+
+    def test_a_second_sweep_reads_the_runs_instead_of_repeating_them(self):
+        journals = {s: os.stat(os.path.join(self.out, f"seed_{s}", "journal.sqlite")).st_mtime_ns
+                    for s in (1, 2, 3)}
+        again = sweep(self.spec, "--seeds", "1-3", "--out", self.out)
+        self.assertEqual(again.returncode, 0, again.stderr)
+        self.assertNotIn("seed 1:", again.stderr)  # printed only for a seed that ran
+        for s, mtime in journals.items():
+            self.assertEqual(
+                os.stat(os.path.join(self.out, f"seed_{s}", "journal.sqlite")).st_mtime_ns, mtime)
+
+    def test_bad_arguments_exit_two(self):
+        for args in (["--seeds", "5-2"], ["--seeds", "x"], ["--seeds", ""]):
+            done = sweep(self.spec, *args, "--out", self.out)
+            self.assertEqual(done.returncode, 2, (args, done.stderr))
+            self.assertIn("--seeds", done.stderr)
+        done = sweep(os.path.join(self.tmp.name, "none.yaml"), "--seeds", "1", "--out", self.out)
+        self.assertEqual(done.returncode, 2)
+        self.assertIn("no such spec file", done.stderr)
+
+    def test_seed_lists(self):
+        module = load_module()
+        self.assertEqual(module.parse_seeds("1-3,2,7"), [1, 2, 3, 7])
+        self.assertEqual(module.parse_seeds("0"), [0])
+
+
+if __name__ == "__main__":
+    SIMTUNE, ROOT = sys.argv[1], sys.argv[2]
+    unittest.main(argv=sys.argv[:1], verbosity=2)
