@@ -3,13 +3,17 @@
 (`simtune run SPEC --seed S`) and tabulates its last compare stage on each, the first set of that
 stage being the baseline, as everywhere in simtune.
 
-  bench/seeds/seed_sweep.py SPEC --seeds 1-10 --out DIR [--simtune BIN] [--jobs N]
+  bench/seeds/seed_sweep.py SPEC --seeds 1-10 --out DIR [--metric NAME ...] [--simtune BIN]
+                            [--jobs N]
 
 Each seed runs into DIR/seed_<S>/ (a folder that already holds a run of that seed which went
 through to its last stage, a compare stage, is read, not rerun; an unfinished one is resumed). Writes DIR/seed_sweep.json and DIR/seed_sweep.md:
 per seed the cost J of every set and each set's ratio to the baseline; per set the median, mean,
 sample standard deviation, minimum and maximum of J and of the ratio, and on how many seeds it beat
 the baseline. A set that failed on a seed has no J there (null) and counts as not beating it.
+Each `--metric NAME` (a key of the compare stage's metrics, e.g. peak_error_after_events.elbow)
+gets the same: its value per set and seed, its ratio to the baseline's, and on how many seeds it
+is lower than the baseline's.
 The seed changes everything the spec derives from it: sensor noise, the calibration experiments'
 seeds, the optimisers' random designs and the episode seed (docs/architecture.md).
 
@@ -72,17 +76,21 @@ def read_summary(folder):
         return json.load(f)
 
 
-def last_compare(summary):
-    """(set names with the baseline first, {set: J or None}) of the run's last compare stage."""
+def last_compare(summary, metrics=()):
+    """(set names with the baseline first, {set: J or None}, {metric: {set: value or None}}) of
+    the run's last compare stage."""
     compares = [s for s in summary.get("stages", []) if s.get("stage") == "compare"]
     if not compares:
         raise ValueError(f"run '{summary.get('name')}' has no compare stage to tabulate")
     stage = compares[-1]
-    costs = {}
+    costs, values = {}, {m: {} for m in metrics}
     for name in stage["controllers"]:
         result = stage["results"].get(name, {})
-        costs[name] = result.get("cost") if result.get("ok") else None
-    return list(stage["controllers"]), costs
+        ok = result.get("ok", False)
+        costs[name] = result.get("cost") if ok else None
+        for m in metrics:
+            values[m][name] = result.get("metrics", {}).get(m) if ok else None
+    return list(stage["controllers"]), costs, values
 
 
 def spread(values):
@@ -100,31 +108,47 @@ def spread(values):
     }
 
 
-def tabulate(per_seed):
-    """per_seed: [(seed, names, costs)] -> the sweep's JSON (rows and statistics)."""
+def ratios_to(values, baseline, names):
+    base = values[baseline]
+    return {n: (values[n] / base if values[n] is not None and base not in (None, 0) else None)
+            for n in names if n != baseline}
+
+
+def statistics_of(rows, key, baseline, names):
+    """Per set: the spread of rows' `key` values and, but for the baseline, of their ratios to
+    the baseline's and on how many seeds the ratio is below 1."""
+    out = {}
+    for n in names:
+        entry = {"value": spread([r[key]["value"][n] for r in rows])}
+        if n != baseline:
+            ratios = [r[key]["ratio_to_baseline"][n] for r in rows]
+            entry["ratio_to_baseline"] = spread(ratios)
+            entry["seeds_below_baseline"] = sum(1 for x in ratios if x is not None and x < 1)
+        out[n] = entry
+    return out
+
+
+def tabulate(per_seed, metrics=()):
+    """per_seed: [(seed, names, costs, metric values)] -> the sweep's JSON (rows, statistics)."""
     names = per_seed[0][1]
-    for seed, other, _ in per_seed:
+    for seed, other, _, _ in per_seed:
         if other != names:
             raise ValueError(f"seed {seed} compares {other}, seed {per_seed[0][0]} {names}")
     baseline = names[0]
     rows = []
-    for seed, _, costs in per_seed:
-        base = costs[baseline]
-        ratios = {
-            n: (costs[n] / base if costs[n] is not None and base not in (None, 0) else None)
-            for n in names[1:]
-        }
-        rows.append({"seed": seed, "cost": costs, "ratio_to_baseline": ratios})
-    sets = {}
-    for n in names:
-        entry = {"cost": spread([r["cost"][n] for r in rows])}
-        if n != baseline:
-            ratios = [r["ratio_to_baseline"][n] for r in rows]
-            entry["ratio_to_baseline"] = spread(ratios)
-            entry["seeds_better_than_baseline"] = sum(1 for x in ratios if x is not None and x < 1)
-        sets[n] = entry
+    for seed, _, costs, values in per_seed:
+        row = {"seed": seed, "cost": {"value": costs, "ratio_to_baseline":
+                                      ratios_to(costs, baseline, names)}}
+        row["metrics"] = {m: {"value": values[m], "ratio_to_baseline":
+                              ratios_to(values[m], baseline, names)} for m in metrics}
+        rows.append(row)
+    sets = statistics_of(rows, "cost", baseline, names)
+    by_metric = {}
+    for m in metrics:
+        flat = [{"m": r["metrics"][m]} for r in rows]
+        by_metric[m] = statistics_of(flat, "m", baseline, names)
     return {"baseline": baseline, "sets_in_order": names, "seeds": [r["seed"] for r in rows],
-            "rows": rows, "sets": sets}
+            "rows": rows, "cost": sets, "metrics": by_metric}
 
 
 def number(x, digits=4):
@@ -135,33 +159,44 @@ def percent(ratio):
     return "–" if ratio is None else f"{100 * (ratio - 1):+.1f} %"
 
 
-def markdown(sweep, spec):
-    names, baseline = sweep["sets_in_order"], sweep["baseline"]
-    lines = [f"# Seed sweep of `{spec}`", "",
-             f"{len(sweep['seeds'])} seeds; baseline `{baseline}` (the last compare stage's first "
-             "set). J per seed, and each set's change against the baseline:", "",
-             "| seed | " + " | ".join(f"J {n}" for n in names) + " | " +
-             " | ".join(f"{n} vs {baseline}" for n in names[1:]) + " |",
-             "|---" * (1 + 2 * len(names) - 1) + "|"]
-    for r in sweep["rows"]:
-        lines.append(f"| {r['seed']} | " + " | ".join(number(r["cost"][n]) for n in names) +
-                     " | " + " | ".join(percent(r["ratio_to_baseline"][n]) for n in names[1:]) +
-                     " |")
-    lines += ["", "| set | J median | J min | J max | change median | change mean ± sd | "
-              "change min | change max | better than baseline |", "|---" * 9 + "|"]
+def spread_table(stats, names, baseline, n_seeds, what):
+    lines = [f"| set | {what} median | min | max | change median | change mean ± sd | "
+             "change min | change max | below baseline |", "|---" * 9 + "|"]
     for n in names:
-        c = sweep["sets"][n]["cost"]
+        v = stats[n]["value"]
         if n == baseline:
-            lines.append(f"| {n} | {number(c['median'])} | {number(c['min'])} | "
-                         f"{number(c['max'])} | | | | | |")
+            lines.append(f"| {n} | {number(v['median'])} | {number(v['min'])} | "
+                         f"{number(v['max'])} | | | | | |")
             continue
-        q = sweep["sets"][n]["ratio_to_baseline"]
+        q = stats[n]["ratio_to_baseline"]
         sd = "–" if q["sd"] is None else f"{100 * q['sd']:.1f}"
         lines.append(
-            f"| {n} | {number(c['median'])} | {number(c['min'])} | {number(c['max'])} | "
+            f"| {n} | {number(v['median'])} | {number(v['min'])} | {number(v['max'])} | "
             f"{percent(q['median'])} | {percent(q['mean'])} ± {sd} | {percent(q['min'])} | "
-            f"{percent(q['max'])} | {sweep['sets'][n]['seeds_better_than_baseline']} of "
-            f"{len(sweep['seeds'])} |")
+            f"{percent(q['max'])} | {stats[n]['seeds_below_baseline']} of {n_seeds} |")
+    return lines
+
+
+def markdown(sweep, spec):
+    names, baseline = sweep["sets_in_order"], sweep["baseline"]
+    n_seeds = len(sweep["seeds"])
+    lines = [f"# Seed sweep of `{spec}`", "",
+             f"{n_seeds} seeds; baseline `{baseline}` (the last compare stage's first set). J per "
+             "seed, and each set's change against the baseline:", "",
+             "| seed | " + " | ".join(f"J {n}" for n in names) + " | " +
+             " | ".join(f"{n} vs {baseline}" for n in names[1:]) + " |",
+             "|---" * (2 * len(names)) + "|"]
+    for r in sweep["rows"]:
+        c = r["cost"]
+        lines.append(f"| {r['seed']} | " + " | ".join(number(c["value"][n]) for n in names) +
+                     " | " + " | ".join(percent(c["ratio_to_baseline"][n]) for n in names[1:]) +
+                     " |")
+    lines += ["", "J over the seeds (below baseline = lower J than the baseline's on that seed):",
+              ""]
+    lines += spread_table(sweep["cost"], names, baseline, n_seeds, "J")
+    for m, stats in sweep["metrics"].items():
+        lines += ["", f"`{m}` over the seeds:", ""]
+        lines += spread_table(stats, names, baseline, n_seeds, "value")
     return "\n".join(lines) + "\n"
 
 
@@ -173,6 +208,8 @@ def main(argv):
     parser.add_argument("--out", required=True, help="folder for the runs and the tables")
     parser.add_argument("--simtune", default=DEFAULT_SIMTUNE, help="the simtune binary")
     parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument("--metric", action="append", default=[],
+                        help="a compare-stage metric to tabulate too (repeatable)")
     try:
         args = parser.parse_args(argv)
     except SystemExit as e:
@@ -204,9 +241,9 @@ def main(argv):
                       file=sys.stderr)
                 return 2 if done.returncode == 2 else 1
             print(f"seed {seed}: {timing[seed]:.1f} s", file=sys.stderr)
-        names, costs = last_compare(summary)
-        per_seed.append((seed, names, costs))
-    sweep = tabulate(per_seed)
+        names, costs, values = last_compare(summary, args.metric)
+        per_seed.append((seed, names, costs, values))
+    sweep = tabulate(per_seed, args.metric)
     sweep["spec"] = args.spec
     sweep["run_wall_seconds"] = {str(k): v for k, v in timing.items()}
     with open(os.path.join(args.out, "seed_sweep.json"), "w", encoding="utf-8") as f:

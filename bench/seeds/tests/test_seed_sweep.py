@@ -41,10 +41,13 @@ class SeedSweepTest(unittest.TestCase):
         cls.tmp = tempfile.TemporaryDirectory(prefix="simtune-seed-sweep-")
         cls.out = os.path.join(cls.tmp.name, "sweep")
         cls.spec = os.path.join(ROOT, "tests", "specs", "two_loops_gp_ei.yaml")
-        cls.first = sweep(cls.spec, "--seeds", "3,1-2", "--out", cls.out)
+        cls.first = sweep(cls.spec, "--seeds", "3,1-2", "--out", cls.out, "--metric", "iae.a")
         assert cls.first.returncode == 0, cls.first.stdout + cls.first.stderr
+        # Read now: a later test sweeps into the same folder again.
         with open(os.path.join(cls.out, "seed_sweep.json"), encoding="utf-8") as f:
             cls.table = json.load(f)
+        with open(os.path.join(cls.out, "seed_sweep.md"), encoding="utf-8") as f:
+            cls.markdown = f.read()
 
     @classmethod
     def tearDownClass(cls):
@@ -69,25 +72,29 @@ class SeedSweepTest(unittest.TestCase):
         self.assertEqual(self.table["baseline"], "baseline")
         for row in self.table["rows"]:
             compare = [s for s in self.summary(row["seed"])["stages"] if s["stage"] == "compare"][-1]
+            results = compare["results"]
             for name in ("baseline", "tuned"):
-                self.assertEqual(row["cost"][name], compare["results"][name]["cost"])
-            self.assertAlmostEqual(row["ratio_to_baseline"]["tuned"],
-                                   compare["results"]["tuned"]["cost"] /
-                                   compare["results"]["baseline"]["cost"], places=15)
-        ratios = sorted(r["ratio_to_baseline"]["tuned"] for r in self.table["rows"])
-        stats = self.table["sets"]["tuned"]["ratio_to_baseline"]
-        self.assertEqual(stats["n"], 3)
-        self.assertEqual(stats["median"], ratios[1])  # three values: the middle one
-        self.assertEqual((stats["min"], stats["max"]), (ratios[0], ratios[2]))
-        self.assertEqual(self.table["sets"]["tuned"]["seeds_better_than_baseline"],
-                         sum(1 for r in ratios if r < 1))
+                self.assertEqual(row["cost"]["value"][name], results[name]["cost"])
+                self.assertEqual(row["metrics"]["iae.a"]["value"][name],
+                                 results[name]["metrics"]["iae.a"])
+            self.assertAlmostEqual(row["cost"]["ratio_to_baseline"]["tuned"],
+                                   results["tuned"]["cost"] / results["baseline"]["cost"],
+                                   places=15)
+        for key, stats in (("cost", self.table["cost"]), ("iae.a", self.table["metrics"]["iae.a"])):
+            ratios = sorted((r["cost"] if key == "cost" else r["metrics"][key])
+                            ["ratio_to_baseline"]["tuned"] for r in self.table["rows"])
+            q = stats["tuned"]["ratio_to_baseline"]
+            self.assertEqual(q["n"], 3)
+            self.assertEqual(q["median"], ratios[1])  # three values: the middle one
+            self.assertEqual((q["min"], q["max"]), (ratios[0], ratios[2]))
+            self.assertEqual(stats["tuned"]["seeds_below_baseline"], sum(1 for r in ratios if r < 1))
         # The baseline's J does not depend on the seed here (no noise, fixed gains).
-        base = self.table["sets"]["baseline"]["cost"]
+        base = self.table["cost"]["baseline"]["value"]
         self.assertEqual(base["min"], base["max"])
-        with open(os.path.join(self.out, "seed_sweep.md"), encoding="utf-8") as f:
-            text = f.read()
+        text = self.markdown
         self.assertIn("| 3 | ", text)
         self.assertIn("of 3 |", text)
+        self.assertIn("`iae.a` over the seeds", text)
 
     def test_a_second_sweep_reads_the_runs_instead_of_repeating_them(self):
         journals = {s: os.stat(os.path.join(self.out, f"seed_{s}", "journal.sqlite")).st_mtime_ns
