@@ -3,8 +3,8 @@
 (`simtune run SPEC --seed S`) and tabulates its last compare stage on each, the first set of that
 stage being the baseline, as everywhere in simtune.
 
-  bench/seeds/seed_sweep.py SPEC --seeds 1-10 --out DIR [--metric NAME ...] [--simtune BIN]
-                            [--jobs N]
+  bench/seeds/seed_sweep.py SPEC --seeds 1-10 --out DIR [--metric NAME ...] [--role ROLE]
+                            [--simtune BIN] [--jobs N]
 
 Each seed runs into DIR/seed_<S>/ (a folder that already holds a run of that seed which went
 through to its last stage, a compare stage, is read, not rerun; an unfinished one is resumed). Writes DIR/seed_sweep.json and DIR/seed_sweep.md:
@@ -13,7 +13,9 @@ sample standard deviation, minimum and maximum of J and of the ratio, and on how
 the baseline. A set that failed on a seed has no J there (null) and counts as not beating it.
 Each `--metric NAME` (a key of the compare stage's metrics, e.g. peak_error_after_events.elbow)
 gets the same: its value per set and seed, its ratio to the baseline's, and on how many seeds it
-is lower than the baseline's.
+is lower than the baseline's. With `--role ROLE` (train, held_out, or cases) the sweep reads the
+compare stage's case table of that role instead: J is each set's mean cost over those cases and
+the metrics are the table's columns (cost_worst, iae_mean, wins, losses, ...).
 The seed changes everything the spec derives from it: sensor noise, the calibration experiments'
 seeds, the optimisers' random designs and the episode seed (docs/architecture.md).
 
@@ -76,14 +78,31 @@ def read_summary(folder):
         return json.load(f)
 
 
-def last_compare(summary, metrics=()):
+class SweepError(Exception):
+    """A run that cannot be tabulated as asked (no compare stage, no such role)."""
+
+
+def last_compare(summary, metrics=(), role=None):
     """(set names with the baseline first, {set: J or None}, {metric: {set: value or None}}) of
-    the run's last compare stage."""
+    the run's last compare stage: of its own episode, or with `role` of its case table for that
+    role (J = the set's mean cost over those cases; metrics = the table's columns)."""
     compares = [s for s in summary.get("stages", []) if s.get("stage") == "compare"]
     if not compares:
-        raise ValueError(f"run '{summary.get('name')}' has no compare stage to tabulate")
+        raise SweepError(f"run '{summary.get('name')}' has no compare stage to tabulate")
     stage = compares[-1]
     costs, values = {}, {m: {} for m in metrics}
+    if role is not None:
+        tables = stage.get("cases", {}).get("tables", {})
+        if role not in tables:
+            raise SweepError(f"--role {role}: the last compare stage has no case table of that "
+                             f"role; its roles: {', '.join(tables) or 'none (no cases:)'}")
+        rows = {row["controller_set"]: row for row in tables[role]}
+        for name in stage["controllers"]:
+            row = rows.get(name, {})
+            costs[name] = row.get("cost_mean")
+            for m in metrics:
+                values[m][name] = row.get(m)
+        return list(stage["controllers"]), costs, values
     for name in stage["controllers"]:
         result = stage["results"].get(name, {})
         ok = result.get("ok", False)
@@ -177,12 +196,14 @@ def spread_table(stats, names, baseline, n_seeds, what):
     return lines
 
 
-def markdown(sweep, spec):
+def markdown(sweep, spec, role=None):
     names, baseline = sweep["sets_in_order"], sweep["baseline"]
     n_seeds = len(sweep["seeds"])
+    what = (f"J is each set's mean cost over the stage's `{role}` cases" if role else
+            "J is each set's cost on the stage's episode")
     lines = [f"# Seed sweep of `{spec}`", "",
-             f"{n_seeds} seeds; baseline `{baseline}` (the last compare stage's first set). J per "
-             "seed, and each set's change against the baseline:", "",
+             f"{n_seeds} seeds; baseline `{baseline}` (the last compare stage's first set); {what}. "
+             "J per seed, and each set's change against the baseline:", "",
              "| seed | " + " | ".join(f"J {n}" for n in names) + " | " +
              " | ".join(f"{n} vs {baseline}" for n in names[1:]) + " |",
              "|---" * (2 * len(names)) + "|"]
@@ -209,7 +230,11 @@ def main(argv):
     parser.add_argument("--simtune", default=DEFAULT_SIMTUNE, help="the simtune binary")
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--metric", action="append", default=[],
-                        help="a compare-stage metric to tabulate too (repeatable)")
+                        help="a compare-stage metric to tabulate too (repeatable); with --role "
+                             "a column of the case table (cost_worst, iae_mean, wins, ...)")
+    parser.add_argument("--role", default=None,
+                        help="tabulate the compare stage's case table of this role (train, "
+                             "held_out, cases): J is each set's mean cost over those cases")
     try:
         args = parser.parse_args(argv)
     except SystemExit as e:
@@ -241,14 +266,19 @@ def main(argv):
                       file=sys.stderr)
                 return 2 if done.returncode == 2 else 1
             print(f"seed {seed}: {timing[seed]:.1f} s", file=sys.stderr)
-        names, costs, values = last_compare(summary, args.metric)
+        try:
+            names, costs, values = last_compare(summary, args.metric, args.role)
+        except SweepError as e:
+            print(f"error: seed {seed}: {e}", file=sys.stderr)
+            return 2
         per_seed.append((seed, names, costs, values))
     sweep = tabulate(per_seed, args.metric)
     sweep["spec"] = args.spec
+    sweep["role"] = args.role
     sweep["run_wall_seconds"] = {str(k): v for k, v in timing.items()}
     with open(os.path.join(args.out, "seed_sweep.json"), "w", encoding="utf-8") as f:
         json.dump(sweep, f, indent=2)
-    text = markdown(sweep, args.spec)
+    text = markdown(sweep, args.spec, args.role)
     with open(os.path.join(args.out, "seed_sweep.md"), "w", encoding="utf-8") as f:
         f.write(text)
     sys.stdout.write(text)

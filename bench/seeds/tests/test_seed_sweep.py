@@ -4,7 +4,10 @@ on three seeds. Each seed's folder holds a run of that seed, the tables hold exa
 run's summary.json says, a second sweep reads the runs instead of repeating them, and bad
 arguments exit 2.
 
-  /usr/bin/python3 bench/seeds/tests/test_seed_sweep.py SIMTUNE_BINARY SOURCE_ROOT
+  /usr/bin/python3 bench/seeds/tests/test_seed_sweep.py SIMTUNE_BINARY SOURCE_ROOT TEST_PLUGIN_DIR
+
+The --role case runs tests/specs/oscillator_cases.yaml on the test plugins (TEST_PLUGIN_DIR,
+build/<preset>/tests/plugins/good).
 """
 
 import importlib.util
@@ -21,6 +24,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 SCRIPT = os.path.join(os.path.dirname(HERE), "seed_sweep.py")
 SIMTUNE = None
 ROOT = None
+TEST_PLUGINS = None
 
 
 def load_module():
@@ -121,6 +125,46 @@ class SeedSweepTest(unittest.TestCase):
         self.assertEqual(module.parse_seeds("0"), [0])
 
 
+class RoleTest(unittest.TestCase):
+    """--role: a multi-case compare stage's case table (the test oscillator's held-out cases)."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory(prefix="simtune-seed-sweep-role-")
+        cls.out = os.path.join(cls.tmp.name, "sweep")
+        cls.spec = os.path.join(ROOT, "tests", "specs", "oscillator_cases.yaml")
+        os.environ["SIMTUNE_PLUGIN_PATH"] = TEST_PLUGINS
+        cls.done = sweep(cls.spec, "--seeds", "1,2", "--out", cls.out, "--role", "held_out",
+                         "--metric", "wins", "--metric", "cost_worst")
+        assert cls.done.returncode == 0, cls.done.stdout + cls.done.stderr
+        with open(os.path.join(cls.out, "seed_sweep.json"), encoding="utf-8") as f:
+            cls.table = json.load(f)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_the_held_out_table_of_each_run(self):
+        self.assertEqual(self.table["role"], "held_out")
+        for row in self.table["rows"]:
+            with open(os.path.join(self.out, f"seed_{row['seed']}", "summary.json"),
+                      encoding="utf-8") as f:
+                summary = json.load(f)
+            compare = [s for s in summary["stages"] if s["stage"] == "compare"][-1]
+            table = {r["controller_set"]: r for r in compare["cases"]["tables"]["held_out"]}
+            for name in ("baseline", "tuned"):
+                self.assertEqual(row["cost"]["value"][name], table[name]["cost_mean"])
+                self.assertEqual(row["metrics"]["cost_worst"]["value"][name],
+                                 table[name]["cost_worst"])
+            self.assertEqual(row["metrics"]["wins"]["value"]["tuned"], table["tuned"]["wins"])
+        self.assertIn("mean cost over the stage's `held_out` cases", self.done.stdout)
+
+    def test_a_role_the_stage_does_not_have_exits_two_naming_its_roles(self):
+        done = sweep(self.spec, "--seeds", "1", "--out", self.out, "--role", "test")
+        self.assertEqual(done.returncode, 2)
+        self.assertIn("its roles: held_out, train", done.stderr)
+
+
 if __name__ == "__main__":
-    SIMTUNE, ROOT = sys.argv[1], sys.argv[2]
+    SIMTUNE, ROOT, TEST_PLUGINS = sys.argv[1], sys.argv[2], sys.argv[3]
     unittest.main(argv=sys.argv[:1], verbosity=2)
