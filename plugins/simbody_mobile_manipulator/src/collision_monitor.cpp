@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace simtune::mobile_manipulator {
 namespace {
@@ -163,7 +164,16 @@ double CollisionMonitor::check(double time, const std::vector<Eigen::Isometry3d>
   for (const Pair* p : order_) {
     if (p->lower_bound >= clearance) break;
     result.clear();
-    fcl::distance(shapes_[p->a].object.get(), shapes_[p->b].object.get(), request, result);
+    try {
+      fcl::distance(shapes_[p->a].object.get(), shapes_[p->b].object.get(), request, result);
+    } catch (const std::exception&) {
+      // FCL 0.7's signed distance throws std::logic_error ("Cannot compute face normal for a
+      // degenerate (zero-area) triangle") in its penetration step, which it enters only for shapes
+      // its GJK found overlapping (found by the URDF fuzzer: two overlapping, nearly coaxial
+      // cylinders). The pair is in contact; its depth is unknown and recorded as 0. Nothing is
+      // allocated on the path without a throw.
+      result.min_distance = 0;
+    }
     if (result.min_distance < clearance) {
       clearance = result.min_distance;
       closest_a = p->a;

@@ -293,5 +293,83 @@ TEST(CollisionMonitor, ClearanceIsTheExactGapAndANonFinitePoseHasNone) {
   EXPECT_DOUBLE_EQ(monitor.first_contact_time(), 0.02);
 }
 
+// Two overlapping, nearly coaxial cylinders (the poses of a URDF found by the fuzzer, printed by
+// FCL): FCL 0.7's signed distance throws std::logic_error ("Cannot compute face normal for a
+// degenerate (zero-area) triangle") in its penetration step for them.
+constexpr const char* kTwoCylindersUrdf = R"(<?xml version="1.0"?>
+<robot name="two_cylinders">
+  <link name="root">
+    <inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
+    <collision><geometry><cylinder radius="0.0375" length="0.08"/></geometry></collision>
+  </link>
+  <joint name="a" type="revolute"><parent link="root"/><child link="arm"/>
+    <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="10" velocity="1"/></joint>
+  <link name="arm">
+    <inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
+  </link>
+  <joint name="b" type="revolute"><parent link="arm"/><child link="tip"/>
+    <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="10" velocity="1"/></joint>
+  <link name="tip">
+    <inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
+    <collision><geometry><cylinder radius="0.0375" length="0.0345"/></geometry></collision>
+  </link>
+</robot>
+)";
+
+Eigen::Isometry3d pose_of(const double (&m)[12]) {
+  Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) x.linear()(r, c) = m[4 * r + c];
+    x.translation()(r) = m[4 * r + 3];
+  }
+  return x;
+}
+
+TEST(CollisionMonitor, ShapesFclCannotMeasureAreInContactNotAnError) {
+  const RobotDescription robot =
+      load_robot_description(testing::write_temp_file("two_cylinders.urdf", kTwoCylindersUrdf));
+  CollisionMonitor monitor(robot);
+  ASSERT_EQ(monitor.pair_count(), 1u);
+  std::vector<Eigen::Isometry3d> poses(robot.links.size(), Eigen::Isometry3d::Identity());
+  std::size_t root = 0, tip = 0;
+  for (std::size_t i = 0; i < robot.links.size(); ++i) {
+    if (robot.links[i].name == "root") root = i;
+    if (robot.links[i].name == "tip") tip = i;
+  }
+  // Both axes along world y, 1.5e-6 rad apart; lengths 0.08 and 0.0345 around y = 0.18915 and
+  // 0.1919: they overlap over 0.0345 m.
+  const double first[12] = {-0.99999999999886379776,
+                            1.5074848740644904896e-06,
+                            6.8033220447551208776e-11,
+                            1.0322499999811656224,
+                            6.8033220447139182358e-11,
+                            -3.2460365568335733793e-16,
+                            1.0,
+                            0.18914999994439987696,
+                            1.5074848740644904896e-06,
+                            0.99999999999886379776,
+                            2.2204460492503130808e-16,
+                            0.44115377333487315603};
+  const double second[12] = {-0.99999999999934685579,
+                             1.1430057460698694083e-06,
+                             6.8033220447551208776e-11,
+                             1.032249999981352806,
+                             6.8033220447252971391e-11,
+                             -2.9980696682007530143e-16,
+                             1.0,
+                             0.1918999999443998794,
+                             1.1430057460698694083e-06,
+                             0.99999999999934685579,
+                             2.2204460492503130808e-16,
+                             0.44115377333487315603};
+  poses[root] = pose_of(first);
+  poses[tip] = pose_of(second);
+  EXPECT_EQ(monitor.check(0.5, poses), 0.0);
+  EXPECT_TRUE(monitor.in_contact());
+  EXPECT_EQ(monitor.first_contact_a(), "root");
+  EXPECT_EQ(monitor.first_contact_b(), "tip");
+  EXPECT_DOUBLE_EQ(monitor.first_contact_time(), 0.5);
+}
+
 }  // namespace
 }  // namespace simtune::mobile_manipulator
