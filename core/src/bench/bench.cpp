@@ -58,15 +58,7 @@ Suite load_suite(const fs::path& file_in, const Registry& registry) {
   suite.description = r.scalar(root, "description", "", false).value_or("");
   suite.seed = r.number<std::uint64_t>(root, "seed", "", false, "a non-negative integer")
                    .value_or(suite.seed);
-  if (auto seeds = r.number<std::int64_t>(root, "seeds", "", false,
-                                          "a positive integer (episodes per case)")) {
-    if (*seeds < 1)
-      r.error(root["seeds"], "seeds",
-              "value " + std::to_string(*seeds) +
-                  " is out of range; allowed: >= 1 (episodes per case)");
-    else
-      suite.seeds = *seeds;
-  }
+  suite.seeds = r.seeds(root, "");
   if (root["plant"].IsDefined())
     suite.plant = r.component(root["plant"], "plant", {});
   else

@@ -71,18 +71,6 @@ std::string render(const YAML::Node& node) { return input_node(node, "", "").sho
 
 std::string join(const std::vector<std::string>& items) { return InputReader::joined(items); }
 
-// The episodes per case of a suite or an inline case block (`seeds:`, default 1).
-std::int64_t read_seeds(SpecReader& r, const YAML::Node& node, const std::string& path) {
-  auto n = r.number<std::int64_t>(node, "seeds", path, false, "a positive integer");
-  if (!n) return 1;
-  if (*n < 1) {
-    r.error(node["seeds"], SpecReader::join_path(path, "seeds"),
-            "value " + std::to_string(*n) + " is out of range; allowed: >= 1 (episodes per case)");
-    return 1;
-  }
-  return *n;
-}
-
 // One source of cases for a stage: a suite file (its cases and seeds; its plant must be the
 // spec's plant plugin, whose parameters the cases override), `{suite: FILE, only: [names]}` for
 // some of a suite's cases, or an inline block in the suite format (`grid:`, `cases:`, `seeds:`).
@@ -104,7 +92,7 @@ std::vector<PlantCase> read_case_source(SpecReader& r, const YAML::Node& node,
   } else if (node.IsMap()) {
     r.check_keys(node, path, {"grid", "cases", "seeds"});
     cases = read_cases(r, node, path);
-    seeds = read_seeds(r, node, path);
+    seeds = r.seeds(node, path);
     if (cases.empty() && !node["grid"].IsDefined() && !node["cases"].IsDefined())
       r.error(node, path, "an inline case block needs 'grid:' or 'cases:' (the suite format)");
   } else {
@@ -142,7 +130,7 @@ std::vector<PlantCase> read_case_source(SpecReader& r, const YAML::Node& node,
                 "the suite's plant is '" + plant["plugin"].Scalar() + "' but the spec's is '" +
                     spec.plant.plugin + "'; a stage's cases override the spec's plant");
       cases = read_cases(sr, root, "");
-      seeds = read_seeds(sr, root, "");
+      seeds = sr.seeds(root, "");
       problems.insert(problems.end(), sr.problems.begin(), sr.problems.end());
       if (cases.empty()) r.error(suite_node, path, file.string() + " has no cases");
     } catch (const InputError& e) {

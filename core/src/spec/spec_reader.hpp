@@ -6,6 +6,7 @@
 // InputReader, in its words.
 #include <yaml-cpp/yaml.h>
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -68,6 +69,19 @@ class SpecReader : public InputReader {
       return std::nullopt;
     }
     return value;
+  }
+
+  // The episodes per case of a suite or an inline case block (`seeds:`, default 1).
+  std::int64_t seeds(const YAML::Node& map, const std::string& path) {
+    const auto n =
+        number<std::int64_t>(map, "seeds", path, false, "a positive integer (episodes per case)");
+    if (!n) return 1;
+    if (*n < 1) {
+      error(map["seeds"], join_path(path, "seeds"),
+            "value " + std::to_string(*n) + " is out of range; allowed: >= 1 (episodes per case)");
+      return 1;
+    }
+    return *n;
   }
 
   std::vector<std::string> names(const YAML::Node& n, const std::string& path) {
