@@ -133,14 +133,15 @@ def ratios_to(values, baseline, names):
             for n in names if n != baseline}
 
 
-def statistics_of(rows, key, baseline, names):
-    """Per set: the spread of rows' `key` values and, but for the baseline, of their ratios to
-    the baseline's and on how many seeds the ratio is below 1."""
+def statistics_of(per_seed, baseline, names):
+    """per_seed: one {"value", "ratio_to_baseline"} entry per seed. Per set: the spread of the
+    values and, but for the baseline, of the ratios to the baseline's and on how many seeds the
+    ratio is below 1."""
     out = {}
     for n in names:
-        entry = {"value": spread([r[key]["value"][n] for r in rows])}
+        entry = {"value": spread([e["value"][n] for e in per_seed])}
         if n != baseline:
-            ratios = [r[key]["ratio_to_baseline"][n] for r in rows]
+            ratios = [e["ratio_to_baseline"][n] for e in per_seed]
             entry["ratio_to_baseline"] = spread(ratios)
             entry["seeds_below_baseline"] = sum(1 for x in ratios if x is not None and x < 1)
         out[n] = entry
@@ -161,11 +162,9 @@ def tabulate(per_seed, metrics=()):
         row["metrics"] = {m: {"value": values[m], "ratio_to_baseline":
                               ratios_to(values[m], baseline, names)} for m in metrics}
         rows.append(row)
-    sets = statistics_of(rows, "cost", baseline, names)
-    by_metric = {}
-    for m in metrics:
-        flat = [{"m": r["metrics"][m]} for r in rows]
-        by_metric[m] = statistics_of(flat, "m", baseline, names)
+    sets = statistics_of([r["cost"] for r in rows], baseline, names)
+    by_metric = {m: statistics_of([r["metrics"][m] for r in rows], baseline, names)
+                 for m in metrics}
     return {"baseline": baseline, "sets_in_order": names, "seeds": [r["seed"] for r in rows],
             "rows": rows, "cost": sets, "metrics": by_metric}
 

@@ -34,20 +34,26 @@ def load_module():
     return module
 
 
-def sweep(*args):
+def sweep(*args, env=None):
     return subprocess.run([sys.executable, SCRIPT, *args, "--simtune", SIMTUNE],
-                          capture_output=True, text=True, timeout=600)
+                          capture_output=True, text=True, timeout=600, env=env)
 
 
-class SeedSweepTest(unittest.TestCase):
+class SweepFixture(unittest.TestCase):
+    """One sweep of `spec_name` (tests/specs) into a temporary folder, before the class's tests;
+    its tables are read at once (a test may sweep into the same folder again)."""
+
+    spec_name = None
+    arguments = ()
+    env = None
+
     @classmethod
     def setUpClass(cls):
         cls.tmp = tempfile.TemporaryDirectory(prefix="simtune-seed-sweep-")
         cls.out = os.path.join(cls.tmp.name, "sweep")
-        cls.spec = os.path.join(ROOT, "tests", "specs", "two_loops_gp_ei.yaml")
-        cls.first = sweep(cls.spec, "--seeds", "3,1-2", "--out", cls.out, "--metric", "iae.a")
+        cls.spec = os.path.join(ROOT, "tests", "specs", cls.spec_name)
+        cls.first = sweep(cls.spec, *cls.arguments, "--out", cls.out, env=cls.env)
         assert cls.first.returncode == 0, cls.first.stdout + cls.first.stderr
-        # Read now: a later test sweeps into the same folder again.
         with open(os.path.join(cls.out, "seed_sweep.json"), encoding="utf-8") as f:
             cls.table = json.load(f)
         with open(os.path.join(cls.out, "seed_sweep.md"), encoding="utf-8") as f:
@@ -56,6 +62,11 @@ class SeedSweepTest(unittest.TestCase):
     @classmethod
     def tearDownClass(cls):
         cls.tmp.cleanup()
+
+
+class SeedSweepTest(SweepFixture):
+    spec_name = "two_loops_gp_ei.yaml"
+    arguments = ("--seeds", "3,1-2", "--metric", "iae.a")
 
     def summary(self, seed):
         with open(os.path.join(self.out, f"seed_{seed}", "summary.json"), encoding="utf-8") as f:
@@ -125,24 +136,17 @@ class SeedSweepTest(unittest.TestCase):
         self.assertEqual(module.parse_seeds("0"), [0])
 
 
-class RoleTest(unittest.TestCase):
+class RoleTest(SweepFixture):
     """--role: a multi-case compare stage's case table (the test oscillator's held-out cases)."""
+
+    spec_name = "oscillator_cases.yaml"
+    arguments = ("--seeds", "1,2", "--role", "held_out", "--metric", "wins", "--metric",
+                 "cost_worst")
 
     @classmethod
     def setUpClass(cls):
-        cls.tmp = tempfile.TemporaryDirectory(prefix="simtune-seed-sweep-role-")
-        cls.out = os.path.join(cls.tmp.name, "sweep")
-        cls.spec = os.path.join(ROOT, "tests", "specs", "oscillator_cases.yaml")
-        os.environ["SIMTUNE_PLUGIN_PATH"] = TEST_PLUGINS
-        cls.done = sweep(cls.spec, "--seeds", "1,2", "--out", cls.out, "--role", "held_out",
-                         "--metric", "wins", "--metric", "cost_worst")
-        assert cls.done.returncode == 0, cls.done.stdout + cls.done.stderr
-        with open(os.path.join(cls.out, "seed_sweep.json"), encoding="utf-8") as f:
-            cls.table = json.load(f)
-
-    @classmethod
-    def tearDownClass(cls):
-        cls.tmp.cleanup()
+        cls.env = dict(os.environ, SIMTUNE_PLUGIN_PATH=TEST_PLUGINS)  # the test plugins
+        super().setUpClass()
 
     def test_the_held_out_table_of_each_run(self):
         self.assertEqual(self.table["role"], "held_out")
@@ -157,10 +161,10 @@ class RoleTest(unittest.TestCase):
                 self.assertEqual(row["metrics"]["cost_worst"]["value"][name],
                                  table[name]["cost_worst"])
             self.assertEqual(row["metrics"]["wins"]["value"]["tuned"], table["tuned"]["wins"])
-        self.assertIn("mean cost over the stage's `held_out` cases", self.done.stdout)
+        self.assertIn("mean cost over the stage's `held_out` cases", self.first.stdout)
 
     def test_a_role_the_stage_does_not_have_exits_two_naming_its_roles(self):
-        done = sweep(self.spec, "--seeds", "1", "--out", self.out, "--role", "test")
+        done = sweep(self.spec, "--seeds", "1", "--out", self.out, "--role", "test", env=self.env)
         self.assertEqual(done.returncode, 2)
         self.assertIn("its roles: held_out, train", done.stderr)
 
