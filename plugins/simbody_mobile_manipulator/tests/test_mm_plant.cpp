@@ -245,29 +245,33 @@ TEST(MobileManipulatorPlant, EpisodesAreDeterministicForASeed) {
 
 // A root box, an arm link without shapes and a tip sphere: the only monitored pair is root box vs
 // sphere (the arm's group is adjacent to both), and the sphere also meets the floor.
-constexpr const char* kBoxAndSphereUrdf = R"(<?xml version="1.0"?>
-<robot name="box_and_sphere">
-  <link name="root">
-    <inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
-    <collision><geometry><box size="0.2 0.2 0.2"/></geometry></collision>
+// A root, an arm and a tip on two revolute joints, with collision geometry (URDF <geometry>
+// contents) on the root and the tip only: the one pair the monitor checks.
+std::string root_and_tip_urdf(const std::string& root_geometry, const std::string& tip_geometry) {
+  const std::string inertial =
+      R"(<inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>)";
+  return R"(<?xml version="1.0"?>
+<robot name="root_and_tip">
+  <link name="root">)" +
+         inertial + "<collision><geometry>" + root_geometry + R"(</geometry></collision>
   </link>
   <joint name="a" type="revolute"><parent link="root"/><child link="arm"/>
     <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="10" velocity="1"/></joint>
-  <link name="arm">
-    <inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
-  </link>
+  <link name="arm">)" +
+         inertial + R"(</link>
   <joint name="b" type="revolute"><parent link="arm"/><child link="tip"/>
     <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="10" velocity="1"/></joint>
-  <link name="tip">
-    <inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
-    <collision><geometry><sphere radius="0.1"/></geometry></collision>
+  <link name="tip">)" +
+         inertial + "<collision><geometry>" + tip_geometry + R"(</geometry></collision>
   </link>
 </robot>
 )";
+}
 
 TEST(CollisionMonitor, ClearanceIsTheExactGapAndANonFinitePoseHasNone) {
-  const RobotDescription robot =
-      load_robot_description(testing::write_temp_file("box_and_sphere.urdf", kBoxAndSphereUrdf));
+  const RobotDescription robot = load_robot_description(testing::write_temp_file(
+      "box_and_sphere.urdf",
+      root_and_tip_urdf(R"(<box size="0.2 0.2 0.2"/>)", R"(<sphere radius="0.1"/>)")));
   CollisionMonitor monitor(robot);
   ASSERT_EQ(monitor.pair_count(), 1u);
   std::vector<Eigen::Isometry3d> poses(robot.links.size(), Eigen::Isometry3d::Identity());
@@ -293,29 +297,6 @@ TEST(CollisionMonitor, ClearanceIsTheExactGapAndANonFinitePoseHasNone) {
   EXPECT_DOUBLE_EQ(monitor.first_contact_time(), 0.02);
 }
 
-// Two overlapping, nearly coaxial cylinders (the poses of a URDF found by the fuzzer, printed by
-// FCL): FCL 0.7's signed distance throws std::logic_error ("Cannot compute face normal for a
-// degenerate (zero-area) triangle") in its penetration step for them.
-constexpr const char* kTwoCylindersUrdf = R"(<?xml version="1.0"?>
-<robot name="two_cylinders">
-  <link name="root">
-    <inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
-    <collision><geometry><cylinder radius="0.0375" length="0.08"/></geometry></collision>
-  </link>
-  <joint name="a" type="revolute"><parent link="root"/><child link="arm"/>
-    <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="10" velocity="1"/></joint>
-  <link name="arm">
-    <inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
-  </link>
-  <joint name="b" type="revolute"><parent link="arm"/><child link="tip"/>
-    <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="10" velocity="1"/></joint>
-  <link name="tip">
-    <inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
-    <collision><geometry><cylinder radius="0.0375" length="0.0345"/></geometry></collision>
-  </link>
-</robot>
-)";
-
 Eigen::Isometry3d pose_of(const double (&m)[12]) {
   Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
   for (int r = 0; r < 3; ++r) {
@@ -325,9 +306,13 @@ Eigen::Isometry3d pose_of(const double (&m)[12]) {
   return x;
 }
 
+// Two overlapping, nearly coaxial cylinders (the poses of a URDF found by the fuzzer, printed by
+// FCL): FCL 0.7's signed distance throws std::logic_error ("Cannot compute face normal for a
+// degenerate (zero-area) triangle") in its penetration step for them.
 TEST(CollisionMonitor, ShapesFclCannotMeasureAreInContactNotAnError) {
-  const RobotDescription robot =
-      load_robot_description(testing::write_temp_file("two_cylinders.urdf", kTwoCylindersUrdf));
+  const RobotDescription robot = load_robot_description(testing::write_temp_file(
+      "two_cylinders.urdf", root_and_tip_urdf(R"(<cylinder radius="0.0375" length="0.08"/>)",
+                                              R"(<cylinder radius="0.0375" length="0.0345"/>)")));
   CollisionMonitor monitor(robot);
   ASSERT_EQ(monitor.pair_count(), 1u);
   std::vector<Eigen::Isometry3d> poses(robot.links.size(), Eigen::Isometry3d::Identity());
