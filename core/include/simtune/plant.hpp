@@ -16,6 +16,12 @@ struct ChannelInfo {
   double position_min = -1e300;  // [rad]; divergence is declared well outside these
   double position_max = 1e300;
   double velocity_limit = 1e300;  // [rad/s]
+  // What an experiment on this channel must stay above to measure the loop rather than the
+  // sensor or the friction (0 = none): the quantum of the measured position, the standard
+  // deviation of its noise, and the effort that static (Coulomb) friction takes to overcome.
+  double position_resolution = 0;  // [position]
+  double position_noise = 0;       // [position]
+  double breakaway_effort = 0;     // [effort]
 };
 
 // A time-stamped event of the scenario (e.g. "base_stop" at 9.0 s); metrics such as the peak error
@@ -80,6 +86,11 @@ class Plant {
   virtual StepStatus step(std::span<const double> effort) = 0;
   // After an episode: integrator steps, wall time, clearance, first contact, ... (may allocate).
   [[nodiscard]] virtual nlohmann::json episode_stats() const { return nlohmann::json::object(); }
+  // Makes the numerics `factor` times finer (e.g. that many more integrator steps per control
+  // period, or a tolerance that much tighter) without changing the modelled physics, so that a
+  // caller can measure how much a result depends on them. Returns false, changing nothing, when
+  // the plant has no such setting. Called before reset().
+  virtual bool refine_numerics(int /*factor*/) { return false; }
 };
 
 }  // namespace simtune

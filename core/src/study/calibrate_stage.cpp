@@ -28,6 +28,7 @@ class OwnedPlant final : public Plant {
   void observe(Observation& out) const override { inner_->observe(out); }
   StepStatus step(std::span<const double> effort) override { return inner_->step(effort); }
   nlohmann::json episode_stats() const override { return inner_->episode_stats(); }
+  bool refine_numerics(int factor) override { return inner_->refine_numerics(factor); }
 
  private:
   Instance<Plant> inner_;

@@ -183,6 +183,7 @@ LtiProcess::LtiProcess(const Parameters& p) {
     c.effort_limit = effort_limit_[i];
     c.position_min = -divergence_bound_;
     c.position_max = divergence_bound_;
+    c.position_noise = noise_std_[i];
     info_.channels.push_back(c);
     const int preset_ticks = ticks_of(preset_dead_time, period_, "preset.dead_time");
     delay_ticks_.push_back(preset_ticks + ticks_of(dead_time[i], period_, "dead_time"));
@@ -225,13 +226,14 @@ LtiProcess::LtiProcess(const Parameters& p) {
   c_.rightCols(n) += process_.c;
   d_ = process_.d * t;
 
-  const auto& method = p.string("integrator.method");
-  if (method == "exact_zoh") {
+  method_ = p.string("integrator.method");
+  rtol_ = p.real("integrator.rtol");
+  atol_ = p.real("integrator.atol");
+  if (method_ == "exact_zoh") {
     stepper_ = make_exact_stepper(a_, b_, period_);
   } else {
-    stepper_ =
-        make_cvode_stepper(a_, b_, method == "adams" ? CvodeMethod::kAdams : CvodeMethod::kBdf,
-                           p.real("integrator.rtol"), p.real("integrator.atol"));
+    stepper_ = make_cvode_stepper(
+        a_, b_, method_ == "adams" ? CvodeMethod::kAdams : CvodeMethod::kBdf, rtol_, atol_);
   }
 
   x_ = Eigen::VectorXd::Zero(total);
@@ -258,6 +260,16 @@ void LtiProcess::record_measurement() {
     measured_ring_[slot * channels_ + i] = y_true_[static_cast<Eigen::Index>(i)] + noise;
     rate_ring_[slot * channels_ + i] = y_rate_[static_cast<Eigen::Index>(i)];
   }
+}
+
+bool LtiProcess::refine_numerics(int factor) {
+  if (method_ == "exact_zoh" || factor <= 1) return false;
+  const double tighter = std::pow(static_cast<double>(factor), 5.0);
+  rtol_ = std::max(1e-15, rtol_ / tighter);
+  atol_ = std::max(1e-20, atol_ / tighter);
+  stepper_ = make_cvode_stepper(
+      a_, b_, method_ == "adams" ? CvodeMethod::kAdams : CvodeMethod::kBdf, rtol_, atol_);
+  return true;
 }
 
 void LtiProcess::reset(std::uint64_t seed) {

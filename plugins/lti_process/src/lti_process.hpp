@@ -26,6 +26,9 @@ class LtiProcess final : public Plant {
   void observe(Observation& out) const override;
   StepStatus step(std::span<const double> effort) override;
   [[nodiscard]] nlohmann::json episode_stats() const override;
+  // CVODE's tolerances factor^5 tighter (floored at 1e-15 and 1e-20); false for exact_zoh, which
+  // has no numerical error to refine.
+  bool refine_numerics(int factor) override;
 
   // The process model without delays, lag and saturation (for tests and reports).
   [[nodiscard]] const StateSpace& process() const { return process_; }
@@ -42,6 +45,8 @@ class LtiProcess final : public Plant {
   // The augmented system (actuator lag states first, then the process), input w = [u; load].
   Eigen::MatrixXd a_, b_, c_, d_;
   std::unique_ptr<ZohStepper> stepper_;
+  std::string method_;
+  double rtol_ = 0, atol_ = 0;
 
   std::size_t channels_ = 0;
   double period_ = 0;

@@ -1,5 +1,6 @@
 #include "oscillation_analysis.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace simtune::pid {
@@ -78,20 +79,47 @@ void ExtremumDetector::add(double time, double value) {
   last_value_ = value;
 }
 
-OscillationEstimate analyse_extrema(const std::vector<Extremum>& extrema, std::size_t skip) {
+OscillationEstimate analyse_extrema(const std::vector<Extremum>& extrema, std::size_t skip,
+                                    double floor) {
   OscillationEstimate out;
+  auto swing = [&](std::size_t k) {
+    return 0.5 * std::abs(extrema[k].value - extrema[k - 1].value);
+  };
+  for (std::size_t k = 1; k < extrema.size(); ++k)
+    out.swing_max = std::max(out.swing_max, swing(k));
+  // Too few extrema for a fit is no oscillation, whatever their size; enough of them, all below
+  // the floor, is an oscillation too small to measure.
   if (extrema.size() < skip + 4) return out;
-  // Half-swing k spans extrema k-1 and k (k > skip).
+  if (floor > 0 && out.swing_max < floor) {
+    out.below_floor = true;
+    return out;
+  }
+  // Half-swing k spans extrema k-1 and k; the fit takes k in [first, last).
+  std::size_t first = skip + 1, last = extrema.size();
+  if (floor > 0) {
+    while (first < last && swing(first) < floor) ++first;
+    std::size_t end = first;
+    while (end < last && swing(end) >= floor) ++end;
+    last = end;
+  }
+  if (last < first + 3) {
+    // Swings above the floor there were, but too few of them in a row to fit: the oscillation
+    // decayed into the floor.
+    out.decayed_into_floor = floor > 0 && out.swing_max >= floor;
+    return out;
+  }
   double sk = 0, sa = 0, skk = 0, ska = 0, st = 0, skt = 0;
   std::size_t n = 0;
   bool constant = true;
-  const double first_swing = std::abs(extrema[skip + 1].value - extrema[skip].value);
-  for (std::size_t k = skip + 1; k < extrema.size(); ++k) {
-    const double swing = std::abs(extrema[k].value - extrema[k - 1].value);
-    if (!(swing > 0)) return out;
-    constant = constant && swing == first_swing;
+  const double first_swing = swing(first);
+  out.swing_min = first_swing;
+  for (std::size_t k = first; k < last; ++k) {
+    const double s = swing(k);
+    if (!(s > 0)) return out;
+    constant = constant && s == first_swing;
+    out.swing_min = std::min(out.swing_min, s);
     const double x = static_cast<double>(k);
-    const double la = std::log(swing);
+    const double la = std::log(s);
     sk += x;
     sa += la;
     skk += x * x;
@@ -108,7 +136,7 @@ OscillationEstimate analyse_extrema(const std::vector<Extremum>& extrema, std::s
   out.oscillating = half_period > 0;
   out.growth_per_period = 2 * growth_per_half;
   out.period = 2 * half_period;
-  out.amplitude = 0.5 * std::abs(extrema.back().value - extrema[extrema.size() - 2].value);
+  out.amplitude = swing(last - 1);
   out.used = n;
   out.constant_swings = constant;
   return out;

@@ -41,12 +41,20 @@ struct OscillationEstimate {
   double amplitude = 0;          // half peak-to-peak of the last swing
   std::size_t used = 0;          // number of half-swings in the fit
   bool constant_swings = false;  // every fitted swing exactly equal (a quantised limit cycle)
+  // With a measurement floor (> 0): only swings at or above it are fitted, from the first one
+  // after the skipped extrema to the last before one falls below the floor.
+  double swing_min = 0;             // smallest fitted swing (half peak-to-peak)
+  double swing_max = 0;             // largest swing of the whole record
+  bool below_floor = false;         // enough extrema for a fit, every swing below the floor
+  bool decayed_into_floor = false;  // the swings fell below the floor before 3 could be fitted
 };
 
 // Least-squares fit over the extrema after the first `skip`: ln|v_k - v_{k-1}| against k gives
 // the growth per half period, the extremum times against k give half the period. For x(t) =
 // c + a e^{s t} sin(w t + p) both fits are exact: extrema are pi/w apart and the half-swings grow
 // by e^{s pi / w}.
-OscillationEstimate analyse_extrema(const std::vector<Extremum>& extrema, std::size_t skip);
+// A swing is half the difference of two successive extrema.
+OscillationEstimate analyse_extrema(const std::vector<Extremum>& extrema, std::size_t skip,
+                                    double floor = 0);
 
 }  // namespace simtune::pid

@@ -15,13 +15,9 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // An oscillation faster than this many control periods comes from the sample-and-hold itself.
 constexpr double kMinSamplesPerPeriod = 8;
-
-std::string number(double v) {
-  std::ostringstream out;
-  out.precision(6);
-  out << v;
-  return out.str();
-}
+// The set-point step starts this many measurement floors away, so that an oscillation near the
+// ultimate gain (whose swings are about the step) is fitted well above the floor.
+constexpr double kStepPerFloor = 3;
 
 const char* const kWhatToEnable =
     "A delay-free rigid joint or a first- or second-order lag has no finite ultimate gain: "
@@ -37,6 +33,13 @@ const char* const kWhatToEnableRelay =
 
 }  // namespace
 
+std::string short_number(double v) {
+  std::ostringstream out;
+  out.precision(6);
+  out << v;
+  return out.str();
+}
+
 nlohmann::json Trace::decimated(std::size_t points) const {
   nlohmann::json out{{"t", nlohmann::json::array()},
                      {"q", nlohmann::json::array()},
@@ -49,6 +52,24 @@ nlohmann::json Trace::decimated(std::size_t points) const {
     out["u"].push_back(u[i]);
   }
   return out;
+}
+
+bool interpolate_ultimate(const TrialRecord& lo, const TrialRecord& hi, double& ku, double& tu) {
+  // The zero-growth point between (or, when both ends have one sign, beyond) the two trials.
+  const bool both = std::isfinite(lo.growth_per_period) && std::isfinite(hi.growth_per_period) &&
+                    hi.growth_per_period != lo.growth_per_period;
+  const bool bracket = lo.growth_per_period < 0 && hi.growth_per_period >= 0;
+  double weight = 0.5;  // share of hi
+  if (both) weight = -lo.growth_per_period / (hi.growth_per_period - lo.growth_per_period);
+  if (bracket) weight = std::clamp(weight, 0.0, 1.0);
+  ku = std::exp((1 - weight) * std::log(lo.kp) + weight * std::log(hi.kp));
+  // Tu is the period of the oscillation at the growing end. A linear loop's period hardly changes
+  // across a bracket 0.1 % wide, so this is the interpolated period to within that; a loop with
+  // Coulomb friction jumps from a decaying transient (whose friction-slowed period can be 20 %
+  // longer) to a growing oscillation within the bracket, and then an interpolation between the
+  // two would depend on how far the growth jumped, i.e. on where the search happened to stop.
+  tu = hi.period > 0 ? hi.period : lo.period;
+  return (both || bracket) && std::isfinite(ku) && tu > 0;
 }
 
 JointExperiment::JointExperiment(Plant& plant, std::uint64_t seed, ExperimentConfig config)
@@ -93,7 +114,7 @@ std::vector<double> JointExperiment::measure_biases(double settle_time) {
       // A static load is only measured if the hold PD is not saturated while settling.
       if (std::abs(effort_[c]) >= limit_)
         fail("the hold PD saturated the joint's effort during the settle phase (t = " +
-             number(obs_.time) + " s)" + kFix);
+             short_number(obs_.time) + " s)" + kFix);
       for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += effort_[i];
       ++counted;
     }
@@ -106,9 +127,10 @@ std::vector<double> JointExperiment::measure_biases(double settle_time) {
   return sum;
 }
 
-TrialRecord JointExperiment::p_only_trial(double kp, Trace* trace) {
+TrialRecord JointExperiment::p_only_trial(double kp, double step, Trace* trace) {
   TrialRecord record;
   record.kp = kp;
+  record.step = step;
   plant_.reset(seed_);
   ExtremumDetector detector(config_.noise_band, config_.skip_extrema + config_.fit_extrema + 4);
   const auto ticks = static_cast<std::int64_t>(std::llround(config_.max_duration / period_));
@@ -118,13 +140,29 @@ TrialRecord JointExperiment::p_only_trial(double kp, Trace* trace) {
     trace->q.clear();
     trace->u.clear();
   }
+  const double set_point = operating_point_[c] + step;
+  // Below the sensor's floor, or where the P effort of a swing (Kp times it) would not overcome
+  // the breakaway friction, a swing is the sensor's or a stick-slip's, not the loop's.
+  const double floor = std::max(config_.floor, config_.friction_floor / kp);
+  record.floor = floor;
   for (std::int64_t k = 0; k < ticks; ++k) {
     plant_.observe(obs_);
     hold_others(obs_, effort_, false);
-    const double u = config_.bias + config_.excitation + kp * (operating_point_[c] - obs_.q[c]);
+    const double u = config_.bias + kp * (set_point - obs_.q[c]);
     if (std::abs(u) > limit_) {
+      // Unstable. An oscillation that grew into the limit was measured on its way there: its
+      // growth and period (above the floor) give the bracket's growing end a period, so that Tu
+      // is interpolated between two measured periods rather than taken from the damped end.
       record.growth_per_period = kInf;
-      record.outcome = "saturated at t = " + number(obs_.time) + " s";
+      record.outcome = "saturated at t = " + short_number(obs_.time) + " s";
+      const auto grown = analyse_extrema(detector.extrema(), config_.skip_extrema, floor);
+      if (grown.oscillating && grown.growth_per_period > 0 && !grown.constant_swings) {
+        record.growth_per_period = grown.growth_per_period;
+        record.period = grown.period;
+        record.swing_min = grown.swing_min;
+        record.swing_max = grown.swing_max;
+        record.outcome += " (growing)";
+      }
       return record;
     }
     effort_[c] = u;
@@ -142,7 +180,16 @@ TrialRecord JointExperiment::p_only_trial(double kp, Trace* trace) {
     }
     if (detector.extrema().size() >= config_.skip_extrema + config_.fit_extrema + 1) break;
   }
-  const auto estimate = analyse_extrema(detector.extrema(), config_.skip_extrema);
+  const auto estimate = analyse_extrema(detector.extrema(), config_.skip_extrema, floor);
+  record.swing_max = estimate.swing_max;
+  record.swing_min = estimate.swing_min;
+  if (estimate.below_floor) {
+    record.below_floor = true;
+    record.growth_per_period = std::numeric_limits<double>::quiet_NaN();
+    record.outcome = "below the measurement floor (largest swing " +
+                     short_number(estimate.swing_max) + ", floor " + short_number(floor) + ")";
+    return record;
+  }
   if (estimate.oscillating && estimate.constant_swings) {
     // Exactly repeating swings are a limit cycle between sensor quantisation levels (or of
     // friction), not a sustained linear oscillation: the linear loop is still damped.
@@ -152,7 +199,10 @@ TrialRecord JointExperiment::p_only_trial(double kp, Trace* trace) {
   }
   if (!estimate.oscillating) {
     record.growth_per_period = -kInf;
-    record.outcome = "no oscillation (" + std::to_string(detector.extrema().size()) + " extrema)";
+    record.outcome =
+        estimate.decayed_into_floor
+            ? "decayed below the measurement floor (" + short_number(floor) + ")"
+            : "no oscillation (" + std::to_string(detector.extrema().size()) + " extrema)";
     return record;
   }
   record.growth_per_period = estimate.growth_per_period;
@@ -161,12 +211,48 @@ TrialRecord JointExperiment::p_only_trial(double kp, Trace* trace) {
   return record;
 }
 
+TrialRecord JointExperiment::raised_trial(double kp, Trace* trace) {
+  // The effort left for the step: half of what the bias leaves below the limit.
+  const double room = 0.5 * (limit_ - std::abs(config_.bias)) / kp;
+  double step =
+      std::max({config_.excitation / kp, kStepPerFloor * config_.floor, config_.min_kick / kp});
+  step = std::min(step, room);
+  if (config_.excitation < 0) step = -step;  // a negative excitation steps the other way
+  for (int raise = 0;; ++raise) {
+    TrialRecord record = p_only_trial(kp, step, trace);
+    if (!record.below_floor) return record;
+    if (raise >= config_.max_raises) {
+      // Swings that stay at the sensor's level while the step grew 2^raises-fold are not the
+      // loop's response: the loop itself does not oscillate above the floor.
+      record.below_floor = false;
+      record.growth_per_period = -kInf;
+      record.outcome = "no oscillation above the measurement floor (largest swing " +
+                       short_number(record.swing_max) + ", floor " + short_number(record.floor) +
+                       ") after " + std::to_string(raise) + " raises of the step";
+      return record;
+    }
+    below_floor_.push_back(record);
+    if (2 * std::abs(step) > room)
+      fail("at Kp = " + short_number(kp) +
+           " the swings of the P-only trial stay below the measurement floor (largest swing " +
+           short_number(record.swing_max) + ", floor " + short_number(record.floor) + ": " +
+           config_.floor_source + ") with a set-point step of " + short_number(std::abs(step)) +
+           ", the most that half the effort left above the bias allows: the trial would measure "
+           "the sensor, not the loop; lower tuning.floor.quanta or tuning.floor.noise_std");
+    step *= 2;
+  }
+}
+
+TrialRecord JointExperiment::trial_at(double kp) { return raised_trial(kp, nullptr); }
+
 UltimateGainResult JointExperiment::ultimate_gain() {
   UltimateGainResult result;
   Trace trace, best_trace;
   double best_growth = kInf;
   auto run = [&](double kp) {
-    auto record = p_only_trial(kp, &trace);
+    below_floor_.clear();
+    auto record = raised_trial(kp, &trace);
+    for (auto& attempt : below_floor_) result.trials.push_back(std::move(attempt));
     result.trials.push_back(record);
     if (std::isfinite(record.growth_per_period) &&
         std::abs(record.growth_per_period) < best_growth) {
@@ -186,8 +272,9 @@ UltimateGainResult JointExperiment::ultimate_gain() {
     for (;;) {
       const double kp = lo.kp * kFactor;
       if (kp > config_.gain_max || too_many())
-        fail("no sustained oscillation for Kp up to tuning.gain_max = " + number(config_.gain_max) +
-             " (at Kp = " + number(lo.kp) + ": " + lo.outcome + "). " + kWhatToEnable);
+        fail("no sustained oscillation for Kp up to tuning.gain_max = " +
+             short_number(config_.gain_max) + " (at Kp = " + short_number(lo.kp) + ": " +
+             lo.outcome + "). " + kWhatToEnable);
       TrialRecord r = run(kp);
       if (r.growth_per_period < 0)
         lo = r;
@@ -202,7 +289,8 @@ UltimateGainResult JointExperiment::ultimate_gain() {
       const double kp = hi.kp / kFactor;
       if (kp < config_.gain_min || too_many())
         fail("the loop is unstable (or saturates) for every Kp down to tuning.gain_min = " +
-             number(config_.gain_min) + " (at Kp = " + number(hi.kp) + ": " + hi.outcome +
+             short_number(config_.gain_min) + " (at Kp = " + short_number(hi.kp) + ": " +
+             hi.outcome +
              "); lower tuning.gain_min or tuning.excitation, or give tuning.bias for a static "
              "load");
       TrialRecord r = run(kp);
@@ -245,23 +333,15 @@ UltimateGainResult JointExperiment::ultimate_gain() {
     }
   }
 
-  // Interpolate the zero-growth point between the final bracket ends.
-  const bool both = std::isfinite(lo.growth_per_period) && std::isfinite(hi.growth_per_period) &&
-                    hi.growth_per_period != lo.growth_per_period;
-  double weight = 0.5;  // share of hi
-  if (both) weight = -lo.growth_per_period / (hi.growth_per_period - lo.growth_per_period);
-  weight = std::clamp(weight, 0.0, 1.0);
-  result.ku = std::exp((1 - weight) * std::log(lo.kp) + weight * std::log(hi.kp));
-  if (lo.period > 0 && hi.period > 0)
-    result.tu = (1 - weight) * lo.period + weight * hi.period;
-  else
-    result.tu = std::max(lo.period, hi.period);
+  interpolate_ultimate(lo, hi, result.ku, result.tu);
+  result.lo = lo;
+  result.hi = hi;
   if (!(result.tu > 0))
-    fail("the Kp bracket [" + number(lo.kp) + ", " + number(hi.kp) +
+    fail("the Kp bracket [" + short_number(lo.kp) + ", " + short_number(hi.kp) +
          "] closed without a measurable oscillation period (" + hi.outcome + "). " + kWhatToEnable);
   if (result.tu < kMinSamplesPerPeriod * period_)
-    fail("the oscillation at Kp = " + number(result.ku) + " has a period of " + number(result.tu) +
-         " s, only " + number(result.tu / period_) +
+    fail("the oscillation at Kp = " + short_number(result.ku) + " has a period of " +
+         short_number(result.tu) + " s, only " + short_number(result.tu / period_) +
          " control periods: it comes from the sample-and-hold, not from the plant. " +
          kWhatToEnable);
   result.trace = std::move(best_trace);
@@ -269,6 +349,25 @@ UltimateGainResult JointExperiment::ultimate_gain() {
 }
 
 RelayResult JointExperiment::relay() {
+  // The relay's effort must overcome the breakaway friction, and its limit cycle must swing above
+  // the measurement floor: d is raised (doubled) until it does, within the effort limit.
+  double d = std::max(config_.relay_amplitude, config_.min_kick);
+  const double room = limit_ - std::abs(config_.bias);
+  for (int raise = 0;; ++raise) {
+    RelayResult result = relay_with(std::min(d, room));
+    if (!(config_.floor > 0) || result.amplitude >= config_.floor) return result;
+    if (raise >= config_.max_raises || d >= room)
+      fail("the relay limit cycle swings below the measurement floor (amplitude " +
+           short_number(result.amplitude) + ", floor " + short_number(config_.floor) + ": " +
+           config_.floor_source + ") with a relay amplitude of " + short_number(std::min(d, room)) +
+           (d >= room ? ", the most the effort limit leaves" : "") +
+           ": it would measure the sensor, not the loop; raise tuning.relay.amplitude or lower "
+           "tuning.floor.quanta / tuning.floor.noise_std");
+    d *= 2;
+  }
+}
+
+RelayResult JointExperiment::relay_with(double relay_amplitude) {
   RelayResult result;
   plant_.reset(seed_);
   const std::size_t c = config_.channel;
@@ -320,10 +419,11 @@ RelayResult JointExperiment::relay() {
         }
       }
     }
-    const double d = std::min(config_.relay_amplitude, limit_ - std::abs(bias));
+    const double d = std::min(relay_amplitude, limit_ - std::abs(bias));
     if (!(d > 0))
-      fail("the relay has no room: bias " + number(bias) + " leaves nothing of the effort limit " +
-           number(limit_) + " for tuning.relay.amplitude");
+      fail("the relay has no room: bias " + short_number(bias) +
+           " leaves nothing of the effort limit " + short_number(limit_) +
+           " for tuning.relay.amplitude");
     d_applied = d;
     const double u = bias + state * d;
     effort_[c] = u;
@@ -351,19 +451,19 @@ RelayResult JointExperiment::relay() {
     // that should have brought it there.
     const double moved = first_error - last_error;  // change of the output
     if (moved * state < 0)
-      fail("the output moved against the effort (by " + number(moved) +
-           " under a relay effort of " + number(state * d_applied) + " for " +
-           number(config_.max_duration) +
+      fail("the output moved against the effort (by " + short_number(moved) +
+           " under a relay effort of " + short_number(state * d_applied) + " for " +
+           short_number(config_.max_duration) +
            " s): the process gain on this channel is negative; Ziegler-Nichols assumes a positive "
            "gain: reverse the sign of the channel (or of the controller's output)");
-    fail("the output ran away from the set point (error from " + number(first_error) + " to " +
-         number(last_error) +
+    fail("the output ran away from the set point (error from " + short_number(first_error) +
+         " to " + short_number(last_error) +
          ") and the relay never switched back: the open-loop process is unstable, and the relay "
          "experiment identifies stable processes only");
   }
   if (n < kWarmupPeriods + kCompare)
     fail("the relay produced no sustained oscillation within tuning.max_duration = " +
-         number(config_.max_duration) + " s (" + std::to_string(n) + " periods). " +
+         short_number(config_.max_duration) + " s (" + std::to_string(n) + " periods). " +
          kWhatToEnableRelay);
   double period = 0, amplitude = 0;
   for (std::size_t i = n - kCompare; i < n; ++i) {
@@ -371,8 +471,8 @@ RelayResult JointExperiment::relay() {
     amplitude += amplitudes[i] / kCompare;
   }
   if (period < kMinSamplesPerPeriod * period_)
-    fail("the relay limit cycle has a period of " + number(period) + " s, only " +
-         number(period / period_) +
+    fail("the relay limit cycle has a period of " + short_number(period) + " s, only " +
+         short_number(period / period_) +
          " control periods: it comes from the sample-and-hold, not from the plant. " +
          kWhatToEnableRelay);
   if (!(amplitude > 0)) fail("the relay limit cycle has zero amplitude");

@@ -11,10 +11,25 @@
 
 namespace simtune::pid {
 
+// A number as the experiments' messages print it (6 significant digits).
+std::string short_number(double v);
+
 struct ExperimentConfig {
   std::size_t channel = 0;  // plant channel under test
   double bias = 0;          // [effort] operating-point effort of the joint under test
-  double excitation = 0;    // [effort] step added at t = 0 to start the oscillation
+  // The P-only trials start with a set-point step of excitation / Kp (an effort step of
+  // `excitation` at t = 0), raised where that is needed to measure the loop rather than the
+  // sensor or the friction: to at least kStepPerFloor x `floor` and to an initial effort of at
+  // least `min_kick`, and doubled (up to `max_raises` times) while a trial's swings stay below the
+  // floor. It never asks more than half the effort left above the bias.
+  double excitation = 0;  // [effort]
+  double floor = 0;       // [position] smallest swing (half peak-to-peak) a trial may classify
+  double min_kick = 0;    // [effort] smallest initial effort of the step (a multiple of breakaway)
+  // [effort] a trial at Kp also classifies no swing smaller than friction_floor / Kp: one whose
+  // P effort would not overcome the breakaway friction (the joint sticks or creeps there)
+  double friction_floor = 0;
+  int max_raises = 4;
+  std::string floor_source;  // how `floor` was set, for messages ("10 quanta of 5.99e-06")
   double gain_min = 0, gain_max = 0, gain_start = 0;  // [effort/position]
   double max_duration = 0;                            // [s] per trial
   std::size_t skip_extrema = 4;  // extrema ignored at the start of a trial (transients)
@@ -35,6 +50,11 @@ struct TrialRecord {
   double growth_per_period = 0;  // +inf: saturated or failed, -inf: no oscillation (overdamped)
   double period = 0;
   std::string outcome;
+  double step = 0;           // [position] the set-point step this trial started with
+  double swing_min = 0;      // [position] smallest swing its growth and period were fitted on
+  double swing_max = 0;      // [position] largest swing seen (0: no extrema)
+  double floor = 0;          // [position] the measurement floor that applied to this trial
+  bool below_floor = false;  // every swing stayed below the measurement floor: not classified
 };
 
 struct Trace {
@@ -46,7 +66,14 @@ struct UltimateGainResult {
   double ku = 0, tu = 0;
   std::vector<TrialRecord> trials;
   Trace trace;  // the trial closest to sustained oscillation
+  // The final bracket: the last damped (lo) and growing (hi) trials.
+  TrialRecord lo, hi;
 };
+
+// Ku and Tu from the trials at the two ends of a bracket: the zero-growth point, interpolated in
+// ln Kp (extrapolated when both grow or both decay), and the period there. False when the two
+// trials do not give a finite estimate.
+bool interpolate_ultimate(const TrialRecord& lo, const TrialRecord& hi, double& ku, double& tu);
 
 struct RelayResult {
   double ku = 0, tu = 0;
@@ -69,12 +96,17 @@ class JointExperiment {
   // over the second half (its static load, e.g. gravity). Throws RuntimeFailure.
   std::vector<double> measure_biases(double settle_time);
   UltimateGainResult ultimate_gain();  // throws RuntimeFailure when no Ku exists in the range
-  RelayResult relay();                 // throws RuntimeFailure when no limit cycle forms
+  // One P-only trial at `kp` (with the step raised above the floor as configured); throws
+  // RuntimeFailure when its swings stay below the floor after every raise.
+  TrialRecord trial_at(double kp);
+  RelayResult relay();  // throws RuntimeFailure when no limit cycle forms
 
   [[nodiscard]] const std::string& joint() const { return joint_; }
 
  private:
-  TrialRecord p_only_trial(double kp, Trace* trace);
+  TrialRecord p_only_trial(double kp, double step, Trace* trace);
+  TrialRecord raised_trial(double kp, Trace* trace);
+  RelayResult relay_with(double relay_amplitude);
   void hold_others(const Observation& obs, std::vector<double>& effort, bool include_test) const;
   [[noreturn]] void fail(const std::string& why) const;
 
@@ -86,6 +118,7 @@ class JointExperiment {
   std::vector<double> operating_point_;
   Observation obs_;
   std::vector<double> effort_;
+  std::vector<TrialRecord> below_floor_;  // the attempts of the last raised_trial() below it
 };
 
 }  // namespace simtune::pid

@@ -30,8 +30,39 @@ void add_tuning_parameters(Schema& s) {
       .with_unit("effort/position")
       .with_bounds(0.0, std::nullopt);
   s.real_list("tuning.excitation", std::vector<double>{},
-              "effort step that starts the P-only oscillation; empty = 5 % of the effort limit")
+              "smallest effort step that starts the P-only oscillation (a set-point step of "
+              "excitation/Kp), raised above the measurement floor and the breakaway effort "
+              "(tuning.floor.*); empty = 5 % of the effort limit")
       .with_unit("effort");
+  s.real("tuning.floor.quanta", 10.0,
+         "measurement floor: no trial classifies a swing (half peak-to-peak) smaller than this "
+         "many quanta of the channel's position resolution (as the plant reports it); 0 = none")
+      .with_bounds(0.0, 1e6);
+  s.real("tuning.floor.noise_std", 6.0,
+         "measurement floor: ... nor smaller than this many standard deviations of the "
+         "channel's position noise (as the plant reports it); 0 = none")
+      .with_bounds(0.0, 1e6);
+  s.real("tuning.floor.breakaway", 5.0,
+         "the step's initial effort, and the relay amplitude, are at least this many times the "
+         "channel's breakaway (Coulomb friction) effort, as the plant reports it")
+      .with_bounds(0.0, 1e6);
+  s.real("tuning.floor.friction", 1.0,
+         "measurement floor: ... nor a swing whose P-only effort (Kp times the swing) is below "
+         "this many times the channel's breakaway effort: there the joint sticks or creeps")
+      .with_bounds(0.0, 1e6);
+  s.integer("tuning.floor.raises", 4,
+            "a trial whose swings all stay below the floor is repeated with twice the step, at "
+            "most this many times (then the loop does not oscillate above the floor: damped); "
+            "when the effort limit leaves no room for the next step the calibration fails, "
+            "naming the joint, the swing and the floor")
+      .with_bounds(0, 30);
+  s.boolean("tuning.numerics_check", true,
+            "after each joint's search, rerun the final bracket's two trials on a plant with twice "
+            "as fine numerics (twice the integrator steps, or a tighter tolerance) and warn when "
+            "Ku or Tu moves by more than tuning.numerics_tolerance");
+  s.real("tuning.numerics_tolerance", 0.01,
+         "relative change of Ku or Tu under the numerics check above which simtune warns")
+      .with_bounds(0.0, 1.0);
   s.real("tuning.max_duration", 0.0, "longest trial; 0 = the plant's scenario duration")
       .with_unit("s")
       .with_bounds(0.0, std::nullopt);
@@ -121,6 +152,21 @@ ExperimentConfig ZieglerNicholsTuner::config_for(std::size_t j, const PlantInfo&
                                "'; its events: " + (labels.empty() ? std::string("none") : labels));
     }
   }
+  // The measurement floor from what the plant reports of the channel's sensor and friction.
+  const ChannelInfo& ch = info.channels[c];
+  const double quanta = params_.real("tuning.floor.quanta");
+  const double sigmas = params_.real("tuning.floor.noise_std");
+  const double by_resolution = quanta * ch.position_resolution;
+  const double by_noise = sigmas * ch.position_noise;
+  cfg.floor = std::max(by_resolution, by_noise);
+  if (cfg.floor > 0)
+    cfg.floor_source =
+        by_resolution >= by_noise
+            ? short_number(quanta) + " quanta of " + short_number(ch.position_resolution)
+            : short_number(sigmas) + " x the noise std " + short_number(ch.position_noise);
+  cfg.min_kick = params_.real("tuning.floor.breakaway") * ch.breakaway_effort;
+  cfg.friction_floor = params_.real("tuning.floor.friction") * ch.breakaway_effort;
+  cfg.max_raises = static_cast<int>(params_.integer("tuning.floor.raises"));
   cfg.skip_extrema = static_cast<std::size_t>(params_.integer("tuning.skip_extrema"));
   cfg.fit_extrema = static_cast<std::size_t>(params_.integer("tuning.fit_extrema"));
   cfg.noise_band = params_.reals_for("tuning.noise_band", n)[j];
@@ -139,6 +185,57 @@ ExperimentConfig ZieglerNicholsTuner::config_for(std::size_t j, const PlantInfo&
   cfg.hold_bias.assign(all, 0.0);
   cfg.trace_points = static_cast<std::size_t>(params_.integer("tuning.trace_points"));
   return cfg;
+}
+
+ZieglerNicholsTuner::NumericsCheck ZieglerNicholsTuner::check_numerics(
+    Experiment& experiment, const ExperimentConfig& cfg, const UltimateGainResult& found) const {
+  constexpr int kFactor = 2;
+  NumericsCheck out;
+  const std::string joint = info_.channels.at(cfg.channel).name;
+  auto plant = experiment.make_plant();
+  if (!plant->refine_numerics(kFactor)) {
+    out.report = {{"factor", kFactor}, {"skipped", "the plant has no numerics to refine"}};
+    return out;
+  }
+  double lo_kp = found.lo.kp, hi_kp = found.hi.kp;
+  if (!(hi_kp > lo_kp)) {
+    lo_kp = found.ku / (1 + cfg.tolerance);
+    hi_kp = found.ku * (1 + cfg.tolerance);
+  }
+  const double tolerance = params_.real("tuning.numerics_tolerance");
+  try {
+    JointExperiment fine(*plant, experiment.seed(), cfg);
+    const TrialRecord lo = fine.trial_at(lo_kp), hi = fine.trial_at(hi_kp);
+    double ku = 0, tu = 0;
+    const bool estimated = interpolate_ultimate(lo, hi, ku, tu);
+    out.report = {{"factor", kFactor},
+                  {"kp", {lo_kp, hi_kp}},
+                  {"growth", {lo.growth_per_period, hi.growth_per_period}}};
+    if (!estimated) {
+      out.report["outcome"] = "no estimate: " + lo.outcome + "; " + hi.outcome;
+      out.warning = "Ziegler-Nichols on joint '" + joint + "': with " + std::to_string(kFactor) +
+                    "x finer numerics the trials at the final bracket give no ultimate point (" +
+                    lo.outcome + "; " + hi.outcome +
+                    "): Ku and Tu depend on the numerics; refine the plant's integrator";
+      return out;
+    }
+    const double ku_change = ku / found.ku - 1, tu_change = tu / found.tu - 1;
+    out.report["Ku"] = ku;
+    out.report["Tu"] = tu;
+    out.report["Ku_change"] = ku_change;
+    out.report["Tu_change"] = tu_change;
+    if (std::abs(ku_change) > tolerance || std::abs(tu_change) > tolerance)
+      out.warning = "Ziegler-Nichols on joint '" + joint + "': with " + std::to_string(kFactor) +
+                    "x finer numerics Ku moves by " + short_number(100 * ku_change) +
+                    " % and Tu by " + short_number(100 * tu_change) + " % (more than " +
+                    short_number(100 * tolerance) +
+                    " %): the baseline depends on the numerics; refine the plant's integrator "
+                    "(e.g. integrator.substeps) until it does not";
+  } catch (const RuntimeFailure& e) {
+    out.report = {{"factor", kFactor}, {"outcome", e.what()}};
+    out.warning = std::string("the numerics check failed: ") + e.what();
+  }
+  return out;
 }
 
 Calibration ZieglerNicholsTuner::run(Experiment& experiment) {
@@ -184,7 +281,11 @@ Calibration ZieglerNicholsTuner::run(Experiment& experiment) {
                          {"experiment", experiment_kind},
                          {"rule", rule_name},
                          {"bias", cfg.bias},
-                         {"bias_source", bias_source}};
+                         {"bias_source", bias_source},
+                         {"floor", cfg.floor},
+                         {"floor_source", cfg.floor_source},
+                         {"min_kick", cfg.min_kick},
+                         {"friction_floor", cfg.friction_floor}};
     double ku = 0, tu = 0;
     if (experiment_kind == "relay") {
       const auto r = experiment_run.relay();
@@ -215,10 +316,20 @@ Calibration ZieglerNicholsTuner::run(Experiment& experiment) {
                                                     ? nlohmann::json(t.growth_per_period)
                                                     : nlohmann::json(t.outcome)},
                           {"period", t.period},
-                          {"outcome", t.outcome}});
+                          {"outcome", t.outcome},
+                          {"step", t.step},
+                          {"swing_min", t.swing_min},
+                          {"swing_max", t.swing_max},
+                          {"floor", t.floor},
+                          {"below_floor", t.below_floor}});
       }
       entry["trials"] = std::move(trials);
       entry["trace"] = r.trace.decimated(cfg.trace_points);
+      if (params_.boolean("tuning.numerics_check")) {
+        auto check = check_numerics(experiment, cfg, r);
+        if (!check.warning.empty()) warnings.push_back(check.warning);
+        entry["numerics_check"] = std::move(check.report);
+      }
     }
     const LinearGains g = gains_from_ultimate(rule, ku, tu);
     kp[j] = g.kp;

@@ -3,6 +3,7 @@
 // one experiment per owned joint on fresh plants and turns Ku, Tu into gains.
 #include <cstddef>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "simtune/controller.hpp"
@@ -25,6 +26,14 @@ class ZieglerNicholsTuner {
   [[nodiscard]] ExperimentConfig config_for(std::size_t j, const PlantInfo& info) const;
 
  private:
+  // Ku, Tu again from the final bracket's two trials on a plant with finer numerics.
+  struct NumericsCheck {
+    nlohmann::json report;
+    std::string warning;  // empty: within tuning.numerics_tolerance
+  };
+  NumericsCheck check_numerics(Experiment& experiment, const ExperimentConfig& cfg,
+                               const UltimateGainResult& found) const;
+
   const Parameters& params_;
   PlantInfo info_;
   std::vector<std::size_t> channels_;

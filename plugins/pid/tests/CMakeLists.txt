@@ -8,7 +8,8 @@ gtest_discover_tests(test_pid PROPERTIES LABELS "unit")
 # Closed-loop tests on the linear processes of the lti_process plugin, when it is part of the
 # build (SIMTUNE_ONLY_PLUGINS may leave it out).
 if(TARGET simtune_lti_process_impl)
-  add_executable(test_pid_on_lti test_pid_step_response.cpp test_ziegler_nichols.cpp)
+  add_executable(test_pid_on_lti test_pid_step_response.cpp test_ziegler_nichols.cpp
+    test_measurement_floor.cpp)
   target_link_libraries(test_pid_on_lti PRIVATE simtune_pid_impl simtune_lti_process_impl
     simtune_testing simtune::build_options GTest::gtest_main)
   gtest_discover_tests(test_pid_on_lti PROPERTIES LABELS "physics")

@@ -52,7 +52,10 @@ Calibration tune(const Settings& plant_settings, const Settings& pid_settings) {
   pid.bind(plant.info(), std::span<const std::size_t>(&channel, 1));
   EXPECT_TRUE(pid.needs_calibration());
   auto result = pid.calibrate(experiment);
-  EXPECT_EQ(experiment.plants_made(), 1);
+  // One fresh plant for the experiment, and one more for its numerics check (ultimate gain on a
+  // plant with numerics to refine).
+  const bool checked = result.report.at("joints").at(0).contains("numerics_check");
+  EXPECT_EQ(experiment.plants_made(), checked ? 2 : 1);
   return result;
 }
 

@@ -44,7 +44,7 @@ TEST(ZieglerNicholsSimbody, SixJointsGetFiniteUltimatePointsAndGains) {
   std::vector<std::size_t> all{0, 1, 2, 3, 4, 5};
   zn.bind(info, all);
   const Calibration calibration = zn.calibrate(experiment);
-  EXPECT_EQ(experiment.plants_made(), 6);
+  EXPECT_EQ(experiment.plants_made(), 12);  // one per joint, and one for its numerics check
   const auto& joints = calibration.report.at("joints");
   ASSERT_EQ(joints.size(), 6u);
   for (std::size_t j = 0; j < 6; ++j) {

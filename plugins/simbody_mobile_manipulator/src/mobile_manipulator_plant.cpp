@@ -221,6 +221,11 @@ MobileManipulatorPlant::MobileManipulatorPlant(const Parameters& params) {
                                                            : VelocitySource::kDifference;
   sc.period = period_;
   sensor_ = SensorModel(sc);
+  for (std::size_t c = 0; c < n; ++c) {
+    info_.channels[c].position_resolution = sc.quantisation;
+    info_.channels[c].position_noise = sc.noise_std;
+    info_.channels[c].breakaway_effort = ac.coulomb[c];
+  }
 
   integrator_method_ = params.string("integrator.method");
   accuracy_ = params.real("integrator.accuracy");
@@ -265,6 +270,14 @@ MobileManipulatorPlant::MobileManipulatorPlant(const Parameters& params) {
 }
 
 MobileManipulatorPlant::~MobileManipulatorPlant() = default;
+
+bool MobileManipulatorPlant::refine_numerics(int factor) {
+  if (factor < 1) return false;
+  simulation_->refine(factor);
+  substeps_ = simulation_->substeps();
+  accuracy_ = simulation_->accuracy();
+  return true;
+}
 
 void MobileManipulatorPlant::reset(std::uint64_t seed) {
   actuators_.reset();

@@ -34,6 +34,7 @@ class MobileManipulatorPlant final : public Plant {
   void observe(Observation& out) const override;
   StepStatus step(std::span<const double> effort) override;
   [[nodiscard]] nlohmann::json episode_stats() const override;
+  bool refine_numerics(int factor) override;
 
   // For tests and benchmarks: the model behind the plant.
   [[nodiscard]] const RobotDescription& robot() const { return robot_; }

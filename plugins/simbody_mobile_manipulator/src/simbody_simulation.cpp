@@ -377,6 +377,24 @@ SimbodySimulation::Advance SimbodySimulation::advance_to(double t1, char* messag
   return Advance::kOk;
 }
 
+void SimbodySimulation::refine(int factor) {
+  Impl& m = *impl_;
+  if (factor <= 1) return;
+  if (!m.method.adaptive) {
+    m.substeps *= factor;
+    return;
+  }
+  const double order = m.method.method == Method::kDopri5 ? 5.0 : 8.0;
+  m.accuracy = std::max(1e-14, m.accuracy / std::pow(static_cast<double>(factor), order));
+  m.dopri5 =
+      odeint::make_controlled(m.accuracy, m.accuracy, odeint::runge_kutta_dopri5<OdeState>());
+  m.fehlberg78 =
+      odeint::make_controlled(m.accuracy, m.accuracy, odeint::runge_kutta_fehlberg78<OdeState>());
+}
+
+int SimbodySimulation::substeps() const { return impl_->substeps; }
+double SimbodySimulation::accuracy() const { return impl_->accuracy; }
+
 double SimbodySimulation::time() const { return impl_->t; }
 
 void SimbodySimulation::joint_state(std::vector<double>& q, std::vector<double>& qd) const {

@@ -53,6 +53,13 @@ class SimbodySimulation {
   // kFailed `message` holds the reason (truncated to `size`). No allocation.
   Advance advance_to(double t1, char* message, std::size_t size);
 
+  // Makes the numerics `factor` (>= 1) times finer: factor times the substeps of a fixed-step
+  // method, or a tolerance factor^p tighter for an error-controlled method of order p (about
+  // factor times shorter steps), floored at 1e-14. The equations of motion are unchanged.
+  void refine(int factor);
+  [[nodiscard]] int substeps() const;
+  [[nodiscard]] double accuracy() const;
+
   [[nodiscard]] double time() const;
   void joint_state(std::vector<double>& q, std::vector<double>& qd) const;  // sizes preset
   void link_poses(std::vector<Eigen::Isometry3d>& poses) const;             // size preset
