@@ -13,6 +13,7 @@ void ExtremumDetector::reset() {
   extrema_.clear();
   started_ = false;
   direction_ = 0;
+  crossing_ = std::numeric_limits<double>::quiet_NaN();
 }
 
 void ExtremumDetector::confirm() {
@@ -31,7 +32,12 @@ void ExtremumDetector::confirm() {
       }
     }
   }
+  e.crossing = crossing_;
+  crossing_ = std::numeric_limits<double>::quiet_NaN();
   if (extrema_.size() < extrema_.capacity()) extrema_.push_back(e);
+  if (extrema_.size() >= 2) {
+    level_ = 0.5 * (extrema_[extrema_.size() - 1].value + extrema_[extrema_.size() - 2].value);
+  }
 }
 
 void ExtremumDetector::add(double time, double value) {
@@ -53,6 +59,11 @@ void ExtremumDetector::add(double time, double value) {
       cand_has_next_ = false;
     }
   } else {
+    if (extrema_.size() >= 2 && std::isnan(crossing_)) {
+      const bool crossed = direction_ > 0 ? last_value_ < level_ && value >= level_
+                                          : last_value_ > level_ && value <= level_;
+      if (crossed) crossing_ = last_time_ + dt_ * (level_ - last_value_) / (value - last_value_);
+    }
     const bool further = direction_ > 0 ? value > cand_value_ : value < cand_value_;
     if (further) {
       cand_prev_ = last_value_;
@@ -111,6 +122,10 @@ OscillationEstimate analyse_extrema(const std::vector<Extremum>& extrema, std::s
   double sk = 0, sa = 0, skk = 0, ska = 0, st = 0, skt = 0;
   std::size_t n = 0;
   bool constant = true;
+  // Times from the level crossings when every fitted half-swing has one, else from the extrema.
+  bool crossings = true;
+  for (std::size_t k = first; k < last; ++k)
+    crossings = crossings && std::isfinite(extrema[k].crossing);
   const double first_swing = swing(first);
   out.swing_min = first_swing;
   for (std::size_t k = first; k < last; ++k) {
@@ -124,8 +139,9 @@ OscillationEstimate analyse_extrema(const std::vector<Extremum>& extrema, std::s
     sa += la;
     skk += x * x;
     ska += x * la;
-    st += extrema[k].time;
-    skt += x * extrema[k].time;
+    const double t = crossings ? extrema[k].crossing : extrema[k].time;
+    st += t;
+    skt += x * t;
     ++n;
   }
   const double nn = static_cast<double>(n);

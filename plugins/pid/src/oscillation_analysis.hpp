@@ -1,6 +1,7 @@
 #pragma once
 // Finds the extrema of a sampled oscillation and measures its growth and period.
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 namespace simtune::pid {
@@ -9,6 +10,11 @@ struct Extremum {
   double time = 0;  // [s], refined by a parabola through the three samples around it
   double value = 0;
   bool maximum = false;
+  // [s] when the signal, on its way to this extremum, crossed the midpoint of the two extrema
+  // before it (interpolated between samples); NaN when it did not or there were none. Crossings
+  // sit where the signal is steepest, so they time a period far more precisely than the flat
+  // extrema do (a third of a sample at 1 kHz moves a 35 ms period by 1 %).
+  double crossing = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Online detector with a hysteresis band: an extremum is confirmed once the signal has moved back
@@ -32,6 +38,8 @@ class ExtremumDetector {
   // The candidate extremum and its neighbours.
   double cand_time_ = 0, cand_value_ = 0, cand_prev_ = 0, cand_next_ = 0;
   bool cand_has_next_ = false;
+  double level_ = 0;  // midpoint of the last two extrema (valid from the second one on)
+  double crossing_ = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct OscillationEstimate {

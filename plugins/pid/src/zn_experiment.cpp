@@ -72,6 +72,44 @@ bool interpolate_ultimate(const TrialRecord& lo, const TrialRecord& hi, double& 
   return (both || bracket) && std::isfinite(ku) && tu > 0;
 }
 
+double sustained_period(const std::vector<TrialRecord>& trials, double ku, double fallback) {
+  // The growing trials nearest Ku (at most three, within 20 % of it in gain, and of the same mode:
+  // their periods within 20 % of the bracket's): their period against their
+  // growth, fitted by a line and read at zero growth. Near Ku the period of a linear loop hardly
+  // changes; that of a loop with friction changes with how fast the oscillation grows, and the
+  // bracket's growing end may grow slowly or fast depending on where the search stopped.
+  std::vector<const TrialRecord*> growing;
+  for (const auto& t : trials)
+    if (std::isfinite(t.growth_per_period) && t.growth_per_period > 0 && t.period > 0 &&
+        std::abs(std::log(t.kp / ku)) < std::log(1.2) && std::abs(t.period / fallback - 1) < 0.2)
+      growing.push_back(&t);
+  std::sort(growing.begin(), growing.end(), [ku](const TrialRecord* a, const TrialRecord* b) {
+    return std::abs(std::log(a->kp / ku)) < std::abs(std::log(b->kp / ku));
+  });
+  if (growing.size() > 3) growing.resize(3);
+  if (growing.size() < 2) return fallback;
+  double sg = 0, st = 0, sgg = 0, sgt = 0;
+  for (const auto* t : growing) {
+    sg += t->growth_per_period;
+    st += t->period;
+    sgg += t->growth_per_period * t->growth_per_period;
+    sgt += t->growth_per_period * t->period;
+  }
+  // Extrapolate no further from the smallest growth than twice the span of the growths fitted.
+  double g_min = kInf, g_max = -kInf;
+  for (const auto* t : growing) {
+    g_min = std::min(g_min, t->growth_per_period);
+    g_max = std::max(g_max, t->growth_per_period);
+  }
+  if (g_min > 2 * (g_max - g_min)) return fallback;
+  const double n = static_cast<double>(growing.size());
+  const double denominator = n * sgg - sg * sg;
+  if (!(denominator > 1e-12 * n * sgg)) return fallback;
+  const double at_zero = (sgg * st - sg * sgt) / denominator;
+  // An extrapolation far from the measured periods is not trusted.
+  return at_zero > 0 && std::abs(at_zero / fallback - 1) < 0.1 ? at_zero : fallback;
+}
+
 JointExperiment::JointExperiment(Plant& plant, std::uint64_t seed, ExperimentConfig config)
     : plant_(plant), seed_(seed), config_(std::move(config)) {
   const auto& info = plant_.info();
@@ -245,7 +283,14 @@ TrialRecord JointExperiment::raised_trial(double kp, Trace* trace) {
 
 TrialRecord JointExperiment::trial_at(double kp) { return raised_trial(kp, nullptr); }
 
-UltimateGainResult JointExperiment::ultimate_gain() {
+UltimateGainResult JointExperiment::ultimate_gain() { return search(config_.gain_start, 2.0); }
+
+UltimateGainResult JointExperiment::ultimate_gain_near(double ku) {
+  // The bracket steps by 2 % from the earlier Ku: a Ku that moved less brackets in two trials.
+  return search(ku, 1.02);
+}
+
+UltimateGainResult JointExperiment::search(double start, double factor) {
   UltimateGainResult result;
   Trace trace, best_trace;
   double best_growth = kInf;
@@ -264,13 +309,12 @@ UltimateGainResult JointExperiment::ultimate_gain() {
   auto too_many = [&] { return static_cast<int>(result.trials.size()) >= config_.max_trials; };
 
   // Bracket: lo decays, hi grows (or saturates).
-  constexpr double kFactor = 2.0;
   TrialRecord lo, hi;
-  TrialRecord first = run(config_.gain_start);
+  TrialRecord first = run(start);
   if (first.growth_per_period < 0) {
     lo = first;
     for (;;) {
-      const double kp = lo.kp * kFactor;
+      const double kp = lo.kp * factor;
       if (kp > config_.gain_max || too_many())
         fail("no sustained oscillation for Kp up to tuning.gain_max = " +
              short_number(config_.gain_max) + " (at Kp = " + short_number(lo.kp) + ": " +
@@ -286,7 +330,7 @@ UltimateGainResult JointExperiment::ultimate_gain() {
   } else {
     hi = first;
     for (;;) {
-      const double kp = hi.kp / kFactor;
+      const double kp = hi.kp / factor;
       if (kp < config_.gain_min || too_many())
         fail("the loop is unstable (or saturates) for every Kp down to tuning.gain_min = " +
              short_number(config_.gain_min) + " (at Kp = " + short_number(hi.kp) + ": " +
@@ -336,6 +380,7 @@ UltimateGainResult JointExperiment::ultimate_gain() {
   interpolate_ultimate(lo, hi, result.ku, result.tu);
   result.lo = lo;
   result.hi = hi;
+  result.tu = sustained_period(result.trials, result.ku, result.tu);
   if (!(result.tu > 0))
     fail("the Kp bracket [" + short_number(lo.kp) + ", " + short_number(hi.kp) +
          "] closed without a measurable oscillation period (" + hi.outcome + "). " + kWhatToEnable);

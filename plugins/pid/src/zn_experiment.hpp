@@ -75,6 +75,11 @@ struct UltimateGainResult {
 // trials do not give a finite estimate.
 bool interpolate_ultimate(const TrialRecord& lo, const TrialRecord& hi, double& ku, double& tu);
 
+// Tu as the period of a sustained oscillation: the periods of the (up to three) growing trials
+// nearest `ku` extrapolated to zero growth; `fallback` when fewer than two are there or the
+// extrapolation lands more than 10 % away from it.
+double sustained_period(const std::vector<TrialRecord>& trials, double ku, double fallback);
+
 struct RelayResult {
   double ku = 0, tu = 0;
   double amplitude = 0;        // a, half peak-to-peak of the output
@@ -96,6 +101,9 @@ class JointExperiment {
   // over the second half (its static load, e.g. gravity). Throws RuntimeFailure.
   std::vector<double> measure_biases(double settle_time);
   UltimateGainResult ultimate_gain();  // throws RuntimeFailure when no Ku exists in the range
+  // The same search started at `ku` with a bracket that steps by 2 % (for re-measuring a known
+  // ultimate point, e.g. on a plant with finer numerics).
+  UltimateGainResult ultimate_gain_near(double ku);
   // One P-only trial at `kp` (with the step raised above the floor as configured); throws
   // RuntimeFailure when its swings stay below the floor after every raise.
   TrialRecord trial_at(double kp);
@@ -104,6 +112,7 @@ class JointExperiment {
   [[nodiscard]] const std::string& joint() const { return joint_; }
 
  private:
+  UltimateGainResult search(double start, double factor);
   TrialRecord p_only_trial(double kp, double step, Trace* trace);
   TrialRecord raised_trial(double kp, Trace* trace);
   RelayResult relay_with(double relay_amplitude);

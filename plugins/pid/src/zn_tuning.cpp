@@ -57,7 +57,7 @@ void add_tuning_parameters(Schema& s) {
             "naming the joint, the swing and the floor")
       .with_bounds(0, 30);
   s.boolean("tuning.numerics_check", true,
-            "after each joint's search, rerun the final bracket's two trials on a plant with twice "
+            "after each joint's search, search again near its Ku on a plant with twice "
             "as fine numerics (twice the integrator steps, or a tighter tolerance) and warn when "
             "Ku or Tu moves by more than tuning.numerics_tolerance");
   s.real("tuning.numerics_tolerance", 0.01,
@@ -197,33 +197,14 @@ ZieglerNicholsTuner::NumericsCheck ZieglerNicholsTuner::check_numerics(
     out.report = {{"factor", kFactor}, {"skipped", "the plant has no numerics to refine"}};
     return out;
   }
-  double lo_kp = found.lo.kp, hi_kp = found.hi.kp;
-  if (!(hi_kp > lo_kp)) {
-    lo_kp = found.ku / (1 + cfg.tolerance);
-    hi_kp = found.ku * (1 + cfg.tolerance);
-  }
   const double tolerance = params_.real("tuning.numerics_tolerance");
   try {
     JointExperiment fine(*plant, experiment.seed(), cfg);
-    const TrialRecord lo = fine.trial_at(lo_kp), hi = fine.trial_at(hi_kp);
-    double ku = 0, tu = 0;
-    const bool estimated = interpolate_ultimate(lo, hi, ku, tu);
-    out.report = {{"factor", kFactor},
-                  {"kp", {lo_kp, hi_kp}},
-                  {"growth", {lo.growth_per_period, hi.growth_per_period}}};
-    if (!estimated) {
-      out.report["outcome"] = "no estimate: " + lo.outcome + "; " + hi.outcome;
-      out.warning = "Ziegler-Nichols on joint '" + joint + "': with " + std::to_string(kFactor) +
-                    "x finer numerics the trials at the final bracket give no ultimate point (" +
-                    lo.outcome + "; " + hi.outcome +
-                    "): Ku and Tu depend on the numerics; refine the plant's integrator";
-      return out;
-    }
-    const double ku_change = ku / found.ku - 1, tu_change = tu / found.tu - 1;
-    out.report["Ku"] = ku;
-    out.report["Tu"] = tu;
-    out.report["Ku_change"] = ku_change;
-    out.report["Tu_change"] = tu_change;
+    const UltimateGainResult again = fine.ultimate_gain_near(found.ku);
+    const double ku_change = again.ku / found.ku - 1, tu_change = again.tu / found.tu - 1;
+    out.report = {{"factor", kFactor},      {"Ku", again.ku},
+                  {"Tu", again.tu},         {"Ku_change", ku_change},
+                  {"Tu_change", tu_change}, {"trials", again.trials.size()}};
     if (std::abs(ku_change) > tolerance || std::abs(tu_change) > tolerance)
       out.warning = "Ziegler-Nichols on joint '" + joint + "': with " + std::to_string(kFactor) +
                     "x finer numerics Ku moves by " + short_number(100 * ku_change) +

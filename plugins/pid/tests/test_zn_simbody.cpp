@@ -21,12 +21,29 @@ using testing::FactoryExperiment;
 using testing::make_parameters;
 using testing::run_closed_loop;
 
-Parameters plant_parameters() {
+Parameters plant_parameters(std::int64_t substeps = 1) {
   const std::string models = std::string(SIMTUNE_SOURCE_ROOT) + "/models/";
   return make_parameters(MobileManipulatorPlant::schema(),
                          {{"model", models + "robots/mir100_ur5_bh282.urdf"},
                           {"scenario", models + "scenarios/grab_and_go.yaml"},
-                          {"payload.mass", 3.5}});
+                          {"payload.mass", 3.5},
+                          {"integrator.substeps", substeps}});
+}
+
+// The paper's experiment (bench/specs/paper.yaml: classic rule, 1.5 s trials) on the study's plant
+// integrated with `substeps` RK4 steps per 1 ms tick.
+Calibration paper_calibration(std::int64_t substeps) {
+  const Parameters plant_params = plant_parameters(substeps);
+  FactoryExperiment experiment(
+      [plant_params] { return std::make_unique<MobileManipulatorPlant>(plant_params); }, 7);
+  MobileManipulatorPlant plant(plant_params);
+  PidController zn(
+      make_parameters(PidController::schema(), {{"tuning.method", std::string("ziegler_nichols")},
+                                                {"tuning.rule", std::string("classic")},
+                                                {"tuning.max_duration", 1.5}}));
+  std::vector<std::size_t> all{0, 1, 2, 3, 4, 5};
+  zn.bind(plant.info(), all);
+  return zn.calibrate(experiment);
 }
 
 TEST(ZieglerNicholsSimbody, SixJointsGetFiniteUltimatePointsAndGains) {
@@ -64,6 +81,43 @@ TEST(ZieglerNicholsSimbody, SixJointsGetFiniteUltimatePointsAndGains) {
     for (const char* g : {"kp", "ki", "kd"})
       EXPECT_TRUE(std::isfinite(r.at(g).get<double>()) && r.at(g).get<double>() > 0) << j << g;
   }
+}
+
+// The baseline is the robot's, not the integrator's: the ultimate point found at the default
+// numerics (RK4, one step per tick) equals the converged one (8 steps per tick, which agrees with
+// 20 steps and with rkf78 at 1e-10 to the digits docs/controllers.md gives) within 1 % on every
+// joint, and no trial classifies a swing below its measurement floor (10 encoder quanta, and the
+// swing whose P effort equals the breakaway friction).
+TEST(ZieglerNicholsSimbody, UltimatePointsAtTheDefaultNumericsAreTheConvergedOnes) {
+  const Calibration coarse = paper_calibration(1);
+  const Calibration fine = paper_calibration(8);
+  const double quantum =
+      MobileManipulatorPlant(plant_parameters()).info().channels[0].position_resolution;
+  ASSERT_GT(quantum, 0.0);
+  for (std::size_t j = 0; j < 6; ++j) {
+    const auto& c = coarse.report.at("joints").at(j);
+    const auto& f = fine.report.at("joints").at(j);
+    const double ku = c.at("Ku"), tu = c.at("Tu"), ku_ref = f.at("Ku"), tu_ref = f.at("Tu");
+    std::printf("%-14s Ku %9.1f / %9.1f (%+.3f %%)  Tu %.5f / %.5f s (%+.3f %%)\n",
+                c.at("joint").get<std::string>().c_str(), ku, ku_ref, 100 * (ku / ku_ref - 1), tu,
+                tu_ref, 100 * (tu / tu_ref - 1));
+    EXPECT_NEAR(ku, ku_ref, 0.01 * ku_ref) << c.at("joint");
+    EXPECT_NEAR(tu, tu_ref, 0.01 * tu_ref) << c.at("joint");
+    // The run's own numerics check agrees, and so no warning is raised.
+    EXPECT_LT(std::abs(c.at("numerics_check").at("Ku_change").get<double>()), 0.01);
+    EXPECT_LT(std::abs(c.at("numerics_check").at("Tu_change").get<double>()), 0.01);
+    for (const auto* calibration : {&c, &f}) {
+      EXPECT_GE(calibration->at("floor").get<double>(), 10 * quantum * (1 - 1e-12));
+      for (const auto& t : calibration->at("trials")) {
+        const std::string outcome = t.at("outcome");
+        if (outcome == "oscillating" || outcome.find("(growing)") != std::string::npos) {
+          EXPECT_GE(t.at("swing_min").get<double>(), 10 * quantum) << t.dump();
+          EXPECT_GE(t.at("swing_min").get<double>(), t.at("floor").get<double>()) << t.dump();
+        }
+      }
+    }
+  }
+  EXPECT_FALSE(coarse.report.contains("warnings")) << coarse.report.at("warnings").dump();
 }
 
 // The study's baseline recipe (bench/specs/paper.yaml): classic ZN gains with conditional
