@@ -181,5 +181,44 @@ TEST(MeasurementFloor, TheNumericsCheckOfAConvergedProcessMovesNothing) {
   EXPECT_FALSE(c.report.contains("warnings"));
 }
 
+// The experiment's defaults (floor, step, Tu's extrapolation, the numerics check) were chosen on
+// the study's robot. On the Astrom-Hagglund processes (models/suites/lti_astrom_hagglund.yaml,
+// five of those with an ultimate point), which played no part in that choice, the check's finer
+// numerics move Ku and Tu by far less than 1 % and no warning is raised.
+TEST(MeasurementFloor, HeldOutProcessesAreConvergedAtTheDefaultNumerics) {
+  struct Process {
+    const char* name;
+    Settings plant;
+  };
+  const std::vector<Process> processes = {
+      {"lag4", {{"preset.name", std::string("lag")}, {"preset.order", std::int64_t{4}}}},
+      {"lag2_dead_time_L1",
+       {{"preset.name", std::string("lag2_dead_time")}, {"preset.dead_time", 1.0}}},
+      {"multi_lag_a05", {{"preset.name", std::string("multi_lag")}, {"preset.alpha", 0.5}}},
+      {"nonminimum_phase_a05",
+       {{"preset.name", std::string("nonminimum_phase")}, {"preset.alpha", 0.5}}},
+      {"integrating", {{"preset.name", std::string("integrating")}}},
+  };
+  for (const auto& process : processes) {
+    Settings plant = process.plant;
+    plant.emplace_back("control_period", 0.01);
+    plant.emplace_back("duration", 200.0);
+    const auto plant_params = make_parameters(lti_process::LtiProcess::schema(), plant);
+    FactoryExperiment experiment(
+        [plant_params] { return std::make_unique<lti_process::LtiProcess>(plant_params); }, 5);
+    PidController pid(make_parameters(PidController::schema(),
+                                      {{"tuning.method", std::string("ziegler_nichols")}}));
+    lti_process::LtiProcess probe(plant_params);
+    const std::size_t channel = 0;
+    pid.bind(probe.info(), std::span<const std::size_t>(&channel, 1));
+    const Calibration c = pid.calibrate(experiment);
+    const auto& check = c.report.at("joints").at(0).at("numerics_check");
+    ASSERT_TRUE(check.contains("Ku_change")) << process.name << ": " << check.dump();
+    EXPECT_LT(std::abs(check.at("Ku_change").get<double>()), 0.01) << process.name;
+    EXPECT_LT(std::abs(check.at("Tu_change").get<double>()), 0.01) << process.name;
+    EXPECT_FALSE(c.report.contains("warnings")) << process.name << ": " << c.report.dump();
+  }
+}
+
 }  // namespace
 }  // namespace simtune::pid
