@@ -73,36 +73,24 @@ bool interpolate_ultimate(const TrialRecord& lo, const TrialRecord& hi, double& 
 }
 
 double sustained_period(const std::vector<TrialRecord>& trials, double ku, double fallback) {
-  // The growing trials nearest Ku (at most three, within 20 % of it in gain, and of the same mode:
-  // their periods within 20 % of the bracket's): their period against their
-  // growth, fitted by a line and read at zero growth. Near Ku the period of a linear loop hardly
-  // changes; that of a loop with friction changes with how fast the oscillation grows, and the
-  // bracket's growing end may grow slowly or fast depending on where the search stopped.
-  std::vector<const TrialRecord*> growing;
-  for (const auto& t : trials)
-    if (std::isfinite(t.growth_per_period) && t.growth_per_period > 0 && t.period > 0 &&
-        std::abs(std::log(t.kp / ku)) < std::log(1.2) && std::abs(t.period / fallback - 1) < 0.2)
-      growing.push_back(&t);
-  std::sort(growing.begin(), growing.end(), [ku](const TrialRecord* a, const TrialRecord* b) {
-    return std::abs(std::log(a->kp / ku)) < std::abs(std::log(b->kp / ku));
-  });
-  if (growing.size() > 3) growing.resize(3);
-  if (growing.size() < 2) return fallback;
-  double sg = 0, st = 0, sgg = 0, sgt = 0;
-  for (const auto* t : growing) {
-    sg += t->growth_per_period;
-    st += t->period;
-    sgg += t->growth_per_period * t->growth_per_period;
-    sgt += t->growth_per_period * t->period;
+  // Every growing trial near Ku (within 20 % of it in gain) of the same mode (its period within
+  // 20 % of the bracket's): their period against their growth, fitted by a line and read at zero
+  // growth. Near Ku the period of a linear loop hardly changes; that of a loop with friction
+  // changes with how fast the oscillation grows (on the shoulder lift by about -3 ms per unit of
+  // growth per period), and the bracket's growing end may grow slowly or fast depending on where
+  // the search stopped.
+  double sg = 0, st = 0, sgg = 0, sgt = 0, n = 0;
+  for (const auto& t : trials) {
+    if (!(std::isfinite(t.growth_per_period) && t.growth_per_period > 0 && t.period > 0)) continue;
+    if (!(std::abs(std::log(t.kp / ku)) < std::log(1.2) && std::abs(t.period / fallback - 1) < 0.2))
+      continue;
+    sg += t.growth_per_period;
+    st += t.period;
+    sgg += t.growth_per_period * t.growth_per_period;
+    sgt += t.growth_per_period * t.period;
+    n += 1;
   }
-  // Extrapolate no further from the smallest growth than twice the span of the growths fitted.
-  double g_min = kInf, g_max = -kInf;
-  for (const auto* t : growing) {
-    g_min = std::min(g_min, t->growth_per_period);
-    g_max = std::max(g_max, t->growth_per_period);
-  }
-  if (g_min > 2 * (g_max - g_min)) return fallback;
-  const double n = static_cast<double>(growing.size());
+  if (n < 2) return fallback;
   const double denominator = n * sgg - sg * sg;
   if (!(denominator > 1e-12 * n * sgg)) return fallback;
   const double at_zero = (sgg * st - sg * sgt) / denominator;

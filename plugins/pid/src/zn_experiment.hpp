@@ -75,9 +75,9 @@ struct UltimateGainResult {
 // trials do not give a finite estimate.
 bool interpolate_ultimate(const TrialRecord& lo, const TrialRecord& hi, double& ku, double& tu);
 
-// Tu as the period of a sustained oscillation: the periods of the (up to three) growing trials
-// nearest `ku` extrapolated to zero growth; `fallback` when fewer than two are there or the
-// extrapolation lands more than 10 % away from it.
+// Tu as the period of a sustained oscillation: the periods of the growing trials near `ku` (of
+// the same mode as `fallback`, the bracket's period) extrapolated to zero growth; `fallback` when
+// fewer than two are there or the extrapolation lands more than 10 % away from it.
 double sustained_period(const std::vector<TrialRecord>& trials, double ku, double fallback);
 
 struct RelayResult {

@@ -57,9 +57,9 @@ void add_tuning_parameters(Schema& s) {
             "naming the joint, the swing and the floor")
       .with_bounds(0, 30);
   s.boolean("tuning.numerics_check", true,
-            "after each joint's search, search again near its Ku on a plant with twice "
-            "as fine numerics (twice the integrator steps, or a tighter tolerance) and warn when "
-            "Ku or Tu moves by more than tuning.numerics_tolerance");
+            "after each joint's search, run it again on a plant with twice as fine numerics (twice "
+            "the integrator steps, or a tighter tolerance) and warn when Ku or Tu moves by more "
+            "than tuning.numerics_tolerance");
   s.real("tuning.numerics_tolerance", 0.01,
          "relative change of Ku or Tu under the numerics check above which simtune warns")
       .with_bounds(0.0, 1.0);
@@ -199,8 +199,11 @@ ZieglerNicholsTuner::NumericsCheck ZieglerNicholsTuner::check_numerics(
   }
   const double tolerance = params_.real("tuning.numerics_tolerance");
   try {
+    // Like with like: the whole search again on the finer plant. (A short search near Ku would
+    // cost a third as much, but its Tu rests on fewer growing trials than the first search's and
+    // moved by up to 9 % on the elbow with the numerics unchanged: a check that warns of itself.)
     JointExperiment fine(*plant, experiment.seed(), cfg);
-    const UltimateGainResult again = fine.ultimate_gain_near(found.ku);
+    const UltimateGainResult again = fine.ultimate_gain();
     const double ku_change = again.ku / found.ku - 1, tu_change = again.tu / found.tu - 1;
     out.report = {{"factor", kFactor},      {"Ku", again.ku},
                   {"Tu", again.tu},         {"Ku_change", ku_change},

@@ -26,7 +26,7 @@ class ZieglerNicholsTuner {
   [[nodiscard]] ExperimentConfig config_for(std::size_t j, const PlantInfo& info) const;
 
  private:
-  // Ku, Tu searched again near the found Ku on a plant with finer numerics.
+  // Ku, Tu searched again on a plant with finer numerics.
   struct NumericsCheck {
     nlohmann::json report;
     std::string warning;  // empty: within tuning.numerics_tolerance
