@@ -515,6 +515,17 @@ def _script(source):
         "\n</script>"
 
 
+def _finite(value):
+    """`value` with every NaN or infinite float replaced by None (JSON's null)."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: _finite(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_finite(v) for v in value]
+    return value
+
+
 def write_html(run_dir, title, report_markdown, episodes, notes):
     """Writes DIR/report.html; returns (path, problems). A replay that cannot be drawn (no
     three.js) is a problem; the rest of the page is still written."""
@@ -527,7 +538,10 @@ def write_html(run_dir, title, report_markdown, episodes, notes):
             three, orbit = three_js_sources()
             with open(os.path.join(HERE, "replay.js"), encoding="utf-8") as f:
                 replay_js = f.read()
-            data = json.dumps({"episodes": episodes}, separators=(",", ":"), allow_nan=False)
+            # JSON has no NaN or infinity: a non-finite number (a failed episode's cost) is null,
+            # which the replay shows as NaN.
+            data = json.dumps({"episodes": _finite(episodes)}, separators=(",", ":"),
+                              allow_nan=False)
             data = data.replace("<", "\\u003c")
             replay = ("<h2 id=\"replay\">3D replay</h2>\n<div id=\"simtune-replay\"></div>\n"
                       f"<script type=\"application/json\" id=\"simtune-replay-data\">{data}"

@@ -61,6 +61,9 @@ def load_summary(run_dir):
             summary = json.load(f)
     except json.JSONDecodeError as e:
         raise BadInput(f"{path}:{e.lineno}:{e.colno}: invalid JSON: {e.msg}") from None
+    except UnicodeDecodeError as e:
+        raise BadInput(f"{path}: not UTF-8 text (byte {e.start} is 0x{e.object[e.start]:02x}); "
+                       "summary.json is written by simtune as UTF-8 JSON") from None
     except OSError as e:
         raise BadInput(f"cannot read '{path}': {e.strerror}") from None
     if not isinstance(summary, dict):
@@ -322,8 +325,10 @@ def fmt(value, digits=4):
     if isinstance(value, int):
         return str(value)
     if isinstance(value, float):
-        if not math.isfinite(value):
-            return str(value)
+        if math.isnan(value):
+            return "NaN"
+        if math.isinf(value):
+            return "inf" if value > 0 else "-inf"
         if value != 0 and (abs(value) >= 1e5 or abs(value) < 1e-3):
             return f"{value:.{digits - 1}e}"
         return f"{value:.{digits}g}"
@@ -353,7 +358,10 @@ def relative_change(value, reference):
     if value is None or reference is None or not isinstance(value, (int, float)) or \
             not isinstance(reference, (int, float)) or reference == 0:
         return "–"
-    return f"{100.0 * (value - reference) / abs(reference):+.1f} %"
+    change = 100.0 * (value - reference) / abs(reference)
+    if not math.isfinite(change):
+        return fmt(change)  # NaN (a failed set's cost), inf
+    return f"{change:+.1f} %"
 
 
 def md_table(header, rows):
@@ -992,7 +1000,20 @@ def write_report(run_dir, summary, trials, traces, trace_problems, figures, note
             ["spec hash", summary.get("spec_hash")],
             ["simtune version", summary.get("simtune_version")],
             ["wall time [s]", summary.get("wall_seconds")], ["trials", summary.get("trials")]]
+    # A run's summary gets `failed` when the run ends (finished or stopped by a failure); one
+    # without it was written after a stage of a run that was then killed, or is still going.
+    interrupted = kind == "run" and "failed" not in summary
+    journal_trials = len(trials) if trials is not None else None
+    if journal_trials is not None and journal_trials != summary.get("trials"):
+        info[-1][1] = f"{summary.get('trials')} in summary.json, {journal_trials} in the journal"
     lines += [md_table(["", ""], [[k, v] for k, v in info if v is not None]), ""]
+    if interrupted:
+        done = len(summary.get("stages") or [])
+        lines += ["**This run did not finish.** summary.json was written after stage "
+                  f"{done} and the run stopped (it was killed, or it is still running); the "
+                  "stages below are the finished ones, the journal holds "
+                  f"{journal_trials if journal_trials is not None else 'no'} trials. Continue it "
+                  "with `simtune run SPEC --out DIR --resume`.", ""]
 
     plant = summary.get("plant") or {}
     if plant:

@@ -125,7 +125,7 @@ def make_run_dir(root, with_traces=True, with_journal=True):
         db.close()
     summary = {
         "kind": "run", "name": "paper-grab-and-go", "seed": 7, "spec_hash": "abc123",
-        "simtune_version": "0.1.0", "wall_seconds": 12.5, "trials": 62,
+        "simtune_version": "0.1.0", "wall_seconds": 12.5, "trials": 62, "failed": False,
         "plant": {"plugin": "simbody.mobile_manipulator",
                   "events": [{"time": 4.0, "label": "base_stop"}, {"time": 6.5, "label": "turn"}],
                   "channels": [{"name": n, "effort_limit": l}
@@ -420,6 +420,60 @@ class ReportOnHostileDirectories(unittest.TestCase):
             self.assertEqual(len(table), 1, report)
             # metric, two sets, one change: five unescaped pipes
             self.assertEqual(len(re.findall(r"(?<!\\)\|", table[0])), 5, table[0])
+
+
+class ReportOnHostileDirectoriesThirdRound(unittest.TestCase):
+    """Probes of issue 23: a summary that is not UTF-8, NaN costs, a run that was killed."""
+
+    def test_summary_that_is_not_utf8_is_exit_2_naming_the_file(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            with open(os.path.join(tmp, "summary.json"), "wb") as f:
+                f.write(b'{"kind": "run", "name": "caf\xe9"}')
+            result = run_report(tmp)
+            self.assertEqual(result.returncode, 2, result.stderr)
+            self.assertNotIn("Traceback", result.stderr)
+            self.assertIn(os.path.join(tmp, "summary.json"), result.stderr)
+            self.assertIn("not UTF-8", result.stderr)
+
+    def test_nan_costs_are_shown_as_nan_in_both_reports(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            make_run_dir(tmp, with_journal=False)
+            with open(os.path.join(tmp, "summary.json"), encoding="utf-8") as f:
+                summary = json.load(f)
+            summary["compare"]["tuned"]["cost"] = float("nan")
+            summary["stages"][1]["joints"][0]["best_cost"] = float("nan")
+            with open(os.path.join(tmp, "summary.json"), "w", encoding="utf-8") as f:
+                json.dump(summary, f)  # NaN, as Python and nlohmann::json write it
+            result = run_report(tmp)
+            self.assertNotIn("Traceback", result.stderr)
+            self.assertIn(result.returncode, (0, 1), result.stderr)
+            with open(os.path.join(tmp, "report.md"), encoding="utf-8") as f:
+                report = f.read()
+            self.assertIn("NaN", report)
+            self.assertNotIn("nan", report.replace("NaN", ""))
+            self.assertTrue(os.path.isfile(os.path.join(tmp, "report.html")))
+
+    def test_killed_run_is_called_unfinished_with_both_trial_counts(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            make_run_dir(tmp, with_traces=False)  # 60 tuning trials and 2 compare episodes
+            with open(os.path.join(tmp, "summary.json"), encoding="utf-8") as f:
+                summary = json.load(f)
+            summary["stages"] = summary["stages"][:1]  # written after the calibration
+            summary["trials"] = 0
+            summary["compare"] = {}
+            del summary["failed"]  # added when the run ends
+            write_summary(tmp, summary)
+            result = run_report(tmp)
+            self.assertEqual(result.returncode, 0, result.stderr)
+            with open(os.path.join(tmp, "report.md"), encoding="utf-8") as f:
+                report = f.read()
+            self.assertIn("This run did not finish", report)
+            self.assertIn("0 in summary.json, 62 in the journal", report)
+            summary["failed"] = False  # a finished run: no such note
+            write_summary(tmp, summary)
+            self.assertEqual(run_report(tmp).returncode, 0)
+            with open(os.path.join(tmp, "report.md"), encoding="utf-8") as f:
+                self.assertNotIn("did not finish", f.read())
 
 
 class Decimation(unittest.TestCase):
