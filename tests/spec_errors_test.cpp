@@ -124,6 +124,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadSpec{"episode_without_a_tick",
                 replace(g, "duration: 2.0", "duration: 0.3\n  control_rate: 1"), 5, "plant",
                 "records 1 sample(s), but objective 'test.iae' needs at least 2"},
+        // Issue 23, item 4: 0.005 s at 0.01 s is one tick past the episode's end (J = 0).
+        BadSpec{"episode_shorter_than_one_control_period",
+                replace(g, "duration: 2.0", "duration: 0.005\n  control_rate: 100"), 5, "plant",
+                "records 1 sample(s), but objective 'test.iae' needs at least 2"},
         BadSpec{"record_every_beyond_the_episode",
                 replace(g, "seed: 3", "seed: 3\nepisode: {record_every: 500}"), 6, "plant",
                 "records 1 sample(s)"},
@@ -197,6 +201,12 @@ INSTANTIATE_TEST_SUITE_P(
                 replace(g, "    from: baseline\n",
                         kFrom + kTwoCases + "    aggregate: mean\n    alpha: 0.2\n"),
                 17, "study[0].alpha", "aggregate: cvar only"},
+        // Issue 23, item 2: "" is the key of a candidate's aggregate row in the journal.
+        BadSpec{"case_with_an_empty_name",
+                replace(g, "    from: baseline\n",
+                        kFrom + "    cases: {cases: [{name: '', plant: {mass: 0.5}}, {name: b, "
+                                "plant: {mass: 2.0}}]}\n    aggregate: mean\n"),
+                15, "study[0].cases.cases[0].name", "a case's name is empty"},
         BadSpec{"case_override_unknown_parameter",
                 replace(g, "    from: baseline\n",
                         kFrom + "    cases: {cases: [{name: a, plant: {mas: 2.0}}]}\n"),

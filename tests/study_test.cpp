@@ -4,7 +4,11 @@
 
 #include <gtest/gtest.h>
 #include <sqlite3.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <csignal>
 #include <fstream>
 
 #include "bench/bench.hpp"
@@ -234,6 +238,43 @@ TEST(Journal, RemoveFilesDeletesTheDatabaseAndItsCompanionsOnly) {
   for (const char* suffix : {"", "-wal", "-shm", "-journal"})
     EXPECT_FALSE(std::filesystem::exists(file.string() + suffix)) << suffix;
   EXPECT_TRUE(std::filesystem::exists(neighbour));
+}
+
+// Issue 23, item 12: past a file-size limit (ulimit -f) SQLite says "disk I/O error"; the
+// message now gives the system's reason. In a child, whose limit ends with it.
+TEST(Journal, AFileSizeLimitIsCalledFileTooLarge) {
+  testing::TempDir out;
+  int pipe_fds[2];
+  ASSERT_EQ(::pipe(pipe_fds), 0);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::close(pipe_fds[0]);
+    std::string message = "no error";
+    try {
+      std::signal(SIGXFSZ, SIG_IGN);
+      const rlimit limit{64 * 1024, 64 * 1024};
+      ::setrlimit(RLIMIT_FSIZE, &limit);
+      Journal j = Journal::create(out.path() / "j.sqlite", "h", 1, "run");
+      TrialRecord r;
+      r.stage = "tune";
+      r.reason = "none";
+      r.message = std::string(8000, 'x');
+      for (r.trial = 0; r.trial < 1000; ++r.trial) j.record(r);
+    } catch (const std::exception& e) {
+      message = e.what();
+    }
+    (void)!::write(pipe_fds[1], message.data(), message.size());
+    ::_exit(0);
+  }
+  ::close(pipe_fds[1]);
+  std::string message;
+  char buffer[512];
+  for (ssize_t n; (n = ::read(pipe_fds[0], buffer, sizeof buffer)) > 0;)
+    message.append(buffer, static_cast<std::size_t>(n));
+  ::close(pipe_fds[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  EXPECT_NE(message.find("File too large"), std::string::npos) << message;
 }
 
 TEST(Journal, RecordsOnceAndNeverOverwrites) {

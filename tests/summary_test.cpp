@@ -65,6 +65,14 @@ TEST(Summary, CalibrateAndCompareRunReadsBackToTheSameText) {
   EXPECT_EQ(summary.calibration_episodes.value_or(0),
             cal->results.at("relay")[0].episodes + cal->results.at("ultimate_gain")[0].episodes);
   EXPECT_EQ(summary.failed, false);
+  // Issue 23, item 11: a resumed run takes the calibrations from the journal and its summary
+  // still counts their episodes (it said 0).
+  const auto resumed =
+      simtune_summary("run " + source_file("bench/specs/lti_ziegler_nichols.yaml").string() +
+                          " --no-traces --resume --out " + dir.string(),
+                      dir);
+  EXPECT_EQ(resumed.value("calibration_episodes", std::int64_t{-1}),
+            summary.calibration_episodes.value_or(0));
 }
 
 TEST(Summary, TuneRunAndItsBenchReadBackToTheSameText) {

@@ -6,11 +6,13 @@ simtune_add_plugin(NAME faulty_plugins SOURCES faulty_plugins.cpp
   OUTPUT_DIR ${PROJECT_BINARY_DIR}/tests/plugins/faulty NO_INSTALL)
 
 # One library per manifest fault (bad_manifest_plugin.cpp): 0 is a valid manifest whose create()
-# returns null; 1-7 and 9 are refused at load; 8 crashes in its manifest function and lives in its own
-# folder, so that only the tests that want it load it.
-foreach(fault RANGE 9)
+# returns null; 1-7 and 9 are refused at load; 8 crashes in its manifest function and 10's create()
+# returns a bad pointer, each in its own folder, so that only the tests that want them load them.
+foreach(fault RANGE 10)
   if(fault EQUAL 8)
     set(bad_manifest_dir ${PROJECT_BINARY_DIR}/tests/plugins/crashing_manifest)
+  elseif(fault EQUAL 10)
+    set(bad_manifest_dir ${PROJECT_BINARY_DIR}/tests/plugins/bad_pointer)
   else()
     set(bad_manifest_dir ${PROJECT_BINARY_DIR}/tests/plugins/bad_manifest)
   endif()
@@ -21,7 +23,7 @@ foreach(fault RANGE 9)
 endforeach()
 
 add_executable(faults_tests faults_test.cpp kill_resume_test.cpp plugin_loading_test.cpp
-  run_folder_test.cpp)
+  run_folder_test.cpp refusals_test.cpp)
 target_link_libraries(faults_tests PRIVATE simtune::core simtune::build_options GTest::gtest_main
   yaml-cpp SQLite::SQLite3)
 target_include_directories(faults_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}

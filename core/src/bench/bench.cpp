@@ -22,6 +22,7 @@
 #include "store/trial_record.hpp"
 #include "study/case_table.hpp"
 #include "study/seeds.hpp"
+#include "study/study.hpp"
 #include "trial/set_json.hpp"
 
 namespace simtune {
@@ -114,6 +115,7 @@ Suite load_suite(const fs::path& file_in, const Registry& registry) {
 std::vector<BenchEntry> load_bench_controllers(const std::vector<std::string>& args,
                                                const Registry& registry, const PlantInfo& info) {
   std::vector<BenchEntry> out;
+  std::vector<std::string> arg_of;  // the --controllers argument of each entry of `out`
   std::vector<Diagnostic> problems;
   for (const auto& arg : args) {
     std::error_code ec;
@@ -148,9 +150,17 @@ std::vector<BenchEntry> load_bench_controllers(const std::vector<std::string>& a
         continue;
       }
       for (const auto& [name, members] : sets) {
+        // A set's name keys its journal rows and its table row: it cannot be empty.
+        if (const std::string why = file_name_problem(name); !why.empty()) {
+          problems.push_back({{summary_file.string(), 0, 0},
+                              "sets." + name,
+                              file_name_error("a controller set's name", why)});
+          continue;
+        }
         try {
           out.push_back({resolve_set(name, members, registry, info, summary_file.string()),
                          p.filename().string()});
+          arg_of.push_back(arg);
         } catch (const InputError& e) {
           for (const auto& d : e.diagnostics()) problems.push_back(d);
         }
@@ -176,6 +186,7 @@ std::vector<BenchEntry> load_bench_controllers(const std::vector<std::string>& a
             continue;
           }
           out.push_back({std::move(set), p.stem().string()});
+          arg_of.push_back(arg);
         }
       } catch (const InputError& e) {
         for (const auto& d : e.diagnostics()) problems.push_back(d);
@@ -184,11 +195,25 @@ std::vector<BenchEntry> load_bench_controllers(const std::vector<std::string>& a
       problems.push_back({{arg, 0, 0}, "--controllers", "no such spec file or run directory"});
     }
   }
-  // Names must be unique: prefix with the origin where two sources give the same name.
+  // Names must be unique: prefix with the origin where two sources give the same name. Two
+  // sources of one origin (the same folder twice, or two folders of one base name) would still
+  // share a name, and with it their journal rows and their table row: refused.
   std::map<std::string, int> count;
   for (const auto& e : out) ++count[e.set.name];
   for (auto& e : out)
     if (count[e.set.name] > 1) e.set.name = e.origin + "/" + e.set.name;
+  std::map<std::string, std::size_t> first_of;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const auto [it, fresh] = first_of.emplace(out[i].set.name, i);
+    if (!fresh)
+      problems.push_back({{arg_of[i], 0, 0},
+                          "--controllers",
+                          "its set '" + out[i].set.name + "' would have the name of a set of " +
+                              arg_of[it->second] +
+                              " (the same source given twice, or two sources of one base name); "
+                              "a set's name keys its results: pass each source once, and give "
+                              "sources of one base name different names"});
+  }
   if (!problems.empty()) throw InputError(std::move(problems));
   if (out.empty())
     throw InputError({{{"", 0, 0}, "--controllers", "no controller sets to benchmark"}});
@@ -286,6 +311,19 @@ BenchSummary run_bench(const Suite& suite, const std::vector<BenchEntry>& entrie
   const auto t0 = Clock::now();
   BenchOptions options = options_in;
   if (options.jobs == 0) options.jobs = default_jobs();
+  // Every check before anything is written or run: the baseline, the folder.
+  if (entries.empty()) throw InputError({{{"", 0, 0}, "--controllers", "no controller sets"}});
+  const std::string baseline =
+      options.baseline.empty() ? entries.front().set.name : options.baseline;
+  bool baseline_found = false;
+  for (const auto& e : entries) baseline_found = baseline_found || e.set.name == baseline;
+  if (!baseline_found) {
+    std::string list;
+    for (const auto& e : entries) list += (list.empty() ? "" : ", ") + e.set.name;
+    throw InputError(
+        {{{"", 0, 0}, "--baseline", "no controller set named '" + baseline + "'; sets: " + list}});
+  }
+  if (!options.resume) check_new_run_folder(options.out_dir, options.force, "bench");
   std::error_code ec;
   fs::create_directories(options.out_dir, ec);
   if (ec) throw RuntimeFailure("cannot create " + options.out_dir.string() + ": " + ec.message());
@@ -374,15 +412,6 @@ BenchSummary run_bench(const Suite& suite, const std::vector<BenchEntry>& entrie
   }
 
   // Aggregate per set.
-  std::string baseline = options.baseline.empty() ? entries.front().set.name : options.baseline;
-  bool baseline_found = false;
-  for (const auto& e : entries) baseline_found = baseline_found || e.set.name == baseline;
-  if (!baseline_found) {
-    std::string list;
-    for (const auto& e : entries) list += (list.empty() ? "" : ", ") + e.set.name;
-    throw InputError(
-        {{{"", 0, 0}, "--baseline", "no controller set named '" + baseline + "'; sets: " + list}});
-  }
   BenchSummary summary;
   summary.name = suite.name;
   summary.description = suite.description;

@@ -53,6 +53,7 @@ struct BenchOptions {
   bool resume = false;
   bool progress = true;
   std::string baseline;           // set name; empty = first
+  bool force = false;             // write into an existing folder that holds files (no journal)
   ExecutorFactory make_executor;  // empty: local threads
 };
 

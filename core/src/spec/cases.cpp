@@ -99,6 +99,12 @@ std::vector<CaseSpec> read_cases(SpecReader& r, const YAML::Node& root, const st
         }
         r.check_keys(list[i], cpath, {"name", "plant"});
         c.name = list[i]["name"].Scalar();
+        // A case's name keys its journal rows, results and seeds; "" is the key of what is not
+        // a case (a tune candidate's aggregate, a compare stage's plain episode).
+        if (c.name.empty())
+          r.error(list[i]["name"], cpath + ".name",
+                  "a case's name is empty; every case needs a name of its own (it keys the "
+                  "case's results and episode seeds)");
         if (list[i]["plant"].IsDefined()) {
           if (!list[i]["plant"].IsMap())
             r.expect_map(list[i]["plant"], cpath + ".plant", "the case's plant parameters");

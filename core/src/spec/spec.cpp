@@ -76,7 +76,7 @@ std::string join(const std::vector<std::string>& items) { return InputReader::jo
 // some of a suite's cases, or an inline block in the suite format (`grid:`, `cases:`, `seeds:`).
 std::vector<PlantCase> read_case_source(SpecReader& r, const YAML::Node& node,
                                         const std::string& path, const Spec& spec,
-                                        const std::string& role) {
+                                        const std::string& role, StageSpec& st) {
   std::vector<Diagnostic>& problems = r.problems;
   std::vector<CaseSpec> cases;
   std::int64_t seeds = 1;
@@ -118,7 +118,9 @@ std::vector<PlantCase> read_case_source(SpecReader& r, const YAML::Node& node,
     }
     try {
       SpecReader sr(file.string(), "suite");
-      const YAML::Node root = yaml_node(sr.load(file.string()));
+      const std::string text = read_input_file(file.string(), "suite");
+      st.case_files.emplace_back(file.string(), fnv1a_hex(text));
+      const YAML::Node root = yaml_node(sr.parse(text, file.string()));
       if (!root.IsMap() || !root["suite_version"].IsDefined()) {
         r.error(suite_node, path, file.string() + " is not a suite (no suite_version)");
         return {};
@@ -197,7 +199,7 @@ void read_tune_cases(SpecReader& r, const YAML::Node& s, const std::string& path
   if (cases.IsDefined()) {
     st.cases_mark = mark_of(cases, r.file());
     const std::size_t before = r.problems.size();
-    st.cases = read_case_source(r, cases, path + ".cases", spec, "train");
+    st.cases = read_case_source(r, cases, path + ".cases", spec, "train", st);
     cases_read = r.problems.size() == before;
   }
   std::int64_t episodes = 0;
@@ -260,10 +262,10 @@ void read_compare_cases(SpecReader& r, const YAML::Node& s, const std::string& p
     r.check_keys(cases, cpath, {"train", "held_out"});
     for (const char* role : {"train", "held_out"})
       if (cases[role].IsDefined())
-        for (auto& c : read_case_source(r, cases[role], cpath + "." + role, spec, role))
+        for (auto& c : read_case_source(r, cases[role], cpath + "." + role, spec, role, st))
           st.cases.push_back(std::move(c));
   } else {
-    st.cases = read_case_source(r, cases, cpath, spec, "");
+    st.cases = read_case_source(r, cases, cpath, spec, "", st);
   }
   for (std::size_t i = 0; i < st.cases.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)

@@ -95,6 +95,9 @@ struct StageSpec {
   // compare: the cases with their roles (train, held_out).
   std::vector<PlantCase> cases;
   SourceMark cases_mark;
+  // The suite files the cases were read from, each with the hash of the bytes read (fingerprinted
+  // for --resume: a case's seeds, names and overrides come from there).
+  std::vector<std::pair<std::string, std::string>> case_files;
   Aggregate aggregate = Aggregate::kNone;
   double alpha = 0;  // cvar's level
   // tune* with cases: when set, a failed case counts with this cost; otherwise the candidate fails.

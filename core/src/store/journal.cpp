@@ -3,6 +3,8 @@
 #include <fcntl.h>
 #include <sqlite3.h>
 #include <sys/file.h>
+#include <sys/resource.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -10,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "params/params_json.hpp"
 #include "plugin/registry.hpp"
 #include "simtune/error.hpp"
 #include "spec/spec.hpp"
@@ -51,6 +54,34 @@ class Statement {
  private:
   sqlite3_stmt* stmt_ = nullptr;
 };
+
+// SQLite's message, and the reason behind an I/O error: "disk I/O error" alone hides a full disk
+// or a file-size limit. SQLite keeps the system's errno for some failures only (a short write,
+// which is what a file-size limit gives, leaves it 0), so the limit and the free space are looked
+// at too.
+std::string db_error(sqlite3* db, const fs::path& file) {
+  std::string out = sqlite3_errmsg(db);
+  const int code = sqlite3_extended_errcode(db) & 0xff;
+  if (code != SQLITE_IOERR && code != SQLITE_FULL && code != SQLITE_CANTOPEN) return out;
+  if (const int sys = sqlite3_system_errno(db); sys != 0)
+    return out + " (" + std::strerror(sys) + ")";
+  rlimit limit{};
+  if (::getrlimit(RLIMIT_FSIZE, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY) {
+    std::error_code ec;
+    for (const char* suffix : {"", "-wal", "-journal"}) {
+      const auto size = fs::file_size(file.string() + suffix, ec);
+      if (!ec && size + 65536 >= limit.rlim_cur)
+        return out + " (File too large: " + file.filename().string() + suffix +
+               " reached the process's file-size limit of " + std::to_string(limit.rlim_cur) +
+               " bytes, ulimit -f)";
+    }
+  }
+  struct statvfs disk {};
+  if (::statvfs(file.parent_path().c_str(), &disk) == 0 &&
+      static_cast<std::uint64_t>(disk.f_bavail) * disk.f_frsize < (1u << 20))
+    return out + " (No space left on device: " + file.parent_path().string() + " is full)";
+  return out;
+}
 
 sqlite3* open_db(const fs::path& file, int flags) {
   sqlite3* db = nullptr;
@@ -103,6 +134,7 @@ void check_inputs(const fs::path& file, const nlohmann::json& recorded,
   if (!recorded.is_object())
     fail(file, "is corrupted: its record of the input files is not valid JSON");
   const auto describe = [](const std::string& label, const nlohmann::json& v) {
+    if (!v.is_object() || !v.contains("file")) return label + " (" + v.value("plugin", "?") + ")";
     return label + " (" + v.value("file", std::string("?")) + ")";
   };
   for (const auto& [label, now] : current.items()) {
@@ -110,11 +142,16 @@ void check_inputs(const fs::path& file, const nlohmann::json& recorded,
       fail(file, "was written by a run that did not use " + describe(label, now) +
                      "; resume with the spec the run started with, or start a new run");
     const auto& then = recorded[label];
+    if (!then.is_object())
+      fail(file, "is corrupted: its record of " + label + " is not a JSON object");
     if (then != now) {
       std::string what =
-          then.value("file", std::string()) != now.value("file", std::string())
-              ? "now names another file (the run used " + then.value("file", std::string("?")) + ")"
-              : "changed since the run started";
+          !now.contains("file")
+              ? "has other parameters than when the run started"
+              : (then.value("file", std::string()) != now.value("file", std::string())
+                     ? "now names another file (the run used " +
+                           then.value("file", std::string("?")) + ")"
+                     : "changed since the run started");
       fail(file, describe(label, now) + " " + what +
                      "; the recorded trials came from the old one and would not match new "
                      "ones. Restore it, or start a new run (without --resume or with another "
@@ -145,6 +182,9 @@ nlohmann::json input_fingerprints(const std::vector<InputComponent>& components)
     const PluginRecord& r = *c.record;
     out["plugin " + r.name] = {
         {"file", r.library}, {"version", r.version}, {"hash", file_hash(r.library)}};
+    // The component's values, whatever file they came from (the spec, a suite, a run folder's
+    // summary.json): a changed gain or case override decides the trials as much as a file does.
+    out[c.key_path] = {{"plugin", r.name}, {"parameters", fnv1a_hex(to_json(*c.params).dump())}};
     for (const auto& [name, entry] : c.params->entries()) {
       const ParamSpec* p = r.schema.find(name);
       if (p == nullptr || p->type != ParamType::kPath) continue;
@@ -200,6 +240,8 @@ void Journal::exec(const std::string& sql) const {
   if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
     std::string msg = err ? err : "unknown error";
     sqlite3_free(err);
+    const std::string detail = db_error(db_, file_);
+    if (detail != msg && detail.rfind(msg, 0) == 0) msg = detail;
     fail(file_, msg);
   }
 }
@@ -240,7 +282,7 @@ Journal Journal::create(const fs::path& file, const std::string& spec_hash, std:
         sqlite3_reset(s.get());
         s.text(1, k);
         s.text(2, v);
-        if (sqlite3_step(s.get()) != SQLITE_DONE) fail(partial, sqlite3_errmsg(j.db_));
+        if (sqlite3_step(s.get()) != SQLITE_DONE) fail(partial, db_error(j.db_, partial));
       }
     }
     j.exec("COMMIT;");
@@ -293,8 +335,27 @@ Journal Journal::resume(const fs::path& file, const std::string& spec_hash, std:
   if (meta["seed"] != std::to_string(seed))
     fail(file, "was written with seed " + meta["seed"] + ", not " + std::to_string(seed));
   check_inputs(file, nlohmann::json::parse(meta["inputs"], nullptr, false), inputs);
+  j.check_rows();
   j.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
   return j;
+}
+
+// Every row read once, as a resumed run would read it, before the run writes anything: a
+// corrupted row is refused now, not halfway through the replay (after the summary was rewritten).
+void Journal::check_rows() const {
+  {
+    const std::string sql = std::string("SELECT ") + kTrialColumns + " FROM trials";
+    Statement s(db_, sql.c_str(), file_);
+    int rc = SQLITE_ROW;
+    while ((rc = sqlite3_step(s.get())) == SQLITE_ROW) (void)read_trial(s, file_);
+    if (rc != SQLITE_DONE)
+      fail(file_, std::string("is corrupted: its trials cannot be read (") + sqlite3_errmsg(db_) +
+                      "); refusing to use it (start a new run)");
+  }
+  Statement s(db_, "SELECT stage_index, controller_set, entry FROM calibrations", file_);
+  while (sqlite3_step(s.get()) == SQLITE_ROW)
+    (void)find_calibration(sqlite3_column_int64(s.get(), 0), s.column_text(1),
+                           sqlite3_column_int64(s.get(), 2));
 }
 
 void Journal::record(const TrialRecord& r) {
@@ -320,8 +381,8 @@ void Journal::record(const TrialRecord& r) {
     s.text(12, r.metrics.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
     s.real(13, r.wall_seconds);
     if (sqlite3_step(s.get()) != SQLITE_DONE) {
-      std::string msg = sqlite3_errmsg(db_);
-      exec("ROLLBACK;");
+      const std::string msg = db_error(db_, file_);
+      sqlite3_exec(db_, "ROLLBACK;", nullptr, nullptr, nullptr);  // the step's error is the news
       fail(file_, "cannot record trial: " + msg);
     }
   }
@@ -370,7 +431,7 @@ void Journal::record_calibration(std::int64_t stage_index, const std::string& co
   s.integer(3, entry);
   s.text(4, result.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   if (sqlite3_step(s.get()) != SQLITE_DONE)
-    fail(file_, std::string("cannot record calibration: ") + sqlite3_errmsg(db_));
+    fail(file_, "cannot record calibration: " + db_error(db_, file_));
 }
 
 std::optional<nlohmann::json> Journal::find_calibration(std::int64_t stage_index,

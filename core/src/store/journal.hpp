@@ -103,6 +103,7 @@ class SIMTUNE_API Journal {
  private:
   Journal(std::filesystem::path file, sqlite3* db);
   void exec(const std::string& sql) const;
+  void check_rows() const;
   std::filesystem::path file_;
   sqlite3* db_ = nullptr;
   mutable std::mutex mutex_;

@@ -59,6 +59,11 @@ nlohmann::json calibration_of(const StageContext& ctx, StudyState& state,
   const std::string who = set_name + "[" + std::to_string(m) + "]";
   if (auto saved = ctx.journal.find_calibration(index, set_name, static_cast<std::int64_t>(m))) {
     ctx.progress(ctx.tag() + " " + who + " " + member.record->name + ": from the journal", true);
+    // The run's count of calibration episodes includes those of a replayed calibration, so that
+    // a resumed run's summary is the uninterrupted run's.
+    const auto n = saved->find("episodes");
+    if (n != saved->end() && n->is_number_integer())
+      state.calibration_episodes += n->get<std::int64_t>();
     return *saved;
   }
   ctx.progress(ctx.tag() + " " + who + " " + member.record->name + " ...", true);

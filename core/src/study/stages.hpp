@@ -21,6 +21,14 @@ namespace simtune {
 
 struct RunOptions;
 
+// A resumed run whose journal does not match what the run now does (the optimiser proposes
+// another point than the one recorded): refused like a changed input, and, like one, before the
+// run writes anything (its summary.json stays the one the run wrote).
+class ResumeRefused : public RuntimeFailure {
+ public:
+  using RuntimeFailure::RuntimeFailure;
+};
+
 // What stages change as a run goes on: the controller sets known so far (in the order they were
 // named or made), whether something failed, and the compare results.
 struct StudyState {

@@ -1,5 +1,8 @@
 #include "study/study.hpp"
 
+#include <algorithm>
+#include <fstream>
+
 #include "exec/executor.hpp"
 #include "exec/parallel.hpp"
 #include "params/params_json.hpp"
@@ -41,9 +44,44 @@ Study::Study(const Spec& spec, const Registry& registry, RunOptions options)
 
 Study::~Study() = default;
 
+namespace {
+// How many stages the summary.json in `dir` holds (0 when there is none or it is unreadable).
+std::size_t stages_in_summary(const fs::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  if (!in) return 0;
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (!j.is_object() || !j.contains("stages") || !j["stages"].is_array()) return 0;
+  return j["stages"].size();
+}
+}  // namespace
+
+void check_new_run_folder(const fs::path& dir, bool force, const char* command) {
+  std::error_code ec;
+  if (force || !fs::is_directory(dir, ec)) return;
+  if (fs::exists(dir / "journal.sqlite", ec)) return;  // Journal::create says what to do
+  std::vector<std::string> found;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name != ".simtune.lock") found.push_back(name);
+  }
+  if (ec) throw RuntimeFailure("cannot read " + dir.string() + ": " + ec.message());
+  if (found.empty()) return;
+  std::sort(found.begin(), found.end());
+  std::string listed;
+  for (std::size_t i = 0; i < found.size() && i < 4; ++i)
+    listed += (listed.empty() ? "" : ", ") + found[i];
+  if (found.size() > 4) listed += ", ... (" + std::to_string(found.size()) + " entries)";
+  throw RuntimeFailure(dir.string() + " already holds files (" + listed +
+                       ") but no journal.sqlite: it is not a folder a simtune " + command +
+                       " is writing, and a new " + command +
+                       " would overwrite what is there. Choose another --out, empty the "
+                       "folder, or pass --force to write into it anyway");
+}
+
 // DIR, its journal (new, or resumed) and traces/ folder, and the executor.
 void Study::open_run_directory() {
   std::error_code ec;
+  if (!options_.resume) check_new_run_folder(options_.out_dir, options_.force, "run");
   created_out_dir_ = fs::create_directories(options_.out_dir, ec);
   if (ec) throw RuntimeFailure("cannot create " + options_.out_dir.string() + ": " + ec.message());
   lock_ = std::make_unique<RunFolderLock>(options_.out_dir);
@@ -61,10 +99,14 @@ void Study::open_run_directory() {
     add(st.candidate);
     add(st.optimizer);
   }
-  const nlohmann::json inputs = input_fingerprints(components);
+  nlohmann::json inputs = input_fingerprints(components);
+  for (const auto& st : spec_.study)
+    for (const auto& [file, hash] : st.case_files)
+      inputs[st.key_path + ".cases " + file] = {{"file", file}, {"hash", hash}};
   journal_ = std::make_unique<Journal>(
       options_.resume ? Journal::resume(journal_file, spec_.hash, spec_.seed, "run", inputs)
                       : Journal::create(journal_file, spec_.hash, spec_.seed, "run", inputs));
+  if (options_.resume) summary_stages_on_disk_ = stages_in_summary(options_.out_dir);
   if (options_.write_traces) fs::create_directories(options_.out_dir / "traces", ec);
   std::vector<const TrialFactory*> factories = {&factory_};
   for (const auto& f : case_factories_) factories.push_back(f.get());
@@ -167,6 +209,8 @@ RunSummary Study::run_stages() {
   for (std::size_t i = 0; i < spec_.study.size(); ++i) {
     try {
       summary.stages.push_back(run_stage(i));
+    } catch (const ResumeRefused&) {
+      throw;  // the journal is not this run's: the summary the run wrote stays as it was
     } catch (const RuntimeFailure& e) {
       // The run stops, but its summary says how far it got and why (the journal keeps the rest).
       StageResult& failed = summary.stages.emplace_back();
@@ -177,14 +221,17 @@ RunSummary Study::run_stages() {
       summary.trials = journal_->count();
       summary.calibration_episodes = state_.calibration_episodes;
       summary.wall_seconds = seconds_since(t0);
-      write_summary(options_.out_dir, summary);
+      if (summary.stages.size() >= summary_stages_on_disk_)
+        write_summary(options_.out_dir, summary);
       throw;
     }
     summary.compare = state_.compare;
     summary.trials = journal_->count();
     summary.wall_seconds = seconds_since(t0);
     summary.sets = sets_summary();
-    write_summary(options_.out_dir, summary);  // after every stage: a killed run keeps it
+    // After every stage, so that a killed run keeps it; a resumed run does not replace a summary
+    // that got further than it has yet (it holds what the journal will give back).
+    if (summary.stages.size() >= summary_stages_on_disk_) write_summary(options_.out_dir, summary);
   }
   summary.failed = state_.had_failures;
   summary.wall_seconds = seconds_since(t0);

@@ -27,8 +27,17 @@ struct RunOptions {
   std::size_t jobs = 0;  // 0: all cores
   bool progress = true;  // progress line on stderr
   bool write_traces = true;
+  // A new run into an existing folder that holds anything (results without a journal, files
+  // simtune did not write) is refused unless this is set.
+  bool force = false;
   ExecutorFactory make_executor;  // empty: local threads
 };
+
+// Refuses (RuntimeFailure) a new run or bench into `dir` when it exists and holds anything but a
+// journal (which the journal's own check refuses with its message) or simtune's lock file,
+// unless `force`: a new run would overwrite results (summary.json, traces) it did not write.
+SIMTUNE_API void check_new_run_folder(const std::filesystem::path& dir, bool force,
+                                      const char* command);
 
 // The seed of every evaluation episode of a run.
 SIMTUNE_API std::uint64_t episode_seed(const Spec& spec);
@@ -108,8 +117,9 @@ class SIMTUNE_API Study {
   TrialFactory factory_;
   std::vector<Spec> case_specs_;  // stage_case_specs(spec): factory 1 + i is built from case i
   std::vector<std::unique_ptr<TrialFactory>> case_factories_;
-  bool created_out_dir_ = false;         // this run made DIR (so it may remove it again)
-  std::unique_ptr<RunFolderLock> lock_;  // held while the run writes; released after the journal
+  bool created_out_dir_ = false;            // this run made DIR (so it may remove it again)
+  std::size_t summary_stages_on_disk_ = 0;  // --resume: stages of the summary.json found
+  std::unique_ptr<RunFolderLock> lock_;     // held while the run writes; released after the journal
   std::unique_ptr<Journal> journal_;
   std::unique_ptr<TrialExecutor> executor_;
   StudyState state_;

@@ -330,11 +330,11 @@ class TuneStage {
     for (std::size_t d = 0; d < dims.size(); ++d) {
       const double was = saved->parameters.value(dims[d].name, std::nan(""));
       if (!(std::abs(was - physical[d]) <= 1e-12 * std::max(1.0, std::abs(was))))
-        throw RuntimeFailure("cannot resume: trial " + std::to_string(trial) + " of " +
-                             target.label + " in the journal has " + dims[d].name + " = " +
-                             short_number(was) + " but the optimiser now proposes " +
-                             short_number(physical[d]) +
-                             " (was the journal written by another version?)");
+        throw ResumeRefused("cannot resume: trial " + std::to_string(trial) + " of " +
+                            target.label + " in the journal has " + dims[d].name + " = " +
+                            short_number(was) + " but the optimiser now proposes " +
+                            short_number(physical[d]) +
+                            " (was the journal written by another version?)");
     }
     return saved;
   }

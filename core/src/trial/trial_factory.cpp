@@ -25,9 +25,12 @@ TrialFactory::TrialFactory(const Spec& spec, const Registry& registry)
   check_episode_records_enough();
 }
 
-// Recorded samples of a full episode: ticks k = 0..K with k % record_every == 0.
+// Recorded samples of a full episode: ticks k = 0..K with k % record_every == 0, counting only
+// the control periods that end within the duration (the loop rounds the duration to whole ticks,
+// so an episode shorter than one period would otherwise count a tick past its end: 0.005 s at
+// 0.01 s ran one tick, recorded two samples and scored J = 0).
 std::size_t TrialFactory::recorded_samples() const {
-  const double ticks = std::round(info_.duration / info_.control_period);
+  const double ticks = std::floor(info_.duration / info_.control_period * (1 + 1e-9));
   if (!std::isfinite(ticks) || ticks < 0) return 0;
   const auto every =
       static_cast<std::uint64_t>(std::max<std::int64_t>(1, spec_.episode.record_every));
