@@ -133,5 +133,31 @@ TEST(Registry, RefusesWorldWritablePluginUnlessAllowed) {
   EXPECT_NE(lenient.find_any("test.pd"), nullptr);
 }
 
+// Issue 23, item 12: plugin-path entries that are missing folders, files or symlink loops were
+// called "missing" or not mentioned at all. Each is now a problem saying what it is.
+TEST(Registry, PluginPathEntriesThatCannotBeSearchedAreProblemsSayingWhy) {
+  testing::TempDir tmp;
+  const auto file = tmp.write("not_a_folder", "x\n");
+  const auto loop = tmp.path() / "loop";
+  std::filesystem::create_symlink(loop, loop);
+  const auto missing = tmp.path() / "missing";
+  Registry registry(isolated_options(
+      {file.string(), loop.string(), missing.string(), plugin_dir("good").string()}));
+  registry.discover();
+  EXPECT_NE(registry.find_any("test.pd"), nullptr);
+  ASSERT_EQ(registry.problems().size(), 3u);
+  const std::vector<std::pair<std::filesystem::path, std::string>> expected = {
+      {file, "is not a folder"},
+      {loop, "Too many levels of symbolic links"},
+      {missing, "does not exist"}};
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    const std::string& reason = registry.problems()[i].reason;
+    EXPECT_NE(reason.find("the plugin folder " + expected[i].first.string() + " (--plugin-path)"),
+              std::string::npos)
+        << reason;
+    EXPECT_NE(reason.find(expected[i].second), std::string::npos) << reason;
+  }
+}
+
 }  // namespace
 }  // namespace simtune

@@ -72,9 +72,9 @@ int cmd_plugins(const GlobalOptions& g) {
   if (g.verbose) {
     std::cout << "Search path (in order):\n";
     for (const auto& d : registry.search_dirs()) {
-      std::error_code ec;
-      std::cout << "  " << d.path.string() << "  (" << d.origin
-                << (fs::is_directory(d.path, ec) ? "" : ", missing") << ")\n";
+      const std::string why = search_dir_problem(d.path);
+      std::cout << "  " << d.path.string() << "  (" << d.origin << (why.empty() ? "" : ", " + why)
+                << ")\n";
     }
     std::cout << '\n';
   }
@@ -378,6 +378,7 @@ int cmd_run(const GlobalOptions& g, const std::string& spec_file, const std::str
   options.resume = resume;
   options.jobs = jobs;
   options.write_traces = traces;
+  options.force = g.force;
 #ifdef SIMTUNE_HAVE_MPI
   options.make_executor = simtune::mpi::executor_factory();  // empty unless under mpirun
 #endif
@@ -478,9 +479,15 @@ int cmd_bench(const GlobalOptions& g, const std::string& suite_file,
   options.jobs = jobs;
   options.resume = resume;
   options.baseline = baseline;
+  options.force = g.force;
 #ifdef SIMTUNE_HAVE_MPI
   options.make_executor = simtune::mpi::executor_factory();  // empty unless under mpirun
 #endif
+  if (g.isolate)
+    options.make_executor = [timeout = suite.episode.trial_timeout](
+                                std::vector<const TrialFactory*> factories, std::size_t n) {
+      return make_isolated_executor(std::move(factories), n, timeout);
+    };
   std::cerr << "simtune: bench '" << suite.name << "': " << suite.cases.size() << " cases x "
             << suite.seeds << " seeds x " << entries.size() << " controller sets into "
             << options.out_dir.string() << '\n';

@@ -19,7 +19,10 @@ struct GlobalOptions {
   RegistryOptions registry;
   bool json = false;
   bool verbose = false;
-  bool isolate = false;  // run: every tuning trial in a forked child (isolated_executor.hpp)
+  // run, bench: every trial in a forked child (isolated_executor.hpp); every command: plugin
+  // libraries probed in a child, and the command itself run in a child (main.cpp)
+  bool isolate = false;
+  bool force = false;  // run, bench: a new run into a folder that holds files
 };
 
 int cmd_plugins(const GlobalOptions& g);

@@ -1,6 +1,7 @@
 // Libraries whose manifest returns garbage, one fault per build (BAD_MANIFEST, set by
 // tests/faults/CMakeLists.txt): the loader must refuse each with a reason naming the file, and a
-// manifest function that crashes must cost only the child process under `run --isolate`.
+// manifest function that crashes must cost only the child process under `run --isolate`, and a
+// create() returning a bad pointer (10) only the child of a command run with --isolate.
 #include <csignal>
 
 #include "simtune/plugin.hpp"
@@ -25,6 +26,8 @@ void schema_ok(void* out) {
   s.real("init.kx", 0.0, "seeded from a gain no controller has").with_seeded_by("kx");
 }
 void* create_nothing(const void*) { return nullptr; }
+// A create() that returns a pointer to no object: the first call through it crashes.
+[[maybe_unused]] void* create_bad_pointer(const void*) { return reinterpret_cast<void*>(0x10); }
 void destroy_nothing(void*) {}
 
 simtune_entry_v1 entry() {
@@ -50,6 +53,8 @@ simtune_entry_v1 entry() {
   e.schema = schema_unknown_seed_gain;
 #elif BAD_MANIFEST == 6
   e.create = nullptr;
+#elif BAD_MANIFEST == 10
+  e.create = create_bad_pointer;
 #endif
   return e;
 }

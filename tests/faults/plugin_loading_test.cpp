@@ -8,7 +8,9 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
+#include "journal_check.hpp"
 #include "spec/spec.hpp"
 #include "test_support.hpp"
 
@@ -101,6 +103,67 @@ TEST(PluginLoading, RunIsolateSurvivesACrashingManifest) {
                           study_spec(tmp) + " --no-traces --out " + (tmp.path() / "out").string();
   std::string out;
   EXPECT_EQ(testing::run_command(cmd, &out), 0) << out;
+}
+
+// Issue 23, item 5: a half-copied library in the plugin path raised SIGBUS inside dlopen for
+// every command (rc 135, nothing printed). Its ELF headers are checked against its size first.
+TEST(PluginLoading, TruncatedLibraryIsRefusedNamingTheFileWithoutACrash) {
+  testing::TempDir tmp;
+  const fs::path dir = tmp.path() / "plugins";
+  fs::create_directory(dir);
+  const std::string whole =
+      testing::bytes_of(testing::plugin_dir("faulty") / "simtune_faulty_plugins.so");
+  const fs::path half = dir / "simtune_half.so";
+  std::ofstream(half, std::ios::binary) << whole.substr(0, whole.size() / 2);
+  const std::string reason = load_error(half);
+  EXPECT_NE(reason.find("refusing to load: it is truncated"), std::string::npos) << reason;
+  std::ofstream(dir / "simtune_text.so") << "not a library\n";
+  EXPECT_NE(load_error(dir / "simtune_text.so").find("not an ELF shared library"),
+            std::string::npos);
+  std::string out;
+  for (const std::string& command : {std::string("plugins -v"), "check " + study_spec(tmp)}) {
+    EXPECT_EQ(testing::run_command(std::string(SIMTUNE_BINARY) + " --plugin-path " + dir.string() +
+                                       " --plugin-path " + testing::plugin_dir("faulty").string() +
+                                       " " + command,
+                                   &out),
+              0)
+        << command << ": " << out;
+    if (command == "plugins -v")
+      EXPECT_NE(out.find(half.string() + ": refusing to load: it is truncated"), std::string::npos)
+          << out;
+  }
+}
+
+// Issue 23, item 6: a create() returning a bad pointer crashed plugins, check, describe and
+// bench. With --isolate the command runs in a child, and the crash is a message naming the
+// plugin call.
+TEST(PluginLoading, IsolateTurnsACrashInCreateIntoAMessageNamingThePlugin) {
+  testing::TempDir tmp;
+  const std::string spec =
+      tmp.write("study.yaml",
+                "spec_version: 1\n"
+                "plant: {plugin: fault.plant}\n"
+                "controllers:\n"
+                "  baseline: [{plugin: bad_manifest.controller, joints: all}]\n"
+                "objective: {plugin: fault.objective}\n"
+                "study:\n"
+                "  - {stage: compare, controllers: [baseline]}\n")
+          .string();
+  const std::string simtune = std::string(SIMTUNE_BINARY) + " --plugin-path " +
+                              testing::plugin_dir("bad_pointer").string() + " --plugin-path " +
+                              testing::plugin_dir("faulty").string() + " ";
+  std::string out;
+  EXPECT_EQ(testing::run_command(simtune + "check --isolate " + spec, &out), 1) << out;
+  EXPECT_NE(out.find("simtune check was ended by signal"), std::string::npos) << out;
+  EXPECT_NE(out.find("the last plugin call was plugin 'bad_manifest.controller'"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("create()"), std::string::npos) << out;
+  // The other commands still work, isolated or not, as long as they build no such object.
+  EXPECT_EQ(testing::run_command(simtune + "plugins --isolate", &out), 0) << out;
+  EXPECT_NE(out.find("bad_manifest.controller"), std::string::npos) << out;
+  EXPECT_EQ(testing::run_command(simtune + "describe --isolate bad_manifest.controller", &out), 0)
+      << out;
 }
 
 TEST(PluginLoading, RelativePluginPathEntryIsRefused) {

@@ -1,5 +1,6 @@
 #include "plugin/registry.hpp"
 
+#include <elf.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -12,6 +13,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <sstream>
 
 namespace simtune {
@@ -36,6 +38,28 @@ const char* kind_name(std::uint32_t kind) {
 }
 
 namespace {
+char* g_call_buffer = nullptr;
+std::size_t g_call_buffer_size = 0;
+}  // namespace
+
+void set_plugin_call_buffer(char* buffer, std::size_t size) noexcept {
+  g_call_buffer = buffer;
+  g_call_buffer_size = size;
+}
+
+void note_plugin_call(const std::string& plugin, const std::string& file,
+                      const char* call) noexcept {
+  if (g_call_buffer == nullptr || g_call_buffer_size == 0) return;
+  try {
+    const std::string note = "plugin '" + plugin + "' (" + file + ") " + call;
+    const std::size_t n = std::min(note.size(), g_call_buffer_size - 1);
+    std::memcpy(g_call_buffer, note.data(), n);
+    g_call_buffer[n] = '\0';
+  } catch (...) {
+  }
+}
+
+namespace {
 std::string describe_load_error(const std::string& reason, const std::string& requested,
                                 const std::string& file, const std::string& available) {
   std::string out = reason;
@@ -47,6 +71,63 @@ std::string describe_load_error(const std::string& reason, const std::string& re
 }  // namespace
 
 namespace {
+
+// Why `file` is not a complete ELF shared object of this machine's class, or "": every segment
+// its program headers list, and the section header table, must lie inside the file. dlopen maps
+// the segments; a half-copied library ends before them, and touching the missing pages raises
+// SIGBUS inside dlopen, which no caller can catch.
+template <class Ehdr, class Phdr>
+std::string elf_problem(const std::string& bytes_head, std::ifstream& in, std::uint64_t size) {
+  if (bytes_head.size() < sizeof(Ehdr)) return "it ends inside its ELF header";
+  Ehdr h;
+  std::memcpy(&h, bytes_head.data(), sizeof h);
+  if (h.e_type != ET_DYN)
+    return "it is an ELF file but not a shared library (type " + std::to_string(h.e_type) + ")";
+  if (h.e_phentsize != sizeof(Phdr) || h.e_phnum == 0)
+    return "its ELF header lists no usable program headers";
+  const std::uint64_t ph_end =
+      static_cast<std::uint64_t>(h.e_phoff) + std::uint64_t{h.e_phnum} * sizeof(Phdr);
+  if (h.e_phoff > size || ph_end > size)
+    return "it is truncated: its program headers end at byte " + std::to_string(ph_end) +
+           " but the file has " + std::to_string(size) + " bytes";
+  if (h.e_shnum > 0) {
+    const std::uint64_t sh_end = static_cast<std::uint64_t>(h.e_shoff) +
+                                 std::uint64_t{h.e_shnum} * std::uint64_t{h.e_shentsize};
+    if (h.e_shoff > size || sh_end > size)
+      return "it is truncated: its section headers end at byte " + std::to_string(sh_end) +
+             " but the file has " + std::to_string(size) + " bytes (a half-copied library?)";
+  }
+  std::vector<Phdr> ph(h.e_phnum);
+  in.seekg(static_cast<std::streamoff>(h.e_phoff));
+  in.read(reinterpret_cast<char*>(ph.data()),
+          static_cast<std::streamsize>(ph.size() * sizeof(Phdr)));
+  if (!in) return "its program headers cannot be read";
+  for (std::size_t i = 0; i < ph.size(); ++i) {
+    const std::uint64_t end = static_cast<std::uint64_t>(ph[i].p_offset) + ph[i].p_filesz;
+    if (ph[i].p_filesz > 0 && (ph[i].p_offset > size || end > size))
+      return "it is truncated: its segment " + std::to_string(i) + " ends at byte " +
+             std::to_string(end) + " but the file has " + std::to_string(size) +
+             " bytes (a half-copied library?)";
+  }
+  return "";
+}
+
+std::string shared_object_problem(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return std::string("it cannot be opened: ") + std::strerror(errno);
+  std::error_code ec;
+  const std::uint64_t size = fs::file_size(file, ec);
+  if (ec) return "its size cannot be read: " + ec.message();
+  std::string head(sizeof(Elf64_Ehdr), '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  in.clear();
+  if (head.size() < EI_NIDENT || std::memcmp(head.data(), ELFMAG, SELFMAG) != 0)
+    return "it is not an ELF shared library (no ELF header)";
+  if (head[EI_CLASS] == ELFCLASS64) return elf_problem<Elf64_Ehdr, Elf64_Phdr>(head, in, size);
+  if (head[EI_CLASS] == ELFCLASS32) return elf_problem<Elf32_Ehdr, Elf32_Phdr>(head, in, size);
+  return "its ELF class " + std::to_string(static_cast<int>(head[EI_CLASS])) + " is unknown";
+}
 
 constexpr std::uint32_t kMaxEntries = 10000;
 constexpr std::size_t kMaxNameLength = 200;
@@ -204,11 +285,31 @@ void Registry::check_environment() const {
   }
 }
 
+std::string search_dir_problem(const fs::path& dir) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(dir, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory) return ec.message();
+  if (!fs::exists(st)) {
+    if (fs::is_symlink(fs::symlink_status(dir, ec))) return "a symlink to nothing (dangling)";
+    return "does not exist";
+  }
+  if (!fs::is_directory(st)) return "is not a folder";
+  return "";
+}
+
 void Registry::discover() {
   check_environment();
   for (const auto& dir : search_dirs()) {
     std::error_code ec;
-    if (!fs::is_directory(dir.path, ec)) continue;
+    if (const std::string why = search_dir_problem(dir.path); !why.empty()) {
+      // A folder the user named (--plugin-path, SIMTUNE_PLUGIN_PATH) that cannot be searched is
+      // a problem shown with the others; the default folders may be absent.
+      if (dir.origin == "--plugin-path" || dir.origin == "SIMTUNE_PLUGIN_PATH")
+        problems_.emplace_back("the plugin folder " + dir.path.string() + " (" + dir.origin +
+                                   ") cannot be searched: it " + why,
+                               "", dir.path.string(), "");
+      continue;
+    }
     std::vector<fs::path> files;
     for (const auto& entry : fs::directory_iterator(dir.path, ec)) {
       const auto name = entry.path().filename().string();
@@ -237,6 +338,9 @@ void Registry::load_file(const fs::path& file_in) {
     return;                    // the same library reached through two search paths
   check_file_safety(file_in);  // the path as found, symlinks included, and what it resolves to
 
+  if (const std::string why = shared_object_problem(file); !why.empty())
+    throw PluginLoadError("refusing to load: " + why, "", file.string(), "");
+  note_plugin_call(file.filename().string(), file.string(), "loading (dlopen)");
   auto lib = std::make_shared<boost::dll::shared_library>();
   try {
     lib->load(file.string(), boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
@@ -249,6 +353,7 @@ void Registry::load_file(const fs::path& file_in) {
                               SIMTUNE_MANIFEST_SYMBOL +
                               "' function (add SIMTUNE_PLUGIN_LIBRARY(\"name\") to one source)",
                           "", file.string(), "");
+  note_plugin_call(file.filename().string(), file.string(), "manifest (while loading)");
   auto manifest_fn = lib->get<const simtune_manifest_v1*()>(SIMTUNE_MANIFEST_SYMBOL);
   const simtune_manifest_v1* m = manifest_fn();
   if (m == nullptr)

@@ -57,6 +57,17 @@ SIMTUNE_API std::string plugin_name_problem(const char* name);
 // Why a schema from a plugin cannot be used (unusable parameter names, empty bounds), or "".
 SIMTUNE_API std::string schema_problem(const Schema& schema);
 
+// A note of the plugin call in progress ("plugin 'pid' (FILE) create()"), kept in a buffer that
+// a parent process can read after a crash: `simtune --isolate` runs a command in a child and names
+// the plugin whose call ended it. No buffer set: nothing is noted.
+SIMTUNE_API void set_plugin_call_buffer(char* buffer, std::size_t size) noexcept;
+SIMTUNE_API void note_plugin_call(const std::string& plugin, const std::string& file,
+                                  const char* call) noexcept;
+
+// Why `dir` cannot be searched for plugins ("does not exist", "is not a folder", "Too many levels
+// of symbolic links", ...), or "" when it is a folder.
+SIMTUNE_API std::string search_dir_problem(const std::filesystem::path& dir);
+
 class SIMTUNE_API Registry {
  public:
   explicit Registry(RegistryOptions options = {});
@@ -84,6 +95,7 @@ class SIMTUNE_API Registry {
 
   template <class T>
   [[nodiscard]] Instance<T> create(const PluginRecord& record, const Parameters& params) const {
+    note_plugin_call(record.name, record.library, "create()");
     void* raw = record.entry->create(&params);
     if (raw == nullptr)
       throw std::runtime_error("plugin '" + record.name + "' (" + record.library +
