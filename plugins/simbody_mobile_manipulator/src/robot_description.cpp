@@ -15,9 +15,12 @@
 #include <sstream>
 
 #include "simtune/error.hpp"
+#include "simtune/input_reader.hpp"
 
 namespace simtune::mobile_manipulator {
 namespace {
+
+std::string format_number(double v) { return InputReader::number_text(v); }
 
 std::string read_text(const std::string& path) {
   std::error_code ec;
@@ -309,6 +312,28 @@ RobotDescription load_robot_description(const std::string& path) {
           // Meshes are not monitored: the clearance monitor works with primitive shapes only.
           continue;
       }
+      // urdfdom reads any number; a shape of negative or non-finite size has no geometry (FCL
+      // would measure clearances to it all the same).
+      const int used = shape.kind == CollisionShape::Kind::kBox        ? 3
+                       : shape.kind == CollisionShape::Kind::kCylinder ? 2
+                                                                       : 1;
+      for (int k = 0; k < used; ++k)
+        if (!(std::isfinite(shape.size[k]) && shape.size[k] > 0))
+          throw ParameterError(
+              "model",
+              located(path, line_of_link(text, link.name)) + ": link '" + link.name +
+                  "' has a collision " +
+                  (shape.kind == CollisionShape::Kind::kBox        ? "box of size "
+                   : shape.kind == CollisionShape::Kind::kCylinder ? "cylinder of "
+                                                                   : "sphere of ") +
+                  (shape.kind == CollisionShape::Kind::kBox
+                       ? format_number(shape.size[0]) + " " + format_number(shape.size[1]) + " " +
+                             format_number(shape.size[2])
+                       : (shape.kind == CollisionShape::Kind::kCylinder
+                              ? "radius " + format_number(shape.size[0]) + " and length " +
+                                    format_number(shape.size[1])
+                              : "radius " + format_number(shape.size[0]))) +
+                  " m; sizes must be finite and > 0");
       out.shapes.push_back(shape);
     }
     robot.links.push_back(std::move(out));
@@ -337,6 +362,13 @@ RobotDescription load_robot_description(const std::string& path) {
       j.axis = axis.normalized();
       if (joint.limits) {
         j.effort = joint.limits->effort;
+        // 0 means "not given" (urdfdom's default); a negative or non-finite limit is a mistake,
+        // not a missing one.
+        if (!std::isfinite(j.effort) || j.effort < 0)
+          throw ParameterError("model", located(path, line_of_joint(text, joint.name)) +
+                                            ": joint '" + joint.name + "' has effort limit " +
+                                            format_number(j.effort) +
+                                            " N m; allowed: a finite number > 0 (or none)");
         j.velocity = joint.limits->velocity > 0 ? joint.limits->velocity : 1e300;
         if (joint.type == urdf::Joint::REVOLUTE) {
           j.lower = joint.limits->lower;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
 
 #include "simtune/error.hpp"
 #include "simtune/input_reader.hpp"
@@ -100,7 +102,14 @@ BaseTrajectory read_base(InputReader& r, const Node& node, const MotionLimits& l
     if (!r.expect_map(seg, "a segment {type, duration, ...}")) continue;
     r.only_keys(seg, {"type", "duration", "acceleration", "angle", "event"});
     const std::optional<std::string> kind = r.choice(seg, "type", kRequired, types, "segment type");
-    const double length = r.number(seg, "duration", kRequired, within(0.0, 1e6, "s")).value_or(0.0);
+    const std::optional<double> given = r.number(seg, "duration", kRequired, within(0.0, 1e6, "s"));
+    if (!given) {
+      // Missing or refused (its error says so): the segments' total is unknown from here on, and
+      // no later message may quote a time computed from a stand-in value.
+      t = std::numeric_limits<double>::quiet_NaN();
+      continue;
+    }
+    const double length = *given;
     if (!kind) {
       t += length;
       continue;
@@ -278,17 +287,20 @@ std::vector<JointReference> read_joints(InputReader& r, const Node& node,
     const MoveShape shape = shape_name == "step"    ? MoveShape::kStep
                             : shape_name == "cubic" ? MoveShape::kCubic
                                                     : MoveShape::kMinimumJerk;
-    const double length = r.number(m, "duration", kOptional, within(0.0, 1e6, "s"))
-                              .value_or(shape == MoveShape::kStep ? 0.0 : -1.0);
-    if (shape != MoveShape::kStep && !(length > 0)) {
+    const std::optional<double> given = r.number(m, "duration", kOptional, within(0.0, 1e6, "s"));
+    // A duration given but refused (out of range, not a number) has its own error; the checks
+    // below would quote a stand-in value.
+    const bool refused = !given && !m["duration"].missing();
+    const double length = given.value_or(shape == MoveShape::kStep ? 0.0 : -1.0);
+    if (!refused && shape != MoveShape::kStep && !(length > 0)) {
       const Node at = m["duration"].missing() ? m : m["duration"];
       r.error(at, m["duration"].path(), "a " + shape_name + " move needs a duration > 0 s");
     }
-    if (shape == MoveShape::kStep && length != 0) {
+    if (!refused && shape == MoveShape::kStep && length != 0) {
       r.error(m["duration"],
               "a step move has no duration (found " + format_number(length) + " s); omit it");
     }
-    if (time + length > duration + 1e-9) {
+    if (!refused && time + length > duration + 1e-9) {
       r.error(m["time"], "the move ends at " + format_number(time + length) +
                              " s, after the scenario's end (duration " + format_number(duration) +
                              " s); no episode would reach it");
@@ -319,7 +331,7 @@ std::vector<JointReference> read_joints(InputReader& r, const Node& node,
                     " s; moves of one joint must not overlap");
       }
       const double effective = shape == MoveShape::kStep ? 0.0 : std::max(length, 1e-300);
-      if (shape != MoveShape::kStep) {
+      if (shape != MoveShape::kStep && length > 0) {
         const double peak = peak_velocity_factor(shape) * std::abs(to - current[c]) / effective;
         if (peak > channels[c].velocity_limit) {
           r.error(e.value, "the move needs a peak speed of " + format_number(peak) +
@@ -358,7 +370,10 @@ Scenario load_scenario(const std::string& path, const std::vector<ChannelInfo>& 
   }
   s.name = r.text(root, "name", kRequired).value_or("");
   s.description = r.text(root, "description", kOptional).value_or("");
-  s.duration = r.number(root, "duration", kRequired, within(1e-3, 1e6, "s")).value_or(0.0);
+  // NaN when missing or refused: its own error says why, and every check against the duration
+  // (segments, moves, events) is skipped rather than made against a stand-in 0 s.
+  s.duration = r.number(root, "duration", kRequired, within(1e-3, 1e6, "s"))
+                   .value_or(std::numeric_limits<double>::quiet_NaN());
   s.limits = read_limits(r, root["limits"]);
   if (const Node p = root["payload"];
       !p.missing() && r.expect_map(p, "the payload {mass, com, size}")) {
@@ -378,7 +393,8 @@ Scenario load_scenario(const std::string& path, const std::vector<ChannelInfo>& 
   for (const Node& ev : r.list(root["events"], "a list of {time, label}")) {
     if (!r.expect_map(ev, "an event {time, label}")) continue;
     r.only_keys(ev, {"time", "label"});
-    const double time = r.number(ev, "time", kRequired, within(0.0, s.duration, "s")).value_or(0.0);
+    const double end = std::isfinite(s.duration) ? s.duration : 1e6;
+    const double time = r.number(ev, "time", kRequired, within(0.0, end, "s")).value_or(0.0);
     s.events.push_back({time, r.text(ev, "label", kRequired).value_or("")});
   }
   r.throw_if_problems();

@@ -98,6 +98,35 @@ joints:
   EXPECT_FALSE(has_problem(p, "joints.moves[0].time", 6, "after the scenario's end")) << dump(p);
 }
 
+// Issue 23, item 12: a refused value gave follow-on errors that quoted a stand-in for it (a
+// `duration: 1e9` reported as "the scenario's duration 0 s", a negative segment as 0 s).
+TEST(ScenarioFile, ARefusedValueHasItsOwnErrorAndNoFollowOnQuotingAStandIn) {
+  const auto p = problems_of(R"(scenario_version: 1
+name: refused
+duration: 1e9
+base:
+  segments:
+    - {type: hold, duration: 2.0}
+    - {type: hold, duration: -3.0}
+    - {type: hold, duration: 2.0}
+joints:
+  moves:
+    - {time: 2.0, duration: -1.0, target: {elbow: 1.0}}
+    - {time: 4.0, duration: 1.0, target: {elbow: 0.5}}
+events:
+  - {time: 5.0, label: mark}
+)");
+  EXPECT_TRUE(has_problem(p, "duration", 3, "1e+09")) << dump(p);
+  EXPECT_TRUE(has_problem(p, "base.segments[1].duration", 7, "-3")) << dump(p);
+  EXPECT_TRUE(has_problem(p, "joints.moves[0].duration", 11, "-1")) << dump(p);
+  for (const auto& d : p) {
+    EXPECT_EQ(d.message.find(" 0 s"), std::string::npos) << d.str();
+    EXPECT_EQ(d.message.find("needs a duration > 0 s"), std::string::npos) << d.str();
+    EXPECT_EQ(d.message.find("after the scenario's end"), std::string::npos) << d.str();
+  }
+  EXPECT_EQ(p.size(), 3u) << dump(p);
+}
+
 TEST(ScenarioFile, RejectsUnknownSegmentTypeNamingTheAllowedOnes) {
   const auto p = problems_of(R"(scenario_version: 1
 name: bad_type

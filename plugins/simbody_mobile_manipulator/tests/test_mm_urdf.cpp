@@ -107,6 +107,31 @@ TEST(RobotDescription, MassesOutsideFinitePositiveAreErrorsWithTheLinkLine) {
   EXPECT_EQ(load_error("mass.urdf", arm_with("1e6", kGoodInertia)), "");
 }
 
+// Issue 23, item 12: a negative effort limit was reported as "no effort limit" (by the plant,
+// without a line), and a negative collision radius was accepted.
+TEST(RobotDescription, NegativeEffortLimitsAndShapeSizesAreErrorsWithTheirLine) {
+  std::string urdf = arm_with("1.0", kGoodInertia);
+  const std::string effort = R"(effort="10")";
+  std::string negative_effort = urdf;
+  negative_effort.replace(negative_effort.find(effort), effort.size(), R"(effort="-5")");
+  std::string what = load_error("effort.urdf", negative_effort);
+  EXPECT_NE(what.find("effort.urdf:7"), std::string::npos) << what;
+  EXPECT_NE(what.find("joint 'shoulder' has effort limit -5"), std::string::npos) << what;
+  const std::string inertial_end = "</inertial>";
+  for (const std::string& geometry :
+       {std::string(R"(<cylinder radius="-0.1" length="0.5"/>)"),
+        std::string(R"(<sphere radius="0"/>)"), std::string(R"(<box size="0.1 -0.2 0.1"/>)")}) {
+    SCOPED_TRACE(geometry);
+    std::string shaped = urdf;
+    shaped.insert(shaped.find(inertial_end) + inertial_end.size(),
+                  "<collision><geometry>" + geometry + "</geometry></collision>");
+    what = load_error("shape.urdf", shaped);
+    EXPECT_NE(what.find("shape.urdf:4"), std::string::npos) << what;
+    EXPECT_NE(what.find("link 'upper' has a collision"), std::string::npos) << what;
+    EXPECT_NE(what.find("must be finite and > 0"), std::string::npos) << what;
+  }
+}
+
 TEST(RobotDescription, InertiasThatNoRigidBodyHasAreErrorsWithTheLinkLine) {
   const std::vector<std::string> bad = {
       R"(ixx="nan" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1")",         // not a number
