@@ -207,6 +207,13 @@ INSTANTIATE_TEST_SUITE_P(
                         kFrom + "    cases: {cases: [{name: '', plant: {mass: 0.5}}, {name: b, "
                                 "plant: {mass: 2.0}}]}\n    aggregate: mean\n"),
                 15, "study[0].cases.cases[0].name", "a case's name is empty"},
+        BadSpec{"compare_names_a_set_twice",
+                replace(g, "controllers: [baseline, tuned]}", "controllers: [baseline, baseline]}"),
+                20, "study[1].controllers", "controller set 'baseline' is named twice"},
+        BadSpec{"tune_sequential_names_a_joint_twice",
+                replace(replace(g, "  - stage: tune\n", "  - stage: tune_sequential\n"),
+                        "joints: [x]", "joints: [x, x]"),
+                15, "study[0].joints", "joint 'x' is named twice"},
         BadSpec{"case_override_unknown_parameter",
                 replace(g, "    from: baseline\n",
                         kFrom + "    cases: {cases: [{name: a, plant: {mas: 2.0}}]}\n"),

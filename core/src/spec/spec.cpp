@@ -423,6 +423,19 @@ void read_controller_sets(SpecReader& r, const YAML::Node& root, Spec& spec) {
   }
 }
 
+// Names that key a stage's journal rows (its sets, its joints) must each appear once: a name
+// given twice would make two results of one key, the second read back as the first.
+void check_named_once(SpecReader& r, const YAML::Node& at, const std::string& path,
+                      const std::vector<std::string>& names, const char* what, const char* why) {
+  std::set<std::string> seen;
+  for (std::size_t k = 0; k < names.size(); ++k)
+    if (!seen.insert(names[k]).second) {
+      r.error(at.IsSequence() && k < at.size() ? at[k] : at, path,
+              std::string(what) + " '" + names[k] + "' is named twice; " + why);
+      return;
+    }
+}
+
 // What every stage reader shares: the reader, the spec read so far and the controller sets a
 // stage may name (the spec's, and those that earlier stages make).
 struct StudyReader {
@@ -448,6 +461,9 @@ void read_stage_sets(StudyReader& in, const YAML::Node& s, StageSpec& st) {
   st.sets = in.r.names(sets, path + ".controllers");
   for (std::size_t k = 0; k < st.sets.size(); ++k)
     in.check_set(sets.IsSequence() ? sets[k] : sets, path + ".controllers", st.sets[k]);
+  // A set's name keys its journal rows, results and trace file within the stage.
+  check_named_once(in.r, sets, path + ".controllers", st.sets, "controller set",
+                   "a stage runs each set once");
 }
 
 // stage: calibrate.
@@ -609,6 +625,10 @@ void read_tune_stage(StudyReader& in, const YAML::Node& s, StageSpec& st) {
             "tuning use stage: tune_sequential, for one candidate per joint in one search space "
             "stage: tune_coupled");
   if (st.kind == StageKind::kTuneCoupled) check_coupled_joints(r, s, path, st.joints);
+  if (st.kind == StageKind::kTuneSequential && s["joints"].IsDefined())
+    check_named_once(r, s["joints"], path + ".joints", st.joints, "joint",
+                     "its trials are keyed by the joint within the stage (for a second pass, "
+                     "add another tune_sequential stage)");
   read_candidate(r, s, st);
   read_optimizer(r, s, st);
 }
