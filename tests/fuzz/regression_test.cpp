@@ -1,6 +1,7 @@
 // Replays every input the fuzzers once crashed on (tests/fuzz/regressions/<target>/) and every
 // seed (tests/fuzz/seeds/, models/, bench/specs/) through the fuzz harness, in the normal build:
-// each must load or be rejected with a simtune input error — no other exception, no crash.
+// each must load or be rejected with a simtune input error — no other exception, no crash; an
+// input named refused_* must be rejected.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -32,6 +33,10 @@ std::vector<fs::path> files_in(const fs::path& dir, const std::string& extension
 
 enum class Expect { kAnyCleanOutcome, kAccepted };
 
+// A regression input named refused_*: an input a loader once accepted though it is wrong (a
+// negative collision radius, an empty case name); it must be rejected, cleanly.
+bool must_be_refused(const fs::path& f) { return f.filename().string().rfind("refused_", 0) == 0; }
+
 void replay(const std::vector<fs::path>& files, Check check,
             Expect expect = Expect::kAnyCleanOutcome) {
   for (const auto& f : files) {
@@ -43,6 +48,9 @@ void replay(const std::vector<fs::path>& files, Check check,
                         check(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()));
     if (expect == Expect::kAccepted) {
       EXPECT_TRUE(accepted) << "a shipped file was rejected";
+    }
+    if (must_be_refused(f)) {
+      EXPECT_FALSE(accepted) << "an input that must be refused was accepted";
     }
   }
 }

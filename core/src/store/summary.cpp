@@ -1,6 +1,8 @@
 #include "store/summary.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <initializer_list>
 #include <system_error>
@@ -63,10 +65,19 @@ void write_summary_json(const std::filesystem::path& dir, const json& summary) {
   const std::filesystem::path tmp = dir / "summary.json.tmp";
   const std::filesystem::path file = dir / "summary.json";
   {
+    errno = 0;
     std::ofstream out(tmp);
     out << summary.dump(2, ' ', false, json::error_handler_t::replace) << '\n';
     out.close();
-    if (!out) throw RuntimeFailure("cannot write " + tmp.string());
+    if (!out) {
+      // The system's reason: "File too large" past a file-size limit, "No space left on device".
+      const int error = errno;
+      std::error_code ignored;
+      std::filesystem::remove(tmp, ignored);
+      throw RuntimeFailure("cannot write " + tmp.string() +
+                           (error != 0 ? std::string(": ") + std::strerror(error) : std::string()) +
+                           "; " + file.string() + " is left as it was");
+    }
   }
   std::error_code ec;
   std::filesystem::rename(tmp, file, ec);
