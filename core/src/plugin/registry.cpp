@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace simtune {
@@ -85,15 +86,15 @@ std::string elf_problem(const std::string& bytes_head, std::ifstream& in, std::u
     return "it is an ELF file but not a shared library (type " + std::to_string(h.e_type) + ")";
   if (h.e_phentsize != sizeof(Phdr) || h.e_phnum == 0)
     return "its ELF header lists no usable program headers";
-  const std::uint64_t ph_end =
-      static_cast<std::uint64_t>(h.e_phoff) + std::uint64_t{h.e_phnum} * sizeof(Phdr);
-  if (h.e_phoff > size || ph_end > size)
+  const std::uint64_t ph_bytes = std::uint64_t{h.e_phnum} * sizeof(Phdr);
+  const std::uint64_t ph_end = static_cast<std::uint64_t>(h.e_phoff) + ph_bytes;
+  if (h.e_phoff > size || ph_bytes > size - h.e_phoff)
     return "it is truncated: its program headers end at byte " + std::to_string(ph_end) +
            " but the file has " + std::to_string(size) + " bytes";
   if (h.e_shnum > 0) {
-    const std::uint64_t sh_end = static_cast<std::uint64_t>(h.e_shoff) +
-                                 std::uint64_t{h.e_shnum} * std::uint64_t{h.e_shentsize};
-    if (h.e_shoff > size || sh_end > size)
+    const std::uint64_t sh_bytes = std::uint64_t{h.e_shnum} * std::uint64_t{h.e_shentsize};
+    const std::uint64_t sh_end = static_cast<std::uint64_t>(h.e_shoff) + sh_bytes;
+    if (h.e_shoff > size || sh_bytes > size - h.e_shoff)
       return "it is truncated: its section headers end at byte " + std::to_string(sh_end) +
              " but the file has " + std::to_string(size) + " bytes (a half-copied library?)";
   }
@@ -103,11 +104,15 @@ std::string elf_problem(const std::string& bytes_head, std::ifstream& in, std::u
           static_cast<std::streamsize>(ph.size() * sizeof(Phdr)));
   if (!in) return "its program headers cannot be read";
   for (std::size_t i = 0; i < ph.size(); ++i) {
-    const std::uint64_t end = static_cast<std::uint64_t>(ph[i].p_offset) + ph[i].p_filesz;
-    if (ph[i].p_filesz > 0 && (ph[i].p_offset > size || end > size))
-      return "it is truncated: its segment " + std::to_string(i) + " ends at byte " +
-             std::to_string(end) + " but the file has " + std::to_string(size) +
-             " bytes (a half-copied library?)";
+    const std::uint64_t offset = ph[i].p_offset, length = ph[i].p_filesz;
+    // Compared without adding, so that no offset and length can wrap around past the check.
+    if (length > 0 && (offset > size || length > size - offset))
+      return "it is truncated: its segment " + std::to_string(i) + " (bytes " +
+             std::to_string(offset) + " to " +
+             (length > std::numeric_limits<std::uint64_t>::max() - offset
+                  ? std::string("beyond 2^64")
+                  : std::to_string(offset + length)) +
+             ") ends beyond the file's " + std::to_string(size) + " bytes (a half-copied library?)";
   }
   return "";
 }
