@@ -76,7 +76,7 @@ std::string join(const std::vector<std::string>& items) { return InputReader::jo
 // some of a suite's cases, or an inline block in the suite format (`grid:`, `cases:`, `seeds:`).
 std::vector<PlantCase> read_case_source(SpecReader& r, const YAML::Node& node,
                                         const std::string& path, const Spec& spec,
-                                        const std::string& role) {
+                                        const std::string& role, StageSpec& st) {
   std::vector<Diagnostic>& problems = r.problems;
   std::vector<CaseSpec> cases;
   std::int64_t seeds = 1;
@@ -118,7 +118,9 @@ std::vector<PlantCase> read_case_source(SpecReader& r, const YAML::Node& node,
     }
     try {
       SpecReader sr(file.string(), "suite");
-      const YAML::Node root = yaml_node(sr.load(file.string()));
+      const std::string text = read_input_file(file.string(), "suite");
+      st.case_files.emplace_back(file.string(), fnv1a_hex(text));
+      const YAML::Node root = yaml_node(sr.parse(text, file.string()));
       if (!root.IsMap() || !root["suite_version"].IsDefined()) {
         r.error(suite_node, path, file.string() + " is not a suite (no suite_version)");
         return {};
@@ -197,7 +199,7 @@ void read_tune_cases(SpecReader& r, const YAML::Node& s, const std::string& path
   if (cases.IsDefined()) {
     st.cases_mark = mark_of(cases, r.file());
     const std::size_t before = r.problems.size();
-    st.cases = read_case_source(r, cases, path + ".cases", spec, "train");
+    st.cases = read_case_source(r, cases, path + ".cases", spec, "train", st);
     cases_read = r.problems.size() == before;
   }
   std::int64_t episodes = 0;
@@ -260,10 +262,10 @@ void read_compare_cases(SpecReader& r, const YAML::Node& s, const std::string& p
     r.check_keys(cases, cpath, {"train", "held_out"});
     for (const char* role : {"train", "held_out"})
       if (cases[role].IsDefined())
-        for (auto& c : read_case_source(r, cases[role], cpath + "." + role, spec, role))
+        for (auto& c : read_case_source(r, cases[role], cpath + "." + role, spec, role, st))
           st.cases.push_back(std::move(c));
   } else {
-    st.cases = read_case_source(r, cases, cpath, spec, "");
+    st.cases = read_case_source(r, cases, cpath, spec, "", st);
   }
   for (std::size_t i = 0; i < st.cases.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
@@ -421,6 +423,19 @@ void read_controller_sets(SpecReader& r, const YAML::Node& root, Spec& spec) {
   }
 }
 
+// Names that key a stage's journal rows (its sets, its joints) must each appear once: a name
+// given twice would make two results of one key, the second read back as the first.
+void check_named_once(SpecReader& r, const YAML::Node& at, const std::string& path,
+                      const std::vector<std::string>& names, const char* what, const char* why) {
+  std::set<std::string> seen;
+  for (std::size_t k = 0; k < names.size(); ++k)
+    if (!seen.insert(names[k]).second) {
+      r.error(at.IsSequence() && k < at.size() ? at[k] : at, path,
+              std::string(what) + " '" + names[k] + "' is named twice; " + why);
+      return;
+    }
+}
+
 // What every stage reader shares: the reader, the spec read so far and the controller sets a
 // stage may name (the spec's, and those that earlier stages make).
 struct StudyReader {
@@ -446,6 +461,9 @@ void read_stage_sets(StudyReader& in, const YAML::Node& s, StageSpec& st) {
   st.sets = in.r.names(sets, path + ".controllers");
   for (std::size_t k = 0; k < st.sets.size(); ++k)
     in.check_set(sets.IsSequence() ? sets[k] : sets, path + ".controllers", st.sets[k]);
+  // A set's name keys its journal rows, results and trace file within the stage.
+  check_named_once(in.r, sets, path + ".controllers", st.sets, "controller set",
+                   "a stage runs each set once");
 }
 
 // stage: calibrate.
@@ -607,6 +625,10 @@ void read_tune_stage(StudyReader& in, const YAML::Node& s, StageSpec& st) {
             "tuning use stage: tune_sequential, for one candidate per joint in one search space "
             "stage: tune_coupled");
   if (st.kind == StageKind::kTuneCoupled) check_coupled_joints(r, s, path, st.joints);
+  if (st.kind == StageKind::kTuneSequential && s["joints"].IsDefined())
+    check_named_once(r, s["joints"], path + ".joints", st.joints, "joint",
+                     "its trials are keyed by the joint within the stage (for a second pass, "
+                     "add another tune_sequential stage)");
   read_candidate(r, s, st);
   read_optimizer(r, s, st);
 }
