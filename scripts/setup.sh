@@ -11,7 +11,7 @@ PACKAGES=(
   libnlopt-cxx-dev libnlopt-dev libsqlite3-dev sqlite3 libspdlog-dev libfmt-dev libcli11-dev
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev liblapack-dev libblas-dev patchelf
   python3 python3-matplotlib python3-numpy python3-pil python3-websocket python3-jsonschema
-  python3-yaml python3-pytest python3-pandas python3-scipy pybind11-dev python3-pybind11
+  python3-yaml python3-pytest python3-pandas python3-scipy pybind11-dev python3-pybind11 python3-dev
   libmujoco-dev
   chromium libjs-three
   libopenmpi-dev openmpi-bin libboost-mpi-dev

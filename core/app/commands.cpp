@@ -9,6 +9,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "api/plugin_json.hpp"
 #include "bench/bench.hpp"
 #include "bench_traces.hpp"
 #ifdef SIMTUNE_HAVE_MPI
@@ -59,14 +60,7 @@ int cmd_plugins(const GlobalOptions& g) {
   auto registry_ptr = load_registry(g);
   Registry& registry = *registry_ptr;
   if (g.json) {
-    nlohmann::json out = nlohmann::json::array();
-    for (const auto& r : registry.plugins())
-      out.push_back({{"name", r.name},
-                     {"kind", kind_name(r.kind)},
-                     {"version", r.version},
-                     {"summary", r.summary},
-                     {"library", r.library}});
-    std::cout << out.dump(2) << '\n';
+    std::cout << plugins_json(registry).dump(2) << '\n';
     return kExitOk;
   }
   if (g.verbose) {
@@ -96,29 +90,6 @@ int cmd_plugins(const GlobalOptions& g) {
   }
   return kExitOk;
 }
-
-namespace {
-
-// A Problem's search space and known minimum, built with the parameters given after the name
-// (`simtune describe synthetic:function=levy10`). Null when the plugin is not a Problem.
-nlohmann::json describe_problem(const Registry& registry, const PluginRecord& record,
-                                const PluginArgument& arg) {
-  if (record.kind != plugin_detail::kind_of<Problem>()) return nullptr;
-  const Parameters params = parameters_from_settings(record.schema, arg.settings, arg.plugin);
-  auto problem = registry.create<Problem>(record, params);
-  nlohmann::json dims = nlohmann::json::array();
-  for (const auto& d : problem->space().dimensions())
-    dims.push_back({{"name", d.name},
-                    {"lower", d.lower},
-                    {"upper", d.upper},
-                    {"scale", d.log ? "log" : "linear"}});
-  nlohmann::json out = {{"parameters", to_json(params)}, {"dimensions", dims}};
-  const auto minimum = problem->known_minimum();
-  out["known_minimum"] = minimum ? nlohmann::json(*minimum) : nlohmann::json(nullptr);
-  return out;
-}
-
-}  // namespace
 
 int cmd_describe(const GlobalOptions& g, const std::string& name) {
   auto registry_ptr = load_registry(g);
@@ -157,28 +128,7 @@ int cmd_describe(const GlobalOptions& g, const std::string& name) {
     return kExitFailed;
   }
   if (g.json) {
-    nlohmann::json params = nlohmann::json::array();
-    for (const auto& p : r->schema.params()) {
-      nlohmann::json j = {{"name", p.name},
-                          {"type", to_string(p.type)},
-                          {"default", to_json(p.default_value)},
-                          {"required", p.required()},
-                          {"unit", p.unit},
-                          {"doc", p.doc},
-                          {"tunable", p.tunable},
-                          {"scale", p.scale == Scale::kLog ? "log" : "linear"}};
-      if (p.min) j["min"] = *p.min;
-      if (p.max) j["max"] = *p.max;
-      if (!p.allowed.empty()) j["allowed"] = p.allowed;
-      if (!p.relative_to.empty()) j["relative_to"] = p.relative_to;
-      if (!p.seeded_by.empty()) j["seeded_by"] = p.seeded_by;
-      params.push_back(j);
-    }
-    nlohmann::json out = {{"name", r->name},       {"kind", kind_name(r->kind)},
-                          {"version", r->version}, {"summary", r->summary},
-                          {"library", r->library}, {"parameters", params}};
-    if (!problem.is_null()) out["problem"] = problem;
-    std::cout << out.dump(2) << '\n';
+    std::cout << describe_record_json(*r, problem).dump(2) << '\n';
     return kExitOk;
   }
   std::cout << r->name << " (" << kind_name(r->kind) << ", version " << r->version << ")\n"

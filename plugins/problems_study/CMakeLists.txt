@@ -1,10 +1,8 @@
 # The study-stage Problem: a spec's tuning task behind the Problem interface, for
-# bench_optimizers. It uses libsimtune's internal study API (core/src), which only first-party
-# plugins built in this tree may do.
+# bench_optimizers. It uses libsimtune's public study API (simtune/study_api.hpp) only.
 add_library(simtune_problems_study_impl STATIC study_stage_problem.cpp)
 set_target_properties(simtune_problems_study_impl PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_include_directories(simtune_problems_study_impl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
-                           ${PROJECT_SOURCE_DIR}/core/src)
+target_include_directories(simtune_problems_study_impl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(simtune_problems_study_impl PUBLIC simtune::core
                       nlohmann_json::nlohmann_json PRIVATE simtune::build_options)
 

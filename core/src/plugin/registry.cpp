@@ -118,7 +118,9 @@ std::vector<SearchDir> Registry::search_dirs() const {
       }
     }
   }
-  if (options_.use_default_dirs) {
+  if (!options_.own_plugin_dir.empty()) {
+    dirs.push_back({fs::path(options_.own_plugin_dir), "next to libsimtune"});
+  } else if (options_.use_default_dirs) {
     // The binary's own tree: bin/../lib/simtune/plugins. In the build tree that is the build's
     // plugin folder; in an installed tree it is the install prefix's folder. Only one of the two
     // is searched, so an installed copy never shadows (or duplicates) the build tree's plugins.

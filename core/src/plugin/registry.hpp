@@ -48,8 +48,11 @@ struct RegistryOptions {
   std::vector<std::string> plugin_paths;  // --plugin-path, searched first
   bool use_environment = true;            // SIMTUNE_PLUGIN_PATH (colon-separated)
   bool use_default_dirs = true;           // build tree / install prefix next to the binary
-  bool allow_unsafe = false;              // accept world-writable or foreign-owned plugin files
-  bool probe_in_child = false;            // load each library in a child first (run --isolate)
+  // When set, searched instead of the binary's tree (the study API's folder next to libsimtune,
+  // for programs such as python3 that live outside simtune's tree).
+  std::string own_plugin_dir;
+  bool allow_unsafe = false;    // accept world-writable or foreign-owned plugin files
+  bool probe_in_child = false;  // load each library in a child first (run --isolate)
 };
 
 // Why a name from a plugin's manifest cannot be used (empty, too long, not printable ASCII), or "".

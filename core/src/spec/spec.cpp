@@ -309,14 +309,16 @@ void read_episode_settings(const YAML::Node& ep, const std::string& file, Episod
 namespace {
 
 // The spec file's bytes, checked and parsed; fills the spec's file, folder and hash.
-YAML::Node read_document(SpecReader& r, const fs::path& file_in, Spec& spec) {
+// The document of `file_in`, or, when `given` is set, that text as if it were the file's.
+YAML::Node read_document(SpecReader& r, const fs::path& file_in, Spec& spec,
+                         const std::string* given = nullptr) {
   std::error_code ec;
-  if (!fs::exists(file_in, ec))
+  if (!given && !fs::exists(file_in, ec))
     throw InputError({{{file_in.string(), 0, 0}, "", "spec file does not exist"}});
   spec.file = fs::absolute(file_in, ec).lexically_normal();
   spec.dir = spec.file.parent_path();
   const std::string file = file_in.string();
-  const std::string text = read_input_file(file, "spec");
+  const std::string text = given ? *given : read_input_file(file, "spec");
   spec.hash = fnv1a_hex(text);
   return yaml_node(r.parse(text, file));
 }
@@ -675,10 +677,11 @@ void number_case_factories(Spec& spec) {
 
 }  // namespace
 
-Spec load_spec(const fs::path& file_in) {
+namespace {
+Spec read_spec(const fs::path& file_in, const std::string* text) {
   Spec spec;
   SpecReader r(file_in.string());
-  const YAML::Node root = read_document(r, file_in, spec);
+  const YAML::Node root = read_document(r, file_in, spec, text);
   read_header(r, root, spec);
   read_plant_objective_episode(r, root, spec);
   read_controller_sets(r, root, spec);
@@ -686,6 +689,13 @@ Spec load_spec(const fs::path& file_in) {
   if (!r.problems.empty()) throw InputError(r.problems);
   number_case_factories(spec);
   return spec;
+}
+}  // namespace
+
+Spec load_spec(const fs::path& file_in) { return read_spec(file_in, nullptr); }
+
+Spec load_spec_text(const std::string& text, const fs::path& file) {
+  return read_spec(file, &text);
 }
 
 std::vector<Spec> stage_case_specs(const Spec& spec) {

@@ -129,6 +129,9 @@ SIMTUNE_API void read_episode_settings(const YAML::Node& node, const std::string
 
 // Parses and checks the structure; throws InputError with every problem.
 SIMTUNE_API Spec load_spec(const std::filesystem::path& file);
+// The same for a spec given as text, read as if it were `file` (which need not exist): messages
+// name `file`, and paths inside the spec are relative to its folder.
+SIMTUNE_API Spec load_spec_text(const std::string& text, const std::filesystem::path& file);
 // Checks plugins exist and parameters against their schemas; fills params/record.
 SIMTUNE_API void validate_spec(Spec& spec, const Registry& registry);
 

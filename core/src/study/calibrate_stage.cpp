@@ -58,6 +58,8 @@ nlohmann::json calibration_of(const StageContext& ctx, StudyState& state,
   const auto index = static_cast<std::int64_t>(ctx.index);
   const std::string who = set_name + "[" + std::to_string(m) + "]";
   if (auto saved = ctx.journal.find_calibration(index, set_name, static_cast<std::int64_t>(m))) {
+    // Counted as if run: a resumed run's summary says what an uninterrupted one says.
+    state.calibration_episodes += saved->value("episodes", std::int64_t{0});
     ctx.progress(ctx.tag() + " " + who + " " + member.record->name + ": from the journal", true);
     return *saved;
   }

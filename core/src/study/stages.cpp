@@ -4,6 +4,7 @@
 
 #include <iostream>
 
+#include "simtune/study_api.hpp"
 #include "study/seeds.hpp"
 #include "study/study.hpp"
 
@@ -32,15 +33,20 @@ std::string StageContext::tag(const std::string& detail) const {
 }
 
 void StageContext::progress(const std::string& line, bool final_line) const {
-  if (!options.progress) return;
-  static const bool tty = ::isatty(STDERR_FILENO) != 0;
-  if (tty) {
-    std::cerr << '\r' << line << "\x1b[K";
-    if (final_line) std::cerr << '\n';
-  } else {
-    std::cerr << line << '\n';
+  if (options.progress) {
+    static const bool tty = ::isatty(STDERR_FILENO) != 0;
+    if (tty) {
+      std::cerr << '\r' << line << "\x1b[K";
+      if (final_line) std::cerr << '\n';
+    } else {
+      std::cerr << line << '\n';
+    }
+    std::cerr.flush();
   }
-  std::cerr.flush();
+  if (options.on_progress) options.on_progress(line);
+  if (options.stop_requested && options.stop_requested())
+    throw api::RunStopped("stopped at " + tag() +
+                          "; every trial recorded so far is in the journal (resume continues)");
 }
 
 double seconds_since(Clock::time_point t0) {

@@ -28,6 +28,12 @@ struct RunOptions {
   bool progress = true;  // progress line on stderr
   bool write_traces = true;
   ExecutorFactory make_executor;  // empty: local threads
+  // Called with every progress line (whether or not `progress` prints it), on the thread that
+  // runs the study, after the trial it reports is journaled.
+  std::function<void(const std::string&)> on_progress;
+  // Asked after every progress line; true stops the run there with api::RunStopped (a
+  // RuntimeFailure): what is journaled stays, and `resume` continues to the same result.
+  std::function<bool()> stop_requested;
 };
 
 // The seed of every evaluation episode of a run.

@@ -11,8 +11,7 @@
 #include <random>
 
 #include "simtune/error.hpp"
-#include "spec/spec.hpp"
-#include "study/study.hpp"
+#include "simtune/study_api.hpp"
 #include "study_stage_problem.hpp"
 
 namespace simtune::study_problem {
@@ -68,22 +67,18 @@ TEST_F(StudyStage, EvaluatesWhatTheStudyEvaluates) {
   EXPECT_TRUE(problem.space().dimensions()[2].log);  // tau_p
   EXPECT_FALSE(problem.known_minimum().has_value());
   // Seeded from the calibrated ZN PID: its gains are positive.
-  ASSERT_TRUE(problem.candidate().seeded.contains("kp"));
-  EXPECT_GT(problem.candidate().seeded["kp"].get<double>(), 0.0);
+  ASSERT_TRUE(problem.seeded_from().contains("kp"));
+  EXPECT_GT(problem.seeded_from()["kp"].get<double>(), 0.0);
   ASSERT_EQ(problem.space().initial_guesses.size(), 1u);
 
   // The study's own run of the same stage: its random_search asks the initial guess first, and
   // the study journals the cost of every trial in the stage's history.
-  Registry registry;
-  registry.discover();
-  Spec spec = load_spec(spec_file);
-  validate_spec(spec, registry);
-  RunOptions options;
-  options.out_dir = dir / "run";
-  options.progress = false;
-  options.write_traces = false;
-  Study study(spec, registry, options);
-  const nlohmann::json summary = study.run();
+  const api::Plugins plugins;
+  const api::StudySpec spec = api::StudySpec::load(spec_file, plugins);
+  api::RunRequest request;
+  request.out_dir = dir / "run";
+  request.write_traces = false;
+  const nlohmann::json summary = spec.run(request).summary;
   const auto& history = summary["stages"][1]["joints"][0]["history"];
   ASSERT_EQ(history.size(), 3u);
   ASSERT_TRUE(history[0].is_number());
