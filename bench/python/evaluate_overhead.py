@@ -2,10 +2,11 @@
 """What a trial costs through Python's Problem.evaluate against the same trial in a CLI stage.
 
     PYTHONPATH=build/release/python bench/python/evaluate_overhead.py [--repeats 5]
-        [--spec bench/python/lti_random_100.yaml] [--cli build/release/bin/simtune]
+        [--spec SPEC ...] [--cli build/release/bin/simtune]
 
-Each repeat runs the spec's tune stage with ``simtune run --jobs 1`` (100 random-search trials on
-two first-order loops), then evaluates the same 100 points, read from that run's journal, with
+For each spec (default: bench/python/lti_random_100.yaml, 400-tick episodes, and
+lti_random_100_long.yaml, 40,000-tick episodes), each repeat runs its tune stage with
+``simtune run --jobs 1`` (100 random-search trials on two first-order loops), then evaluates the same 100 points, read from that run's journal, with
 ``Problem.evaluate`` into a problem journal, one call per point from a Python loop. It reports
 per trial: the CLI's stage time (the tune stage's wall_seconds in summary.json over its trials:
 episode, optimiser, journal) and the Python loop's (time.perf_counter around the loop over its
@@ -30,19 +31,13 @@ import simtune
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--spec", default=str(ROOT / "bench" / "python" / "lti_random_100.yaml"))
-    ap.add_argument("--cli", default=str(ROOT / "build" / "release" / "bin" / "simtune"))
-    ap.add_argument("--repeats", type=int, default=5)
-    args = ap.parse_args()
-
+def measure(spec_file: str, cli: str, repeats: int) -> None:
     cli_trial, py_trial, cli_process, py_process = [], [], [], []
     with tempfile.TemporaryDirectory() as tmp:
-        for k in range(args.repeats):
+        for k in range(repeats):
             run_dir = Path(tmp) / f"cli{k}"
             t0 = time.perf_counter()
-            subprocess.run([args.cli, "run", args.spec, "--out", str(run_dir), "--jobs", "1"],
+            subprocess.run([cli, "run", spec_file, "--out", str(run_dir), "--jobs", "1"],
                            check=True, capture_output=True)
             cli_process.append(time.perf_counter() - t0)
             summary = json.loads((run_dir / "summary.json").read_text())
@@ -51,7 +46,7 @@ def main() -> int:
             cli_trial.append(stage["wall_seconds"] / len(trials))
 
             t0 = time.perf_counter()
-            spec = simtune.load_spec(args.spec)
+            spec = simtune.load_spec(spec_file)
             problem = spec.problem(out=Path(tmp) / f"py{k}")
             points = [[r["parameters"][n] for n in problem.names] for r in trials]
             t1 = time.perf_counter()
@@ -67,11 +62,24 @@ def main() -> int:
         return f"{1e3 * v:.3f} ms"
 
     c, p = statistics.median(cli_trial), statistics.median(py_trial)
-    print(f"{len(trials)} trials per repeat, {args.repeats} repeats, medians:")
+    print(f"{Path(spec_file).name}: {len(trials)} trials per repeat, {repeats} repeats, medians:")
     print(f"  per trial: CLI stage {ms(c)}, Python evaluate {ms(p)}, ratio {p / c:.4f} "
           f"({100 * (p / c - 1):+.1f} %)")
     print(f"  whole: simtune run {statistics.median(cli_process):.3f} s, Python load + problem + "
           f"loop {statistics.median(py_process):.3f} s")
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--spec", action="append",
+                    help="a spec with one tune stage (repeatable; default: the two in bench/python)")
+    ap.add_argument("--cli", default=str(ROOT / "build" / "release" / "bin" / "simtune"))
+    ap.add_argument("--repeats", type=int, default=5)
+    args = ap.parse_args()
+    specs = args.spec or [str(ROOT / "bench" / "python" / f)
+                          for f in ("lti_random_100.yaml", "lti_random_100_long.yaml")]
+    for spec_file in specs:
+        measure(spec_file, args.cli, args.repeats)
     return 0
 
 

@@ -1,6 +1,7 @@
-# The overhead benchmark's spec (bench/python/evaluate_overhead.py): tests/specs/two_loops_gp_ei.yaml's
-# two first-order loops, loop a tuned by 100 random-search trials (an optimiser that costs
-# nothing next to an episode), nothing else.
+# A spec of bench/python/evaluate_overhead.py: the two first-order loops of
+# tests/specs/two_loops_gp_ei.yaml, loop a tuned by 100 random-search trials (an optimiser that
+# costs nothing next to an episode), nothing else. Its 400-tick episodes are short enough that
+# the journal's write is a good part of a trial (lti_random_100_long.yaml: the opposite).
 spec_version: 1
 name: lti-random-100
 seed: 7

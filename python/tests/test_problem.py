@@ -111,3 +111,22 @@ def test_the_two_loop_problem_matches_its_run(tmp_path):
         if r["stage"] != "tune":
             continue
         assert p.evaluate([r["parameters"]["kp"], r["parameters"]["ki"]]).cost == r["cost"]
+
+
+def test_python_threads_evaluate_side_by_side_with_the_gil_released(lag3_spec):
+    import threading
+    problems = [lag3_spec.problem(), lag3_spec.problem()]
+    rng = np.random.default_rng(5)
+    xs = [problems[0].from_unit(rng.random(5)) for _ in range(4)]
+    expected = [problems[0].evaluate(x).cost for x in xs]
+    got = [None, None]
+
+    def work(i):
+        got[i] = [problems[i].evaluate(x).cost for x in xs]
+
+    threads = [threading.Thread(target=work, args=(i,)) for i in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert got == [expected, expected]

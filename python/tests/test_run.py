@@ -12,7 +12,7 @@ import pytest
 
 import simtune
 from simtune.summary import CompareStageSummary, RunSummary, TuneStageSummary
-from conftest import TWO_LOOPS, LAG3, comparable, run_cli
+from conftest import LAG3, ROOT, TWO_LOOPS, comparable, run_cli
 
 
 def summary_file(d):
@@ -92,40 +92,81 @@ def test_progress_sees_every_line_and_an_exception_in_it_stops_the_run(tmp_path)
     assert comparable(resumed.raw) == comparable(summary_file(tmp_path / "full"))
 
 
-INTERRUPTED = textwrap.dedent("""\
-    import sys
+# Ctrl-C while the run waits in its progress callback: the parent sends SIGINT once the child
+# says it waits after its third tuning trial, so the journal holds exactly three.
+INTERRUPTED_IN_CALLBACK = textwrap.dedent("""\
+    import sys, time
     import simtune
-    spec = simtune.load_spec(sys.argv[1])
+    trials = 0
     def show(line):
-        print(line, flush=True)
-    spec.run(out=sys.argv[2], jobs=1, progress=show)
+        global trials
+        trials += " trial " in line
+        if trials == 3:
+            print("waiting", flush=True)
+            time.sleep(600)  # until Ctrl-C
+    simtune.load_spec(sys.argv[1]).run(out=sys.argv[2], jobs=1, progress=show)
+    print("finished", flush=True)
+    """)
+
+# Ctrl-C while the core runs trials, no callback: a thread of the child sends it SIGINT once the
+# journal holds a trial; the core sees it at the next trial boundary (PyErr_CheckSignals).
+INTERRUPTED_IN_CORE = textwrap.dedent("""\
+    import os, signal, sqlite3, sys, threading, time
+    import simtune
+    journal = os.path.join(sys.argv[2], "journal.sqlite")
+    def interrupt_after_the_first_trial():
+        while True:
+            try:
+                db = sqlite3.connect(f"file:{journal}?mode=ro", uri=True)
+                if db.execute("SELECT COUNT(*) FROM trials").fetchone()[0] > 0:
+                    os.kill(os.getpid(), signal.SIGINT)
+                    return
+            except sqlite3.Error:
+                pass
+            time.sleep(0.005)
+    threading.Thread(target=interrupt_after_the_first_trial, daemon=True).start()
+    simtune.load_spec(sys.argv[1]).run(out=sys.argv[2], jobs=1)
     print("finished", flush=True)
     """)
 
 
-def test_ctrl_c_stops_cleanly_and_resume_reaches_the_same_result(tmp_path):
+def test_ctrl_c_in_the_progress_callback_stops_cleanly_and_resume_finishes(tmp_path):
     script = tmp_path / "interrupted.py"
-    script.write_text(INTERRUPTED)
+    script.write_text(INTERRUPTED_IN_CALLBACK)
     out = tmp_path / "run"
     child = subprocess.Popen([sys.executable, str(script), str(LAG3), str(out)],
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    trials_seen = 0
     for line in child.stdout:
-        if " trial " in line:
-            trials_seen += 1
-            if trials_seen == 3:
-                child.send_signal(signal.SIGINT)  # what Ctrl-C in a terminal sends
-                break
-    _, err = child.communicate(timeout=300)
-    assert child.returncode != 0
+        if line.strip() == "waiting":
+            child.send_signal(signal.SIGINT)  # what Ctrl-C in a terminal sends
+            break
+    rest, err = child.communicate(timeout=300)
+    assert child.returncode != 0 and "finished" not in rest
     assert "KeyboardInterrupt" in err
     stopped = summary_file(out)
-    assert stopped["failed"] is True
-    journaled = simtune.open_run(out).trials().shape[0]
-    assert 3 <= journaled < 12
+    assert stopped["failed"] is True and "stopped at [2/3 tune]" in stopped["stages"][1]["error"]
+    assert (simtune.open_run(out).trials()["stage"] == "tune").sum() == 3
     resumed = simtune.load_spec(LAG3).run(out=out, jobs=1, resume=True)
     full = simtune.load_spec(LAG3).run(out=tmp_path / "full", jobs=1)
     assert comparable(resumed.raw) == comparable(full.raw)
+
+
+def test_ctrl_c_while_the_core_runs_stops_at_the_next_trial(tmp_path):
+    spec = ROOT / "bench" / "python" / "lti_random_100_long.yaml"
+    script = tmp_path / "interrupted.py"
+    script.write_text(INTERRUPTED_IN_CORE)
+    out = tmp_path / "run"
+    child = subprocess.run([sys.executable, str(script), str(spec), str(out)],
+                           capture_output=True, text=True, timeout=300)
+    assert child.returncode != 0 and "finished" not in child.stdout
+    assert "KeyboardInterrupt" in child.stderr
+    journaled = len(simtune.open_run(out).trials())
+    assert 1 <= journaled < 100
+    assert summary_file(out)["failed"] is True
+    resumed = simtune.load_spec(spec).run(out=out, jobs=1, resume=True)
+    assert resumed.trials == 100
+    assert comparable(resumed.raw) == comparable(
+        simtune.load_spec(spec).run(out=tmp_path / "full", jobs=1).raw)
 
 
 def test_a_run_into_a_used_folder_is_refused_with_a_run_error(cli_run):

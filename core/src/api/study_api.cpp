@@ -37,7 +37,9 @@ namespace {
 // folder in a build, the install prefix's when installed.
 fs::path plugin_dir_beside_library() {
   const fs::path lib = boost::dll::this_line_location().string();
-  return lib.parent_path() / "simtune" / "plugins";
+  std::error_code ec;
+  const fs::path dir = fs::weakly_canonical(lib.parent_path(), ec);
+  return (ec ? lib.parent_path() : dir) / "simtune" / "plugins";
 }
 }  // namespace
 
