@@ -73,6 +73,15 @@ if(SIMTUNE_BUILD_TESTS)
     set_tests_properties(python.${name} PROPERTIES LABELS "python" ENVIRONMENT
                          "${python_test_env}")
   endforeach()
+  # The module from an install prefix, on its own.
+  add_test(NAME python.installed
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                   -DWORK_DIR=${PROJECT_BINARY_DIR}/python_installed
+                   -DPYTHON=${Python3_EXECUTABLE}
+                   -DPYTHON_INSTALL_DIR=${SIMTUNE_PYTHON_INSTALL_DIR}
+                   -DCHECK_SCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/tests/installed_check.py
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_installed_test.cmake)
+  set_tests_properties(python.installed PROPERTIES LABELS "python")
   # The example runs as a user runs it, into a fresh folder.
   set(example_out ${CMAKE_CURRENT_BINARY_DIR}/example_tune_joint_scipy)
   add_test(NAME python.example_tune_joint_scipy.clean
