@@ -287,8 +287,10 @@ class Spec:
                 seed: Optional[int] = None) -> Problem:
         """Tune stage ``stage`` (index in the study list; None: the first tune stage) over
         ``joint`` (None: the stage's first; a tune_coupled stage: all its joints) as a Problem.
-        The stage's starting set is calibrated by the calibrate stages before it, as in a run.
-        With ``out``, evaluations are journaled there (``resume=True`` continues a journal)."""
+        The stage's starting set is calibrated by the calibrate stages before it, as in a run;
+        on a stage with cases each evaluation runs every case episode and aggregates them by the
+        stage's rule. With ``out``, evaluations are journaled there (``resume=True`` continues a
+        journal)."""
         core = self._core.problem(stage, joint or "", "" if out is None else os.fspath(out),
                                   resume, seed)
         return Problem(core, self)

@@ -2,8 +2,8 @@
 one, to the last digit), is journaled like it, and evaluate_batch's numbers do not depend on
 jobs."""
 
-import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -130,3 +130,23 @@ def test_python_threads_evaluate_side_by_side_with_the_gil_released(lag3_spec):
     for t in threads:
         t.join()
     assert got == [expected, expected]
+
+
+def test_a_stage_with_cases_is_evaluated_and_journaled_as_the_stage_does(tmp_path):
+    spec_file = Path(__file__).parent / "specs" / "two_loops_cases.yaml"
+    run_cli("run", spec_file, "--out", tmp_path / "run", "--jobs", "2")
+    stage_records = [r for r in simtune.open_run(tmp_path / "run").trial_records()
+                     if r["stage"] == "tune"]
+    candidates = [r for r in stage_records if r["case"] == ""]
+    assert len(candidates) == 5 and len(stage_records) == 5 * 7  # 3 cases x 2 seeds + aggregate
+    p = simtune.load_spec(spec_file).problem(out=tmp_path / "p")
+    xs = [[r["parameters"]["kp"], r["parameters"]["ki"]] for r in candidates]
+    results = p.evaluate_batch(xs[:2], jobs=2) + [p.evaluate(x) for x in xs[2:]]
+    assert [e.cost for e in results] == [r["cost"] for r in candidates]
+    # The candidate's metrics keep each case episode's cost, as the stage's do.
+    assert {k: v for k, v in results[0].metrics.items() if k.startswith("case.")} == {
+        k: v for k, v in candidates[0]["metrics"].items() if k.startswith("case.")}
+    keys = ("stage_index", "stage", "trial", "joint", "controller_set", "case", "ok", "cost",
+            "parameters")
+    assert [{k: r[k] for k in keys} for r in simtune.open_run(tmp_path / "p").trial_records()] == [
+        {k: r[k] for k in keys} for r in stage_records]

@@ -157,9 +157,12 @@ class SIMTUNE_API StudySpec {
 
   // The tune stage `stage` (index in the study list; none: the first tune stage) as a problem
   // over `joint` (empty: the stage's first joint; a tune_coupled stage: every joint at once).
-  // Built as StudyStageProblem documents: the set the stage starts from, calibrated by the
-  // calibrate stages before it; every other joint keeps that set's controller. Throws
-  // InputError naming what is wrong (no such stage, not a tune stage, an unknown joint).
+  // Built as the run builds the stage: the set the stage starts from (a set the spec declares),
+  // calibrated by the calibrate stages before it; the candidate seeded from the controller it
+  // replaces; every other joint keeps that set's controller. On a stage with cases, each
+  // evaluation runs every case episode and aggregates them by the stage's rule. Throws
+  // InputError naming what is wrong (no such stage, not a tune stage, an unknown joint, a
+  // stage that starts from a set an earlier stage makes).
   [[nodiscard]] StageProblem problem(std::optional<std::size_t> stage, const std::string& joint,
                                      const ProblemOptions& options = {}) const;
 
@@ -194,9 +197,10 @@ class SIMTUNE_API StageProblem {
   [[nodiscard]] nlohmann::json seeded_from() const;
   [[nodiscard]] std::int64_t evaluations() const;  // evaluations so far (journaled ones too)
 
-  // One trial at physical point `x`; journaled when the problem has a journal. A point of the
-  // wrong size throws std::invalid_argument; a point the candidate's schema rejects is a failed
-  // evaluation (reason "invalid_parameters"), as in a stage.
+  // One trial at physical point `x`; journaled when the problem has a journal (on a stage with
+  // cases, each case episode too, then the aggregate). A point of the wrong size throws
+  // std::invalid_argument; a point the candidate's schema rejects is a failed evaluation
+  // (reason "invalid_parameters"), as in a stage.
   Evaluation evaluate(std::span<const double> x);
   // Several points at once on `jobs` threads (0: all cores); the same numbers whatever `jobs`.
   std::vector<Evaluation> evaluate_batch(const std::vector<std::vector<double>>& xs,

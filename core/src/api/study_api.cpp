@@ -16,6 +16,7 @@
 #include "store/journal.hpp"
 #include "store/summary.hpp"
 #include "store/trial_record.hpp"
+#include "study/stages.hpp"
 #include "study/study.hpp"
 
 namespace simtune::api {
@@ -264,6 +265,11 @@ struct StageProblem::Impl {
   std::shared_ptr<StudySpec::Impl> owner;  // keeps the registry loaded
   Spec spec;                               // the spec, with the problem's seed
   std::unique_ptr<TrialFactory> factory;
+  // As a run numbers them: 0 the spec's plant, 1 + i stage_case_specs(spec)[i].
+  std::vector<Spec> case_specs;
+  std::vector<std::unique_ptr<TrialFactory>> case_factories;
+  std::vector<const TrialFactory*> factories;
+  std::vector<CaseEpisode> episodes;  // the stage's case episodes; empty: the spec's plant alone
   std::size_t stage_index = 0;
   ResolvedSet start;
   TuningCandidate candidate;
@@ -319,14 +325,65 @@ struct StageProblem::Impl {
     return std::nullopt;
   }
 
-  Evaluation finish(TrialRecord r) {
-    if (!journal) {
-      Evaluation e = evaluation_of(r);
+  Evaluation finish(const TrialRecord& r) {
+    Evaluation e = evaluation_of(r);
+    if (journal)
+      journal->record(r);
+    else
       e.trial = -1;
-      return e;
+    return e;
+  }
+
+  // The trials at `xs`, numbered from next_trial, their episodes on `jobs` threads: on a stage
+  // with cases one episode per case and seed, journaled each (as the stage journals them) and
+  // aggregated by the stage's rule into the candidate's record.
+  std::vector<Evaluation> evaluate_points(const std::vector<std::vector<double>>& xs,
+                                          std::size_t jobs) {
+    for (const auto& x : xs) check_size(x);
+    const std::size_t per_point = std::max<std::size_t>(1, episodes.size());
+    std::vector<std::optional<TrialRecord>> failed(xs.size());
+    std::vector<TrialTask> tasks;
+    std::vector<std::size_t> first_task(xs.size(), 0);
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      TrialTask base;
+      failed[i] = invalid_or_task(xs[i], next_trial + static_cast<std::int64_t>(i), base);
+      if (failed[i]) continue;
+      first_task[i] = tasks.size();
+      for (std::size_t e = 0; e < per_point; ++e) {
+        TrialTask& task = tasks.emplace_back(base);
+        if (episodes.empty()) continue;
+        const CaseEpisode& ce = episodes[e];
+        task.factory = ce.factory;
+        task.seed = case_episode_seed(spec, stage().cases[ce.case_index].name, ce.seed_index);
+      }
     }
-    journal->record(r);
-    return evaluation_of(r);
+    LocalExecutor executor(factories, jobs == 0 ? default_jobs() : jobs);
+    executor.evaluate(tasks);
+    std::vector<Evaluation> out;
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      const std::int64_t trial = next_trial + static_cast<std::int64_t>(i);
+      if (failed[i]) {
+        out.push_back(finish(*failed[i]));
+        continue;
+      }
+      if (episodes.empty()) {
+        TrialRecord r = record_head(trial, xs[i]);
+        fill_result(r, tasks[first_task[i]].result);
+        out.push_back(finish(r));
+        continue;
+      }
+      std::vector<TrialRecord> per_case;
+      for (std::size_t e = 0; e < episodes.size(); ++e) {
+        TrialRecord r = record_head(trial, xs[i]);
+        fill_result(r, tasks[first_task[i] + e].result);
+        r.case_name = episodes[e].label;
+        if (journal) journal->record(r);
+        per_case.push_back(std::move(r));
+      }
+      out.push_back(finish(aggregate_case_records(stage(), record_head(trial, xs[i]), per_case)));
+    }
+    next_trial += static_cast<std::int64_t>(xs.size());
+    return out;
   }
 };
 
@@ -361,10 +418,6 @@ StageProblem StudySpec::problem(std::optional<std::size_t> stage_index, const st
     throw InputError({{stage.mark, stage.key_path,
                        "a problem is made of a tune, tune_sequential or tune_coupled stage; " +
                            stage.key_path + " is a " + to_string(stage.kind) + " stage"}});
-  if (!stage.cases.empty())
-    throw InputError({{stage.cases_mark, stage.key_path + ".cases",
-                       "a stage with cases cannot be made a problem yet (its candidates are "
-                       "scored on several plants); use a stage without cases"}});
   if (!declared_set(spec, stage.from))
     throw InputError({{stage.mark, stage.key_path + ".from",
                        "the stage starts from '" + stage.from +
@@ -388,6 +441,13 @@ StageProblem StudySpec::problem(std::optional<std::size_t> stage_index, const st
   }
   p->stage_index = *found;
   p->factory = std::make_unique<TrialFactory>(p->spec, impl_->registry());
+  p->factories = {p->factory.get()};
+  p->case_specs = stage_case_specs(p->spec);
+  for (const Spec& s : p->case_specs) {
+    p->case_factories.push_back(std::make_unique<TrialFactory>(s, impl_->registry()));
+    p->factories.push_back(p->case_factories.back().get());
+  }
+  p->episodes = case_episodes(stage);
   p->start = calibrated_set(spec, *p->factory, stage.from, *found);
   p->start.name = stage.output;
   p->candidate = prepare_candidate(*p->factory, stage, p->start, group);
@@ -404,6 +464,7 @@ StageProblem StudySpec::problem(std::optional<std::size_t> stage_index, const st
     };
     add(spec.plant);
     add(spec.objective);
+    for (const Spec& s : p->case_specs) add(s.plant);
     add(stage.candidate);
     for (const auto& e : declared_set(spec, stage.from)->entries) add(e.component);
     const nlohmann::json inputs = input_fingerprints(components);
@@ -428,51 +489,12 @@ nlohmann::json StageProblem::seeded_from() const { return impl_->candidate.seede
 std::int64_t StageProblem::evaluations() const { return impl_->next_trial; }
 
 Evaluation StageProblem::evaluate(std::span<const double> x) {
-  Impl& p = *impl_;
-  p.check_size(x);
-  const std::int64_t trial = p.next_trial;
-  TrialTask task;
-  if (auto failed = p.invalid_or_task(x, trial, task)) {
-    ++p.next_trial;
-    return p.finish(std::move(*failed));
-  }
-  const TrialFactory* factories[] = {p.factory.get()};
-  const TrialResult res = evaluate_task(factories, task);
-  TrialRecord r = p.record_head(trial, x);
-  fill_result(r, res);
-  ++p.next_trial;
-  return p.finish(std::move(r));
+  return impl_->evaluate_points({std::vector<double>(x.begin(), x.end())}, 1).front();
 }
 
 std::vector<Evaluation> StageProblem::evaluate_batch(const std::vector<std::vector<double>>& xs,
                                                      std::size_t jobs) {
-  Impl& p = *impl_;
-  for (const auto& x : xs) p.check_size(x);
-  std::vector<std::optional<TrialRecord>> failed(xs.size());
-  std::vector<TrialTask> tasks;
-  std::vector<std::size_t> task_of(xs.size(), 0);
-  for (std::size_t i = 0; i < xs.size(); ++i) {
-    TrialTask task;
-    failed[i] = p.invalid_or_task(xs[i], p.next_trial + static_cast<std::int64_t>(i), task);
-    if (failed[i]) continue;
-    task_of[i] = tasks.size();
-    tasks.push_back(std::move(task));
-  }
-  LocalExecutor executor({p.factory.get()}, jobs == 0 ? default_jobs() : jobs);
-  executor.evaluate(tasks);
-  std::vector<Evaluation> out;
-  for (std::size_t i = 0; i < xs.size(); ++i) {
-    const std::int64_t trial = p.next_trial + static_cast<std::int64_t>(i);
-    if (failed[i]) {
-      out.push_back(p.finish(std::move(*failed[i])));
-      continue;
-    }
-    TrialRecord r = p.record_head(trial, xs[i]);
-    fill_result(r, tasks[task_of[i]].result);
-    out.push_back(p.finish(std::move(r)));
-  }
-  p.next_trial += static_cast<std::int64_t>(xs.size());
-  return out;
+  return impl_->evaluate_points(xs, jobs);
 }
 
 }  // namespace simtune::api

@@ -82,6 +82,12 @@ SIMTUNE_API std::vector<ResolvedController> candidate_controllers(const TuningCa
                                                                   const StageSpec& stage,
                                                                   std::span<const double> physical,
                                                                   std::string* invalid);
+// A candidate's record on a multi-case stage, from `head` (which trial it is) and the records of
+// its case episodes: the aggregate of their costs by the stage's rule (metrics "case.<label>"
+// keep each one). A failed episode fails the candidate, naming the case, unless the stage gives
+// failed_case_cost: then that cost stands in for the episode's.
+SIMTUNE_API TrialRecord aggregate_case_records(const StageSpec& stage, TrialRecord head,
+                                               const std::vector<TrialRecord>& per_case);
 // Check time: builds the stage's optimizer and begins it on a space of the stage's dimensions
 // (a tune_coupled stage's: every search parameter once per joint) and budget, so that an
 // optimizer that cannot search that space (a Sobol' design beyond its dimensions, an initial

@@ -268,45 +268,10 @@ class TuneStage {
     return batch;
   }
 
-  // A candidate's record on a multi-case stage: the aggregate of its episodes' costs (metrics
-  // "case.<label>" keep each one). A failed episode fails the candidate, naming the case, unless
-  // the stage gives failed_case_cost: then that cost stands in for the episode's.
   TrialRecord aggregate_record(const TuningCandidate& target, std::int64_t trial,
                                const nlohmann::json& params,
                                const std::vector<TrialRecord>& per_case) const {
-    TrialRecord r = record_head(target, trial, params);
-    std::vector<double> costs;
-    const TrialRecord* first_failure = nullptr;
-    std::int64_t failed = 0;
-    for (const TrialRecord& c : per_case) {
-      r.wall_seconds += c.wall_seconds;
-      if (c.ok) {
-        costs.push_back(c.cost);
-      } else {
-        ++failed;
-        if (!first_failure) first_failure = &c;
-        if (stage_.failed_case_cost) costs.push_back(*stage_.failed_case_cost);
-      }
-      r.metrics["case." + c.case_name] = c.ok ? nlohmann::json(c.cost) : nlohmann::json(nullptr);
-    }
-    if (first_failure && !stage_.failed_case_cost) {
-      r.ok = false;
-      r.cost = std::nan("");
-      r.reason = first_failure->reason;
-      r.message = "case '" + first_failure->case_name + "' failed (" + first_failure->reason +
-                  "): " + first_failure->message;
-      if (failed > 1) r.message += " (and " + std::to_string(failed - 1) + " more cases)";
-      return r;
-    }
-    r.ok = true;
-    r.reason = "none";
-    r.cost =
-        aggregate_costs(stage_.aggregate == Aggregate::kNone ? Aggregate::kMean : stage_.aggregate,
-                        stage_.alpha, costs);
-    if (failed > 0)
-      r.message = std::to_string(failed) + " failed case(s) counted at failed_case_cost, first '" +
-                  first_failure->case_name + "': " + first_failure->message;
-    return r;
+    return aggregate_case_records(stage_, record_head(target, trial, params), per_case);
   }
 
   // What the summary says about a multi-case stage's cases.
@@ -547,6 +512,41 @@ std::vector<ResolvedController> candidate_controllers(const TuningCandidate& tc,
     first += part.dims.size();
   }
   return out;
+}
+
+TrialRecord aggregate_case_records(const StageSpec& stage, TrialRecord r,
+                                   const std::vector<TrialRecord>& per_case) {
+  std::vector<double> costs;
+  const TrialRecord* first_failure = nullptr;
+  std::int64_t failed = 0;
+  for (const TrialRecord& c : per_case) {
+    r.wall_seconds += c.wall_seconds;
+    if (c.ok) {
+      costs.push_back(c.cost);
+    } else {
+      ++failed;
+      if (!first_failure) first_failure = &c;
+      if (stage.failed_case_cost) costs.push_back(*stage.failed_case_cost);
+    }
+    r.metrics["case." + c.case_name] = c.ok ? nlohmann::json(c.cost) : nlohmann::json(nullptr);
+  }
+  if (first_failure && !stage.failed_case_cost) {
+    r.ok = false;
+    r.cost = std::nan("");
+    r.reason = first_failure->reason;
+    r.message = "case '" + first_failure->case_name + "' failed (" + first_failure->reason +
+                "): " + first_failure->message;
+    if (failed > 1) r.message += " (and " + std::to_string(failed - 1) + " more cases)";
+    return r;
+  }
+  r.ok = true;
+  r.reason = "none";
+  r.cost = aggregate_costs(stage.aggregate == Aggregate::kNone ? Aggregate::kMean : stage.aggregate,
+                           stage.alpha, costs);
+  if (failed > 0)
+    r.message = std::to_string(failed) + " failed case(s) counted at failed_case_cost, first '" +
+                first_failure->case_name + "': " + first_failure->message;
+  return r;
 }
 
 void check_optimizer_fits(const Registry& registry, const Spec& spec, std::size_t stage_index,
