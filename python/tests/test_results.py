@@ -129,3 +129,28 @@ def test_a_bench_folder(cli_run, tmp_path):
     for _, r in bench.trials().iterrows():
         c = costs[(r["case"], r["controller_set"])]
         assert r["cost"] == c or (c is None and math.isnan(r["cost"]))
+
+
+def test_a_compare_stage_on_cases_reads_back_as_types(tmp_path):
+    from simtune.summary import CaseTableRow, CompareStageSummary
+    spec_file = ROOT / "python" / "tests" / "specs" / "two_loops_cases.yaml"
+    summary = simtune.load_spec(spec_file).run(out=tmp_path / "run", jobs=2)
+    raw = json.loads((tmp_path / "run" / "summary.json").read_text())
+    compare = summary.stages[1].body
+    assert isinstance(compare, CompareStageSummary)
+    cases = compare.cases
+    assert cases.baseline == "baseline"
+    assert cases.names == {"train": ["small"], "held_out": ["huge"]}
+    raw_tables = raw["stages"][1]["cases"]["tables"]
+    for role, rows in cases.tables.items():
+        assert all(isinstance(r, CaseTableRow) for r in rows)
+        assert [r.cost_mean for r in rows] == [r["cost_mean"] for r in raw_tables[role]]
+        assert rows[1].wins == raw_tables[role][1]["wins"]
+        assert rows[0].metric_means == {k: v for k, v in raw_tables[role][0].items()
+                                        if k.endswith("_mean") and k != "cost_mean"}
+    assert [(r.case, r.role, r.seed_index, r.controller_set, r.cost) for r in cases.results] == [
+        (r["case"], r["role"], r["seed_index"], r["controller_set"], r["cost"])
+        for r in raw["stages"][1]["cases"]["results"]]
+    assert summary.stages[0].body.cases.names == ["small", "large", "noisy"]
+    assert summary.stages[0].body.cases.aggregate == "cvar"
+    assert summary.stages[0].body.cases.failed_case == 100.0

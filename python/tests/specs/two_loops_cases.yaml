@@ -1,7 +1,8 @@
 # tests/specs/two_loops_gp_ei.yaml's two first-order loops with loop a tuned on cases: two
 # set-point steps and one with measurement noise, each on two seeds, scored by the CVaR of the
 # six episodes, a failed one counted at a cost. For python/tests/test_problem.py:
-# a problem of this stage evaluates and journals what the stage does.
+# a problem of this stage evaluates and journals what the stage does; the compare stage's train
+# and held-out tables are read back as types.
 spec_version: 1
 name: two-loops-cases
 seed: 7
@@ -42,4 +43,8 @@ study:
       kd: 0.0
       search: {kp: [0.2, 20.0, log], ki: [0.05, 10.0, log]}
     optimizer: {plugin: random_search, evaluations: 5}
-  - {stage: compare, controllers: [baseline, tuned]}
+  - stage: compare
+    controllers: [baseline, tuned]
+    cases:
+      train: {cases: [{name: small, plant: {reference.step_size: [0.5, 1.0]}}]}
+      held_out: {cases: [{name: huge, plant: {reference.step_size: [4.0, 1.0]}}], seeds: 2}
