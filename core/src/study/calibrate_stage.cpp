@@ -62,11 +62,6 @@ nlohmann::json calibration_of(const StageContext& ctx, StudyState& state,
     // Counted as if run: a resumed run's summary says what an uninterrupted one says.
     state.calibration_episodes += saved->value("episodes", std::int64_t{0});
     ctx.progress(ctx.tag() + " " + who + " " + member.record->name + ": from the journal", true);
-    // The run's count of calibration episodes includes those of a replayed calibration, so that
-    // a resumed run's summary is the uninterrupted run's.
-    const auto n = saved->find("episodes");
-    if (n != saved->end() && n->is_number_integer())
-      state.calibration_episodes += n->get<std::int64_t>();
     return *saved;
   }
   ctx.progress(ctx.tag() + " " + who + " " + member.record->name + " ...", true);
