@@ -21,6 +21,9 @@ constexpr ExpectedLayout kLayouts[] = {
     {1, 48, 56},
     // ABI 2: controller capabilities (Calibratable, ExposesLinearGains), ParamSpec::seeded_by.
     {2, 48, 56},
+    // ABI 3: PlantInfo::truth_names, Observation::qdd_ref, Plant::observe_truth (ground truth
+    // kept from controllers).
+    {3, 48, 56},
 };
 
 TEST(AbiLayout, ManifestLayoutMatchesTheAbiVersion) {
@@ -42,11 +45,11 @@ struct TypeLayout {
   std::size_t size, align;
 };
 
-// ABI 2 on x86-64 Linux with libstdc++ (GCC 12 and clang 14 agree).
-constexpr unsigned kValueTypesAbi = 2;
+// ABI 3 on x86-64 Linux with libstdc++ (GCC 12 and clang 14 agree).
+constexpr unsigned kValueTypesAbi = 3;
 constexpr TypeLayout kValueTypes[] = {
-    {"ChannelInfo", 64, 8},  {"PlantEvent", 40, 8},  {"PlantInfo", 120, 8},
-    {"Observation", 128, 8}, {"StepStatus", 16, 8},  {"Trace", 304, 8},
+    {"ChannelInfo", 64, 8},  {"PlantEvent", 40, 8},  {"PlantInfo", 144, 8},
+    {"Observation", 152, 8}, {"StepStatus", 16, 8},  {"Trace", 304, 8},
     {"Score", 56, 8},        {"Calibration", 64, 8}, {"LinearGains", 24, 8},
     {"Dimension", 56, 8},    {"Outcome", 56, 8},     {"ParamSpec", 272, 8},
     {"Diagnostic", 104, 8},  {"SourceMark", 40, 8},  {"MetricOptions", 128, 8},

@@ -28,9 +28,15 @@ struct PlantEvent {
 struct PlantInfo {
   std::string name;  // plugin name
   std::vector<ChannelInfo> channels;
-  double control_period = 1e-3;          // [s]; step() advances exactly this much
-  double duration = 0;                   // [s] of the scenario
-  std::vector<std::string> extra_names;  // plant-specific signals, e.g. "base_x", "clearance"
+  double control_period = 1e-3;  // [s]; step() advances exactly this much
+  double duration = 0;           // [s] of the scenario
+  // Measured plant-specific signals, which controllers see (Observation::extras), e.g.
+  // "imu.gyro_z".
+  std::vector<std::string> extra_names;
+  // Ground truth (the true joint angles, the drive torques, the base's world-frame state, ...):
+  // written by observe_truth() for the trace, objectives, metrics and the report, never shown to
+  // a controller. A name is in one list or the other, not both.
+  std::vector<std::string> truth_names;
   std::vector<PlantEvent> events;
 };
 
@@ -38,17 +44,19 @@ struct PlantInfo {
 // allocation happens after the first call.
 struct Observation {
   double time = 0;
-  std::vector<double> q;       // measured positions (after delay, quantisation, noise)
-  std::vector<double> qd;      // measured velocities (same sensor path)
-  std::vector<double> q_ref;   // reference positions
-  std::vector<double> qd_ref;  // reference velocities (0 for set-points)
-  std::vector<double> extras;  // values for PlantInfo::extra_names
+  std::vector<double> q;        // measured positions (after delay, quantisation, noise)
+  std::vector<double> qd;       // measured velocities (same sensor path)
+  std::vector<double> q_ref;    // reference positions
+  std::vector<double> qd_ref;   // reference velocities (0 for set-points)
+  std::vector<double> qdd_ref;  // reference accelerations (0 where the plant has no profile)
+  std::vector<double> extras;   // values for PlantInfo::extra_names (measured signals only)
   void resize(const PlantInfo& info) {
     const auto n = info.channels.size();
     q.assign(n, 0.0);
     qd.assign(n, 0.0);
     q_ref.assign(n, 0.0);
     qd_ref.assign(n, 0.0);
+    qdd_ref.assign(n, 0.0);
     extras.assign(info.extra_names.size(), 0.0);
   }
 };
@@ -75,7 +83,12 @@ class Plant {
   [[nodiscard]] virtual const PlantInfo& info() const = 0;
   // Restores the initial state of the scenario; `seed` drives every random element (noise).
   virtual void reset(std::uint64_t seed) = 0;
+  // What a controller may see at this tick: measured signals and the reference.
   virtual void observe(Observation& out) const = 0;
+  // The ground truth at the same tick, one value per PlantInfo::truth_names (`out` has that
+  // size). For traces and objectives only: the episode loop never hands it to a controller. No
+  // allocation.
+  virtual void observe_truth(std::span<double> /*out*/) const {}
   // Advances one control period with `effort` (one value per channel) held constant (ZOH).
   virtual StepStatus step(std::span<const double> effort) = 0;
   // After an episode: integrator steps, wall time, clearance, first contact, ... (may allocate).

@@ -9,5 +9,6 @@
 #include "simtune/parameters.hpp"
 #include "simtune/plant.hpp"
 #include "simtune/plugin.hpp"
+#include "simtune/signals.hpp"
 #include "simtune/trace.hpp"
 #include "simtune/version.hpp"

@@ -134,7 +134,10 @@ void prepare_trace(Trace& trace, const PlantInfo& info, const ControllerSet& set
   shape(trace.effort, n);
   trace.telemetry_names = set.telemetry_names();
   shape(trace.telemetry, trace.telemetry_names.size());
+  // The measured extras, then the ground truth (observe_truth): the trace keeps both.
   trace.extra_names = info.extra_names;
+  trace.extra_names.insert(trace.extra_names.end(), info.truth_names.begin(),
+                           info.truth_names.end());
   shape(trace.extras, trace.extra_names.size());
 }
 
@@ -158,8 +161,9 @@ FailureReason reason_of(StepCode code) {
   return FailureReason::kPlantError;
 }
 
-void record_sample(Trace& trace, const Observation& obs, std::span<const double> effort,
-                   std::span<double> telemetry, const ControllerSet& set) {
+void record_sample(Trace& trace, const Observation& obs, std::span<const double> truth,
+                   std::span<const double> effort, std::span<double> telemetry,
+                   const ControllerSet& set) {
   trace.time.push_back(obs.time);
   for (std::size_t c = 0; c < obs.q.size(); ++c) {
     trace.q[c].push_back(obs.q[c]);
@@ -170,6 +174,8 @@ void record_sample(Trace& trace, const Observation& obs, std::span<const double>
   set.telemetry(telemetry);
   for (std::size_t k = 0; k < telemetry.size(); ++k) trace.telemetry[k].push_back(telemetry[k]);
   for (std::size_t k = 0; k < obs.extras.size(); ++k) trace.extras[k].push_back(obs.extras[k]);
+  const std::size_t measured = obs.extras.size();
+  for (std::size_t k = 0; k < truth.size(); ++k) trace.extras[measured + k].push_back(truth[k]);
 }
 
 }  // namespace
@@ -193,6 +199,8 @@ EpisodeResult run_episode(Plant& plant, ControllerSet& controllers, const Episod
 
   Observation obs;
   obs.resize(info);
+  // Ground truth for the trace only; the controllers get `obs`, which holds none.
+  std::vector<double> truth(info.truth_names.size(), 0.0);
   std::vector<double> effort(n, 0.0);
   std::vector<double> saturated_since(n, -1.0);
   std::vector<double> telemetry(controllers.telemetry_names().size(), 0.0);
@@ -272,7 +280,13 @@ EpisodeResult run_episode(Plant& plant, ControllerSet& controllers, const Episod
 
     if (trace && options.record && k % options.record_every == 0) {
       try {
-        record_sample(*trace, obs, effort, telemetry, controllers);
+        plant.observe_truth(truth);
+      } catch (...) {
+        fail(FailureReason::kPlantError, in_flight("plant", info.name, "observe_truth"));
+        break;
+      }
+      try {
+        record_sample(*trace, obs, truth, effort, telemetry, controllers);
       } catch (const std::exception& e) {
         fail(FailureReason::kControllerError, e.what());
         break;

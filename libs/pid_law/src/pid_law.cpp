@@ -20,7 +20,8 @@ double PidLaw::derivative_input(const ChannelSignals& s) const {
   return settings_.derivative_on == DerivativeOn::kError ? s.q_ref - s.q : -s.q;
 }
 
-LawTerms PidLaw::step(const ChannelSignals& signals, double kp, double ki, double kd) {
+LawTerms PidLaw::step(const ChannelSignals& signals, double kp, double ki, double kd,
+                      double feed_forward) {
   const double h = settings_.period;
   LawTerms t;
   t.error = signals.q_ref - signals.q;
@@ -43,8 +44,8 @@ LawTerms PidLaw::step(const ChannelSignals& signals, double kp, double ki, doubl
   t.p = kp * t.error;
   t.i = integral_;
   t.d = kd * filtered_;
-  t.feed_forward =
-      settings_.feed_forward_constant + settings_.feed_forward_velocity * signals.qd_ref;
+  t.feed_forward = settings_.feed_forward_constant +
+                   settings_.feed_forward_velocity * signals.qd_ref + feed_forward;
   t.unsaturated = t.p + t.i + t.d + t.feed_forward;
   const double limit = settings_.output_limit;
   t.u = std::clamp(t.unsaturated, -limit, limit);

@@ -64,8 +64,11 @@ class PidLaw {
   explicit PidLaw(const LawSettings& settings) : settings_(settings) { reset(); }
 
   void reset();
-  // Advances one tick with the gains given for this tick. Allocation-free.
-  LawTerms step(const ChannelSignals& signals, double kp, double ki, double kd);
+  // Advances one tick with the gains given for this tick. Allocation-free. `feed_forward` [effort]
+  // is added to the settings' feed-forward before saturation (a model's torque that changes every
+  // tick: gravity_compensated_pid's g(q)), so saturation and anti-windup see the whole output.
+  LawTerms step(const ChannelSignals& signals, double kp, double ki, double kd,
+                double feed_forward = 0.0);
 
   [[nodiscard]] const LawSettings& settings() const { return settings_; }
   [[nodiscard]] double integral() const { return integral_; }

@@ -187,8 +187,9 @@ LtiProcess::LtiProcess(const Parameters& p) {
     const int preset_ticks = ticks_of(preset_dead_time, period_, "preset.dead_time");
     delay_ticks_.push_back(preset_ticks + ticks_of(dead_time[i], period_, "dead_time"));
   }
-  for (const auto& c : info_.channels) info_.extra_names.push_back(c.name + ".true");
-  for (const auto& c : info_.channels) info_.extra_names.push_back(c.name + ".applied");
+  // Ground truth for traces and objectives; a controller measures only y (through the sensor).
+  for (const auto& c : info_.channels) info_.truth_names.push_back(c.name + ".true");
+  for (const auto& c : info_.channels) info_.truth_names.push_back(c.name + ".applied");
   info_.events.push_back({reference_step_time_, "setpoint_step"});
   if (std::any_of(load_size_.begin(), load_size_.end(), [](double v) { return v != 0.0; }))
     info_.events.push_back({load_time_, "load_step"});
@@ -280,7 +281,9 @@ void LtiProcess::reset(std::uint64_t seed) {
 }
 
 void LtiProcess::observe(Observation& out) const {
-  if (out.q.size() != channels_ || out.extras.size() != info_.extra_names.size()) out.resize(info_);
+  if (out.q.size() != channels_ || out.qdd_ref.size() != channels_ ||
+      out.extras.size() != info_.extra_names.size())
+    out.resize(info_);
   const double t = static_cast<double>(tick_) * period_;
   out.time = t;
   // The sample taken sensor_delay_ ticks ago; with no delay, the current one.
@@ -291,8 +294,15 @@ void LtiProcess::observe(Observation& out) const {
     out.qd[i] = rate_ring_[slot * channels_ + i];
     out.q_ref[i] = reference(i, t);
     out.qd_ref[i] = 0.0;
-    out.extras[i] = y_true_[static_cast<Eigen::Index>(i)];
-    out.extras[channels_ + i] = w_[static_cast<Eigen::Index>(i)];
+    out.qdd_ref[i] = 0.0;  // set-point steps: no reference acceleration
+  }
+}
+
+void LtiProcess::observe_truth(std::span<double> out) const {
+  if (out.size() != 2 * channels_) return;
+  for (std::size_t i = 0; i < channels_; ++i) {
+    out[i] = y_true_[static_cast<Eigen::Index>(i)];
+    out[channels_ + i] = w_[static_cast<Eigen::Index>(i)];
   }
 }
 

@@ -24,6 +24,7 @@ class LtiProcess final : public Plant {
   [[nodiscard]] const PlantInfo& info() const override { return info_; }
   void reset(std::uint64_t seed) override;
   void observe(Observation& out) const override;
+  void observe_truth(std::span<double> out) const override;
   StepStatus step(std::span<const double> effort) override;
   [[nodiscard]] nlohmann::json episode_stats() const override;
 

@@ -22,15 +22,20 @@ LtiProcess make_process(const Settings& s) {
   return LtiProcess(make_parameters(LtiProcess::schema(), s));
 }
 
+// The plant's ground truth now (PlantInfo::truth_names: <y>.true..., then <y>.applied...).
+std::vector<double> truth_of(const LtiProcess& plant) {
+  std::vector<double> truth(plant.info().truth_names.size());
+  plant.observe_truth(truth);
+  return truth;
+}
+
 // Applies a constant input u from t = 0 and returns y at each tick (true output).
 std::vector<double> open_loop(LtiProcess& plant, double u, std::size_t ticks) {
   plant.reset(1);
-  Observation obs;
   std::vector<double> y;
   std::vector<double> effort(plant.info().channels.size(), u);
   for (std::size_t k = 0; k < ticks; ++k) {
-    plant.observe(obs);
-    y.push_back(obs.extras[0]);
+    y.push_back(truth_of(plant)[0]);
     EXPECT_TRUE(plant.step(effort).ok());
   }
   return y;
@@ -157,16 +162,15 @@ TEST(LtiProcess, SaturatesTheInputAndReportsTheAppliedEffort) {
   auto plant =
       make_process({{"actuator.limit", 2.0}, {"integrator.method", std::string("exact_zoh")}});
   plant.reset(0);
-  Observation obs;
   std::vector<double> effort{50.0};
   ASSERT_TRUE(plant.step(effort).ok());
-  plant.observe(obs);
-  EXPECT_EQ(plant.info().extra_names.at(1), "y.applied");
-  EXPECT_DOUBLE_EQ(obs.extras[1], 2.0);
+  // The applied input and the true output are ground truth: a controller does not see them.
+  EXPECT_TRUE(plant.info().extra_names.empty());
+  EXPECT_EQ(plant.info().truth_names.at(1), "y.applied");
+  EXPECT_DOUBLE_EQ(truth_of(plant)[1], 2.0);
   effort[0] = -50.0;
   ASSERT_TRUE(plant.step(effort).ok());
-  plant.observe(obs);
-  EXPECT_DOUBLE_EQ(obs.extras[1], -2.0);
+  EXPECT_DOUBLE_EQ(truth_of(plant)[1], -2.0);
   effort[0] = std::nan("");
   EXPECT_EQ(plant.step(effort).code, StepCode::kNonFinite);
 }
@@ -184,7 +188,7 @@ TEST(LtiProcess, SensorDelayAndNoiseAreOnTheMeasurementOnly) {
   for (int k = 0; k < 2000; ++k) {
     clean.observe(a);
     sensed.observe(b);
-    EXPECT_EQ(a.extras[0], b.extras[0]);  // the process itself is the same
+    EXPECT_EQ(truth_of(clean)[0], truth_of(sensed)[0]);  // the process itself is the same
     truth.push_back(a.q[0]);
     measured.push_back(b.q[0]);
     ASSERT_TRUE(clean.step(effort).ok());
@@ -233,12 +237,12 @@ TEST(LtiProcess, ReferenceScheduleLoadStepAndEvents) {
   for (int k = 0; k < 400; ++k) {
     plant.observe(obs);
     EXPECT_DOUBLE_EQ(obs.q_ref[0], obs.time < 2.0 - 1e-12 ? 0.5 : 2.0) << obs.time;
-    if (k == 300) y_before_load = obs.extras[0];
+    if (k == 300) y_before_load = truth_of(plant)[0];
     ASSERT_TRUE(plant.step(zero).ok());
   }
   plant.observe(obs);
   EXPECT_EQ(y_before_load, 0.0);
-  EXPECT_LT(obs.extras[0], -1e-3);  // the load drives the output
+  EXPECT_LT(truth_of(plant)[0], -1e-3);  // the load drives the output
 }
 
 TEST(LtiProcess, StateSpaceMimoMatchesItsModes) {

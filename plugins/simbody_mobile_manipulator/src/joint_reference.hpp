@@ -27,6 +27,8 @@ class JointReference {
 
   // Reference position [rad] and velocity [rad/s] at time t. No allocation; O(1) for nearby times.
   void at(double t, double& position, double& velocity) const;
+  // The same with the reference acceleration [rad/s^2] (0 for steps and between moves).
+  void at(double t, double& position, double& velocity, double& acceleration) const;
   [[nodiscard]] double initial() const { return initial_; }
   [[nodiscard]] const std::vector<JointMove>& moves() const { return moves_; }
 

@@ -26,13 +26,6 @@ std::array<double, 3> resolve_triple(const Parameters& p, const std::string& key
   return {v[0], v[1], v[2]};
 }
 
-// Solid box inertia about its centre.
-Eigen::Matrix3d box_inertia(double mass, const std::array<double, 3>& size) {
-  const double x2 = size[0] * size[0], y2 = size[1] * size[1], z2 = size[2] * size[2];
-  return Eigen::Vector3d(mass * (y2 + z2) / 12, mass * (x2 + z2) / 12, mass * (x2 + y2) / 12)
-      .asDiagonal();
-}
-
 }  // namespace
 
 Schema MobileManipulatorPlant::schema() {
@@ -92,6 +85,36 @@ Schema MobileManipulatorPlant::schema() {
   s.choice("sensor.velocity", "difference", {"difference", "true"},
            "measured velocity: backward difference of measured positions, or the delayed true "
            "velocity");
+  s.real("imu.rate", 0.0,
+         "base IMU sample rate, on whole control ticks (samples are held in between); 0 = every "
+         "control tick")
+      .with_unit("Hz")
+      .with_bounds(0.0, 1e5);
+  s.integer("imu.delay_ticks", 1, "base IMU measurement delay in control ticks")
+      .with_bounds(0, 100);
+  s.real("imu.accel_noise_std", 0.0,
+         "standard deviation of the accelerometer's Gaussian noise per axis (seeded)")
+      .with_unit("m/s^2")
+      .with_bounds(0.0, 100.0);
+  s.real("imu.gyro_noise_std", 0.0,
+         "standard deviation of the gyroscope's Gaussian noise per axis (seeded)")
+      .with_unit("rad/s")
+      .with_bounds(0.0, 10.0);
+  s.real_list("imu.accel_bias", std::vector<double>{0.0, 0.0, 0.0},
+              "constant accelerometer bias (x, y, z in the base frame)")
+      .with_unit("m/s^2")
+      .with_bounds(-100.0, 100.0);
+  s.real_list("imu.gyro_bias", std::vector<double>{0.0, 0.0, 0.0},
+              "constant gyroscope bias (x, y, z in the base frame)")
+      .with_unit("rad/s")
+      .with_bounds(-10.0, 10.0);
+  s.choice("imu.angular_acceleration", "difference", {"difference", "channel"},
+           "imu.angular_accel_z: difference of successive gyro samples, or its own channel (the "
+           "exact value, delayed, with imu.angular_accel_noise_std)");
+  s.real("imu.angular_accel_noise_std", 0.0,
+         "channel mode: standard deviation of the angular-acceleration channel's noise (seeded)")
+      .with_unit("rad/s^2")
+      .with_bounds(0.0, 1000.0);
   s.real_list("friction.viscous", std::vector<double>{2.0, 2.0, 2.0, 0.5, 0.5, 0.5},
               "viscous joint friction per joint (one value = all joints)")
       .with_unit("N*m*s/rad")
@@ -190,18 +213,8 @@ MobileManipulatorPlant::MobileManipulatorPlant(const Parameters& params) {
     }
     const auto com = resolve_triple(params, "payload.com", scenario_.payload.com);
     const auto size = resolve_triple(params, "payload.size", scenario_.payload.size);
-    Link& l = robot_.links[link];
-    l.inertial.mass = payload_mass_;
-    l.inertial.com = Eigen::Vector3d(com[0], com[1], com[2]);
-    l.inertial.inertia_about_com = box_inertia(payload_mass_, size);
-    l.shapes.clear();
-    if (size[0] > 0 && size[1] > 0 && size[2] > 0) {
-      CollisionShape box;
-      box.kind = CollisionShape::Kind::kBox;
-      box.size = Eigen::Vector3d(size[0], size[1], size[2]);
-      box.origin.translation() = l.inertial.com;
-      l.shapes.push_back(box);
-    }
+    set_box_payload(robot_.links[link], payload_mass_, Eigen::Vector3d(com[0], com[1], com[2]),
+                    Eigen::Vector3d(size[0], size[1], size[2]));
   }
 
   ActuatorModel::Config ac;
@@ -221,6 +234,31 @@ MobileManipulatorPlant::MobileManipulatorPlant(const Parameters& params) {
                                                            : VelocitySource::kDifference;
   sc.period = period_;
   sensor_ = SensorModel(sc);
+
+  ImuModel::Config ic;
+  ic.period = period_;
+  const double imu_rate = params.real("imu.rate");
+  ic.every_ticks = imu_rate > 0
+                       ? std::max<std::size_t>(
+                             1, static_cast<std::size_t>(std::llround(1.0 / (imu_rate * period_))))
+                       : 1;
+  ic.delay_ticks = static_cast<std::size_t>(params.integer("imu.delay_ticks"));
+  ic.gravity = params.real("gravity");
+  ic.accel_noise_std = params.real("imu.accel_noise_std");
+  ic.gyro_noise_std = params.real("imu.gyro_noise_std");
+  ic.angular_accel_noise_std = params.real("imu.angular_accel_noise_std");
+  for (const char* key : {"imu.accel_bias", "imu.gyro_bias"}) {
+    const auto& v = params.reals(key);
+    if (v.size() != 3)
+      throw ParameterError(key, std::string(key) + ": expected 3 numbers [x, y, z], found " +
+                                    std::to_string(v.size()));
+    auto& bias = std::string(key) == "imu.accel_bias" ? ic.accel_bias : ic.gyro_bias;
+    std::copy(v.begin(), v.end(), bias.begin());
+  }
+  ic.angular_acceleration = params.string("imu.angular_acceleration") == "channel"
+                                ? AngularAcceleration::kChannel
+                                : AngularAcceleration::kDifference;
+  imu_ = ImuModel(ic);
 
   integrator_method_ = params.string("integrator.method");
   accuracy_ = params.real("integrator.accuracy");
@@ -243,20 +281,25 @@ MobileManipulatorPlant::MobileManipulatorPlant(const Parameters& params) {
         1, static_cast<std::size_t>(std::llround(1.0 / (collision_rate * period_))));
   }
 
-  // Trace extras.
-  extra_base_ = info_.extra_names.size();
+  // Measured signals (a controller may read them): the base IMU.
+  extra_imu_ = info_.extra_names.size();
+  for (const char* name : ImuModel::signal_names()) info_.extra_names.emplace_back(name);
+  // Ground truth (traces, objectives, reports; never a controller).
+  truth_base_ = info_.truth_names.size();
   for (const char* name : {"base_x", "base_y", "base_yaw", "base_vx", "base_vy", "base_yaw_rate",
                            "base_ax", "base_ay", "base_yaw_acceleration"}) {
-    info_.extra_names.emplace_back(name);
+    info_.truth_names.emplace_back(name);
   }
-  extra_payload_ = info_.extra_names.size();
-  if (has_payload_) info_.extra_names.emplace_back("payload_mass");
-  extra_clearance_ = info_.extra_names.size();
-  if (collisions_) info_.extra_names.emplace_back("clearance");
-  extra_torque_ = info_.extra_names.size();
-  for (const auto& ch : info_.channels) info_.extra_names.push_back("torque." + ch.name);
-  extra_true_q_ = info_.extra_names.size();
-  for (const auto& ch : info_.channels) info_.extra_names.push_back("q_true." + ch.name);
+  truth_payload_ = info_.truth_names.size();
+  if (has_payload_) info_.truth_names.emplace_back("payload_mass");
+  truth_clearance_ = info_.truth_names.size();
+  if (collisions_) info_.truth_names.emplace_back("clearance");
+  truth_torque_ = info_.truth_names.size();
+  for (const auto& ch : info_.channels) info_.truth_names.push_back("torque." + ch.name);
+  truth_q_ = info_.truth_names.size();
+  for (const auto& ch : info_.channels) info_.truth_names.push_back("q_true." + ch.name);
+  truth_qd_ = info_.truth_names.size();
+  for (const auto& ch : info_.channels) info_.truth_names.push_back("qd_true." + ch.name);
 
   q_true_.assign(n, 0.0);
   qd_true_.assign(n, 0.0);
@@ -274,6 +317,7 @@ void MobileManipulatorPlant::reset(std::uint64_t seed) {
   wall_ = {};
   simulation_->joint_state(q_true_, qd_true_);
   sensor_.reset(seed, q_true_, qd_true_);
+  imu_.reset(seed, scenario_.base.at(0.0));
   clearance_ = 1e300;
   if (collisions_) {
     collisions_->reset();
@@ -320,6 +364,7 @@ StepStatus MobileManipulatorPlant::step(std::span<const double> effort) {
     }
   }
   sensor_.sample(q_true_, qd_true_);
+  imu_.sample(tick_, scenario_.base.at(t1));
   if (collisions_ && tick_ % collision_every_ == 0) {
     check_collisions();
     if (stop_on_contact_ && clearance_ <= 0) {
@@ -334,7 +379,8 @@ StepStatus MobileManipulatorPlant::step(std::span<const double> effort) {
 
 void MobileManipulatorPlant::observe(Observation& out) const {
   const std::size_t n = info_.channels.size();
-  if (out.q.size() != n || out.extras.size() != info_.extra_names.size()) out.resize(info_);
+  if (out.q.size() != n || out.qdd_ref.size() != n || out.extras.size() != info_.extra_names.size())
+    out.resize(info_);
   const double t = static_cast<double>(tick_) * period_;
   out.time = t;
   const auto& q = sensor_.q();
@@ -345,18 +391,31 @@ void MobileManipulatorPlant::observe(Observation& out) const {
     if (reference_mode_ == ReferenceMode::kHold) {
       out.q_ref[c] = scenario_.initial_pose[c];
       out.qd_ref[c] = 0;
+      out.qdd_ref[c] = 0;
     } else {
-      scenario_.joints[c].at(t, out.q_ref[c], out.qd_ref[c]);
+      scenario_.joints[c].at(t, out.q_ref[c], out.qd_ref[c], out.qdd_ref[c]);
     }
-    out.extras[extra_torque_ + c] = actuators_.torque(c, t);
-    out.extras[extra_true_q_ + c] = q_true_[c];
+  }
+  const auto& imu = imu_.measured();
+  std::copy(imu.begin(), imu.end(), out.extras.begin() + static_cast<std::ptrdiff_t>(extra_imu_));
+}
+
+void MobileManipulatorPlant::observe_truth(std::span<double> out) const {
+  if (out.size() != info_.truth_names.size()) return;
+  const std::size_t n = info_.channels.size();
+  const double t = static_cast<double>(tick_) * period_;
+  for (std::size_t c = 0; c < n; ++c) {
+    out[truth_torque_ + c] = actuators_.torque(c, t);
+    out[truth_q_ + c] = q_true_[c];
+    out[truth_qd_ + c] = qd_true_[c];
   }
   const BaseKinematics k = scenario_.base.at(t);
   const double base[] = {k.pose.x, k.pose.y, k.pose.yaw,        k.vx, k.vy, k.yaw_rate,
                          k.ax,     k.ay,     k.yaw_acceleration};
-  std::copy(std::begin(base), std::end(base), out.extras.begin() + extra_base_);
-  if (has_payload()) out.extras[extra_payload_] = payload_mass_;
-  if (collisions_) out.extras[extra_clearance_] = clearance_;
+  std::copy(std::begin(base), std::end(base),
+            out.begin() + static_cast<std::ptrdiff_t>(truth_base_));
+  if (has_payload()) out[truth_payload_] = payload_mass_;
+  if (collisions_) out[truth_clearance_] = clearance_;
 }
 
 nlohmann::json MobileManipulatorPlant::episode_stats() const {

@@ -10,6 +10,7 @@
 
 #include "actuator_model.hpp"
 #include "collision_monitor.hpp"
+#include "imu_model.hpp"
 #include "robot_description.hpp"
 #include "scenario.hpp"
 #include "sensor_model.hpp"
@@ -32,6 +33,7 @@ class MobileManipulatorPlant final : public Plant {
   [[nodiscard]] const PlantInfo& info() const override { return info_; }
   void reset(std::uint64_t seed) override;
   void observe(Observation& out) const override;
+  void observe_truth(std::span<double> out) const override;
   StepStatus step(std::span<const double> effort) override;
   [[nodiscard]] nlohmann::json episode_stats() const override;
 
@@ -66,6 +68,7 @@ class MobileManipulatorPlant final : public Plant {
 
   ActuatorModel actuators_;
   SensorModel sensor_;
+  ImuModel imu_;
   std::unique_ptr<SimbodySimulation> simulation_;
   std::unique_ptr<CollisionMonitor> collisions_;
   std::size_t collision_every_ = 0;  // ticks between checks; 0 = off
@@ -80,8 +83,10 @@ class MobileManipulatorPlant final : public Plant {
   StepStatus failure_{};
   char detail_[160] = {};
   std::chrono::steady_clock::duration wall_{};
-  std::size_t extra_base_ = 0, extra_payload_ = 0, extra_clearance_ = 0, extra_torque_ = 0,
-              extra_true_q_ = 0;
+  // Offsets into PlantInfo::extra_names (measured) and truth_names (ground truth).
+  std::size_t extra_imu_ = 0;
+  std::size_t truth_base_ = 0, truth_payload_ = 0, truth_clearance_ = 0, truth_torque_ = 0,
+              truth_q_ = 0, truth_qd_ = 0;
 };
 
 }  // namespace simtune::mobile_manipulator

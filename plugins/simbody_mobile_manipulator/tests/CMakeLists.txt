@@ -19,3 +19,8 @@ mobile_manipulator_test(test_mm_pendulum physics)
 mobile_manipulator_test(test_mm_scenario physics)
 mobile_manipulator_test(test_mm_urdf physics)
 mobile_manipulator_test(test_mm_plant physics)
+# The controllers' model (libs/robot_model) against the plant's dynamics; its helper writes the
+# plant's equations with Simbody, so it is C++17 (docs/architecture.md, "Simbody and C++20").
+mobile_manipulator_test(test_mm_controller_model physics)
+target_sources(test_mm_controller_model PRIVATE plant_frame_dynamics.cpp)
+set_source_files_properties(plant_frame_dynamics.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")

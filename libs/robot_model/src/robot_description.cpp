@@ -191,6 +191,24 @@ const char* joint_type_name(int type) {
 
 }  // namespace
 
+void set_box_payload(Link& link, double mass, const Eigen::Vector3d& com,
+                     const Eigen::Vector3d& size) {
+  const double x2 = size.x() * size.x(), y2 = size.y() * size.y(), z2 = size.z() * size.z();
+  link.inertial.mass = mass;
+  link.inertial.com = com;
+  link.inertial.inertia_about_com =
+      Eigen::Vector3d(mass * (y2 + z2) / 12, mass * (x2 + z2) / 12, mass * (x2 + y2) / 12)
+          .asDiagonal();
+  link.shapes.clear();
+  if (size.x() > 0 && size.y() > 0 && size.z() > 0) {
+    CollisionShape box;
+    box.kind = CollisionShape::Kind::kBox;
+    box.size = size;
+    box.origin.translation() = com;
+    link.shapes.push_back(box);
+  }
+}
+
 int RobotDescription::find_link(const std::string& link_name) const {
   for (std::size_t i = 0; i < links.size(); ++i) {
     if (links[i].name == link_name) return static_cast<int>(i);

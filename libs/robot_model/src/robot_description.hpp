@@ -54,6 +54,12 @@ struct RobotDescription {
   [[nodiscard]] int find_link(const std::string& link_name) const;  // -1 when absent
 };
 
+// Makes `link` a solid box payload: mass [kg], CoM [m] in the link frame, box edges [m] centred on
+// the CoM (its inertia, and its collision box when every edge is > 0). Shared by the plant and
+// the controllers' model (libs/robot_model/src/robot_model.hpp), so both read a payload alike.
+void set_box_payload(Link& link, double mass, const Eigen::Vector3d& com,
+                     const Eigen::Vector3d& size);
+
 // Reads and checks a URDF. Throws simtune::ParameterError("model", ...) naming the file and, where
 // it applies, the joint and its line (unsupported joint types, missing file, malformed XML).
 RobotDescription load_robot_description(const std::string& path);
