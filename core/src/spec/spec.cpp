@@ -601,11 +601,6 @@ void read_tune_stage(StudyReader& in, const YAML::Node& s, StageSpec& st) {
     r.error(s, path + ".joints", "required key 'joints' is missing");
   else
     st.joints = r.names(s["joints"], path + ".joints");
-  if (st.kind == StageKind::kTune && st.joints.size() > 1)
-    r.error(s["joints"], path + ".joints",
-            "a 'tune' stage tunes one controller on its joints together; for joint-by-joint "
-            "tuning use stage: tune_sequential, for one candidate per joint in one search space "
-            "stage: tune_coupled");
   if (st.kind == StageKind::kTuneCoupled) check_coupled_joints(r, s, path, st.joints);
   read_candidate(r, s, st);
   read_optimizer(r, s, st);

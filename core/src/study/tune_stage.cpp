@@ -452,24 +452,42 @@ TuningCandidate prepare_one_candidate(const TrialFactory& factory, const StageSp
   std::vector<const ParamSpec*> seeded_params;
   for (const auto& p : schema.params())
     if (!p.seeded_by.empty()) seeded_params.push_back(&p);
-  if (stage.seed_from_baseline && tc.channels.size() == 1 && !seeded_params.empty()) {
-    const std::size_t c = tc.channels[0];
-    std::size_t owner = current.members.size();
-    for (std::size_t m = 0; m < current.members.size(); ++m)
-      for (std::size_t ch : current.members[m].channels)
-        if (ch == c) owner = m;
-    if (owner < current.members.size()) {
+  // A candidate over several joints (a `tune` stage with a joint list) gets one gain per joint,
+  // in its joints' order, when every one of them replaces a controller with linear gains; its
+  // seeded_from then lists them per joint, as a coupled stage's does.
+  if (stage.seed_from_baseline && !tc.channels.empty() && !seeded_params.empty()) {
+    std::vector<LinearGains> gains;
+    nlohmann::json seeded = nlohmann::json::object();
+    for (std::size_t c : tc.channels) {
+      std::size_t owner = current.members.size();
+      for (std::size_t m = 0; m < current.members.size(); ++m)
+        for (std::size_t ch : current.members[m].channels)
+          if (ch == c) owner = m;
+      if (owner == current.members.size()) break;
       const ResolvedController& replaced = current.members[owner];
       auto ctrl = factory.registry().create<Controller>(*replaced.record, replaced.params);
       ctrl->bind(info, replaced.channels);
       const ExposesLinearGains* source = ctrl->linear_gains_source();
-      if (auto g = source ? source->linear_gains(info.channels[c].name) : std::nullopt) {
-        for (const ParamSpec* p : seeded_params)
-          tc.base_params.set(p->name, p->seeded_by == "kp"   ? g->kp
-                                      : p->seeded_by == "ki" ? g->ki
-                                                             : g->kd);
-        tc.seeded = {{"kp", g->kp}, {"ki", g->ki}, {"kd", g->kd}, {"from", replaced.record->name}};
+      const auto g = source ? source->linear_gains(info.channels[c].name) : std::nullopt;
+      if (!g) break;
+      gains.push_back(*g);
+      seeded[info.channels[c].name] = {
+          {"kp", g->kp}, {"ki", g->ki}, {"kd", g->kd}, {"from", replaced.record->name}};
+    }
+    if (gains.size() == tc.channels.size()) {
+      for (const ParamSpec* p : seeded_params) {
+        const auto pick = [&](const LinearGains& g) {
+          return p->seeded_by == "kp" ? g.kp : p->seeded_by == "ki" ? g.ki : g.kd;
+        };
+        if (gains.size() == 1) {
+          tc.base_params.set(p->name, pick(gains[0]));
+        } else {
+          std::vector<double> per_joint;
+          for (const auto& g : gains) per_joint.push_back(pick(g));
+          tc.base_params.set(p->name, per_joint);
+        }
       }
+      tc.seeded = gains.size() == 1 ? seeded.begin().value() : seeded;
     }
   }
   tc.dims = search_dimensions(stage, "");

@@ -82,20 +82,33 @@ struct RobotModel::Impl {
   // base's own speed does not enter: this is the arm's dynamics in the moving base frame.
   void solve(const double* q, const double* qd, const double* qdd, const BaseMotion* base,
              bool with_gravity, double* out) {
-    SimTK::Vector& Q = state.updQ();
-    SimTK::Vector& U = state.updU();
+    // Writing Q (or U) invalidates Simbody's Position (or Velocity) stage even for equal values,
+    // so they are written only when they change: successive calls at one configuration (gravity,
+    // then the base terms, of one tick) realise the positions once.
     const int bq = model.base_q_index(), bu = model.base_u_index();
-    Q[bq] = Q[bq + 1] = Q[bq + 2] = 0;
-    U[bu] = base ? base->yaw_rate : 0.0;
-    U[bu + 1] = U[bu + 2] = 0;
+    const double yaw_rate = base ? base->yaw_rate : 0.0;
+    bool q_changed = !loaded;
+    bool u_changed = !loaded || state.getU()[bu] != yaw_rate;
+    for (std::size_t c = 0; c < n; ++c) {
+      q_changed = q_changed || state.getQ()[model.q_index(c)] != q[c];
+      u_changed = u_changed || state.getU()[model.u_index(c)] != (qd ? qd[c] : 0.0);
+    }
+    if (q_changed) {
+      SimTK::Vector& Q = state.updQ();
+      Q[bq] = Q[bq + 1] = Q[bq + 2] = 0;
+      for (std::size_t c = 0; c < n; ++c) Q[model.q_index(c)] = q[c];
+    }
+    if (u_changed) {
+      SimTK::Vector& U = state.updU();
+      U[bu] = yaw_rate;
+      U[bu + 1] = U[bu + 2] = 0;
+      for (std::size_t c = 0; c < n; ++c) U[model.u_index(c)] = qd ? qd[c] : 0.0;
+    }
+    loaded = true;
     udot[bu] = base ? base->yaw_acceleration : 0.0;
     udot[bu + 1] = base ? base->ax : 0.0;
     udot[bu + 2] = base ? base->ay : 0.0;
-    for (std::size_t c = 0; c < n; ++c) {
-      Q[model.q_index(c)] = q[c];
-      U[model.u_index(c)] = qd ? qd[c] : 0.0;
-      udot[model.u_index(c)] = qdd ? qdd[c] : 0.0;
-    }
+    for (std::size_t c = 0; c < n; ++c) udot[model.u_index(c)] = qdd ? qdd[c] : 0.0;
     model.system().realize(state, SimTK::Stage::Velocity);
     if (with_gravity) {
       model.matter().calcResidualForceIgnoringConstraints(
@@ -118,6 +131,8 @@ struct RobotModel::Impl {
   SimTK::Matrix mass;
   SimTK::Vector_<SimTK::SpatialVec> no_body_forces;
   std::vector<double> scratch;
+  bool loaded = false;  // the state holds the last call's q and u
+  SimTK::Array_<SimTK::SpatialInertia, SimTK::MobilizedBodyIndex> composite;
 };
 
 RobotModel::RobotModel(const ModelBelief& belief) : impl_(std::make_unique<Impl>(belief)) {}
@@ -129,11 +144,8 @@ const std::vector<double>& RobotModel::rotor_inertia() const { return impl_->rot
 
 void RobotModel::mass_matrix(const double* q, double* out, bool with_rotor) {
   Impl& m = *impl_;
-  SimTK::Vector& Q = m.state.updQ();
-  const int bq = m.model.base_q_index();
-  Q[bq] = Q[bq + 1] = Q[bq + 2] = 0;
-  for (std::size_t c = 0; c < m.n; ++c) Q[m.model.q_index(c)] = q[c];
-  m.model.system().realize(m.state, SimTK::Stage::Position);
+  // Through solve(), which loads q only when it changed (the velocities it sets do not enter M).
+  m.solve(q, nullptr, nullptr, nullptr, false, m.scratch.data());
   m.model.matter().calcM(m.state, m.mass);
   for (std::size_t r = 0; r < m.n; ++r) {
     for (std::size_t c = 0; c < m.n; ++c) {
@@ -158,6 +170,37 @@ void RobotModel::base_torques(const double* q, const double* qd, const BaseMotio
   m.solve(q, qd, nullptr, &base, false, out);
   m.solve(q, qd, nullptr, nullptr, false, m.scratch.data());
   for (std::size_t j = 0; j < m.n; ++j) out[j] -= m.scratch[j];
+}
+
+void RobotModel::gravity_and_base_torques(const double* q, const double* qd, const BaseMotion& base,
+                                          double* gravity_out, double* base_out) {
+  Impl& m = *impl_;
+  // c at (q, q') on a base at rest, then c + g at the same state (no new realisation: only the
+  // applied forces differ), then c + g + b with the base's motion (one more velocity stage when
+  // the base turns): g = (c + g) - c, b = (c + g + b) - (c + g).
+  m.solve(q, qd, nullptr, nullptr, false, m.scratch.data());
+  m.solve(q, qd, nullptr, nullptr, true, gravity_out);
+  m.solve(q, qd, nullptr, &base, true, base_out);
+  for (std::size_t j = 0; j < m.n; ++j) {
+    base_out[j] -= gravity_out[j];
+    gravity_out[j] -= m.scratch[j];
+  }
+}
+
+void RobotModel::mass_matrix_diagonal(const double* q, double* out, bool with_rotor) {
+  Impl& m = *impl_;
+  m.solve(q, nullptr, nullptr, nullptr, false, m.scratch.data());
+  // M_kk = H_k' R_k H_k: R_k the composite spatial inertia of joint k's body and everything
+  // outboard of it (about that body's origin, in Ground), H_k the joint's hinge column there (the
+  // composite-rigid-body method's diagonal; one pass instead of calcM's one per mobility).
+  m.model.matter().calcCompositeBodyInertias(m.state, m.composite);
+  for (std::size_t k = 0; k < m.n; ++k) {
+    const SimTK::MobilizedBody& b = m.model.joint_body(k);
+    const SimTK::SpatialVec h = b.getHCol(m.state, SimTK::MobilizerUIndex(0));
+    const SimTK::SpatialVec momentum = m.composite[b.getMobilizedBodyIndex()] * h;
+    out[k] = SimTK::dot(h[0], momentum[0]) + SimTK::dot(h[1], momentum[1]) +
+             (with_rotor ? m.rotor[k] : 0.0);
+  }
 }
 
 void RobotModel::friction(const double* qd, double* out) const {

@@ -62,7 +62,7 @@ void DobPid::bind(const PlantInfo& info, std::span<const std::size_t> channels) 
   for (auto* v : {&w_, &previous_u_, &estimate_, &inertia_, &pid_, &u_, &error_}) v->assign(n, 0.0);
   const std::size_t m = model_ ? model_->dof() : 0;
   q_.assign(m, 0.0);
-  mass_.assign(m * m, 0.0);
+  mass_.assign(m, 0.0);
 }
 
 void DobPid::reset() {
@@ -76,11 +76,8 @@ void DobPid::update(const Observation& obs, std::span<double> effort) {
   if (model_) {
     const std::size_t m = model_->dof();
     for (std::size_t k = 0; k < m; ++k) q_[k] = obs.q[map_.channel_of_joint[k]];
-    model_->mass_matrix(q_.data(), mass_.data());
-    for (std::size_t j = 0; j < channels_.size(); ++j) {
-      const std::size_t k = map_.joint_of_owned[j];
-      inertia_[j] = mass_[k * m + k];
-    }
+    model_->mass_matrix_diagonal(q_.data(), mass_.data());
+    for (std::size_t j = 0; j < channels_.size(); ++j) inertia_[j] = mass_[map_.joint_of_owned[j]];
   } else {
     inertia_ = given_inertia_;
   }

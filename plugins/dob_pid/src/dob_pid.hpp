@@ -45,7 +45,7 @@ class DobPid final : public Controller, public ExposesLinearGains {
   std::vector<pid_law::PidLaw> laws_;
   std::vector<double> bandwidth_, alpha_, given_inertia_, limit_;  // per owned joint
   std::vector<double> w_, previous_u_, estimate_, inertia_, pid_, u_, error_;
-  std::vector<double> q_, mass_;  // model joints; mass matrix
+  std::vector<double> q_, mass_;  // per model joint: q, the diagonal of M + I_r
   bool first_ = true;
 };
 

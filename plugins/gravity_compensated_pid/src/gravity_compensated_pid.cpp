@@ -54,8 +54,12 @@ void GravityCompensatedPid::update(const Observation& obs, std::span<double> eff
     q_[k] = obs.q[map_.channel_of_joint[k]];
     qd_[k] = obs.qd[map_.channel_of_joint[k]];
   }
-  model_->gravity(q_.data(), gravity_.data());
-  if (base_feed_forward_) model_->base_torques(q_.data(), qd_.data(), imu_.read(obs), base_.data());
+  if (base_feed_forward_) {
+    model_->gravity_and_base_torques(q_.data(), qd_.data(), imu_.read(obs), gravity_.data(),
+                                     base_.data());
+  } else {
+    model_->gravity(q_.data(), gravity_.data());
+  }
   for (std::size_t j = 0; j < channels_.size(); ++j) {
     const std::size_t c = channels_[j], k = map_.joint_of_owned[j];
     const pid_law::ChannelSignals signals{obs.q[c], obs.qd[c], obs.q_ref[c], obs.qd_ref[c]};

@@ -49,6 +49,10 @@ Schema MobileManipulatorPlant::schema() {
               "payload box edges, centred on the CoM: inertia (solid box) and collision shape")
       .with_unit("m")
       .with_bounds(0.0, 2.0);
+  s.real("link_mass_scale", 1.0,
+         "multiplies the mass and inertia of every link except the payload link (to test a "
+         "controller's model against a heavier or lighter robot)")
+      .with_bounds(0.01, 100.0);
   s.real("control_rate", 1000.0, "control rate: step() advances 1/control_rate with ZOH effort")
       .with_unit("Hz")
       .with_bounds(1.0, 1e5);
@@ -181,6 +185,16 @@ MobileManipulatorPlant::MobileManipulatorPlant(const Parameters& params) {
   info_.events = scenario_.events;
   reference_mode_ =
       params.string("reference_mode") == "hold" ? ReferenceMode::kHold : ReferenceMode::kScenario;
+
+  // Link masses scaled (the payload link keeps its own mass, set below).
+  const double mass_scale = params.real("link_mass_scale");
+  const int payload_index =
+      params.string("payload.link").empty() ? -1 : robot_.find_link(params.string("payload.link"));
+  for (std::size_t l = 0; l < robot_.links.size(); ++l) {
+    if (static_cast<int>(l) == payload_index) continue;
+    robot_.links[l].inertial.mass *= mass_scale;
+    robot_.links[l].inertial.inertia_about_com *= mass_scale;
+  }
 
   // Payload: replace the payload link's inertial and collision box.
   const std::string& payload_link = params.string("payload.link");

@@ -76,6 +76,11 @@ TEST(ControllerModel, EqualsThePlantsDynamicsTo1e9At50States) {
     model.mass_matrix(q.data(), m.data());
     worst_m = std::max(worst_m, largest(m, m_plant));
 
+    std::vector<double> diagonal(6);
+    model.mass_matrix_diagonal(q.data(), diagonal.data());
+    for (std::size_t c = 0; c < 6; ++c)
+      worst_m = std::max(worst_m, std::abs(diagonal[c] - m_plant[c * 6 + c]));
+
     const auto g_plant = plant.simulation().holding_torques(q);
     std::vector<double> g(6);
     model.gravity(q.data(), g.data());
@@ -104,6 +109,11 @@ TEST(ControllerModel, EqualsThePlantsDynamicsTo1e9At50States) {
     model.inverse_dynamics(q.data(), qd.data(), qdd.data(), robot_model::BaseMotion{},
                            at_rest.data());
     largest_base_effect = std::max(largest_base_effect, largest(tau, at_rest));
+    // g and b in one call equal gravity() and base_torques().
+    std::vector<double> g2(6), b2(6), b(6);
+    model.gravity_and_base_torques(q.data(), qd.data(), imu, g2.data(), b2.data());
+    model.base_torques(q.data(), qd.data(), imu, b.data());
+    worst_g = std::max({worst_g, largest(g2, g_plant), largest(b2, b)});
   }
   EXPECT_LT(worst_m, 1e-9);
   EXPECT_LT(worst_g, 1e-9);

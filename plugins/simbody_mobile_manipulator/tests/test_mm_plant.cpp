@@ -111,8 +111,30 @@ TEST(MobileManipulatorPlant, ChannelsEventsAndObservationLayout) {
   plant.reset(7);
   plant.observe(obs);
   ASSERT_EQ(obs.extras.size(), info.extra_names.size());
-  EXPECT_EQ(obs.extras[extra_index(info, "payload_mass")], 3.5);
-  EXPECT_GT(obs.extras[extra_index(info, "clearance")], 0.0);
+  // Controllers see the IMU only; the payload, the clearance, the true angles, the drive torques
+  // and the base's world state are ground truth.
+  for (const auto& name : info.extra_names) EXPECT_EQ(name.rfind("imu.", 0), 0u) << name;
+  for (const char* truth : {"payload_mass", "clearance", "q_true.elbow", "qd_true.elbow",
+                            "torque.elbow", "base_x", "base_ax"}) {
+    EXPECT_EQ(std::find(info.extra_names.begin(), info.extra_names.end(), truth),
+              info.extra_names.end())
+        << truth;
+  }
+  std::vector<double> truth(info.truth_names.size());
+  plant.observe_truth(truth);
+  const auto truth_index = [&](const std::string& name) {
+    return static_cast<std::size_t>(
+        std::find(info.truth_names.begin(), info.truth_names.end(), name) -
+        info.truth_names.begin());
+  };
+  EXPECT_EQ(truth.at(truth_index("payload_mass")), 3.5);
+  EXPECT_GT(truth.at(truth_index("clearance")), 0.0);
+  EXPECT_EQ(truth.at(truth_index("q_true.elbow")), plant.true_positions()[2]);
+  // A resting IMU reads +g on z and nothing else.
+  EXPECT_DOUBLE_EQ(obs.extras[extra_index(info, "imu.accel_z")], 9.80665);
+  EXPECT_EQ(obs.extras[extra_index(info, "imu.accel_x")], 0.0);
+  EXPECT_EQ(obs.extras[extra_index(info, "imu.gyro_z")], 0.0);
+  ASSERT_EQ(obs.qdd_ref.size(), 6u);
   // At t = 0 the reference is the initial pose and the measurement is that pose, quantised.
   for (std::size_t c = 0; c < 6; ++c) {
     EXPECT_EQ(obs.q_ref[c], plant.scenario().initial_pose[c]);
@@ -354,6 +376,60 @@ TEST(CollisionMonitor, ShapesFclCannotMeasureAreInContactNotAnError) {
   EXPECT_EQ(monitor.first_contact_a(), "root");
   EXPECT_EQ(monitor.first_contact_b(), "tip");
   EXPECT_DOUBLE_EQ(monitor.first_contact_time(), 0.5);
+}
+
+}  // namespace
+}  // namespace simtune::mobile_manipulator
+
+namespace simtune::mobile_manipulator {
+namespace {
+
+// The base IMU measures the base origin's acceleration in the base frame (x along the heading),
+// the yaw rate and the yaw acceleration of the scenario's base, delayed by imu.delay_ticks, plus
+// its bias; the reference acceleration is the move profile's second derivative.
+TEST(MobileManipulatorPlant, ImuMeasuresTheBaseMotionInTheBaseFrameWithItsDelayAndBias) {
+  MobileManipulatorPlant plant(
+      ur5_parameters(testing::model_path("scenarios/grab_and_go.yaml"),
+                     {{"imu.delay_ticks", std::int64_t{2}},
+                      {"imu.accel_bias", std::vector<double>{0.1, 0.0, 0.0}},
+                      {"imu.angular_acceleration", std::string("channel")}}));
+  const PlantInfo& info = plant.info();
+  plant.reset(3);
+  Observation obs;
+  const std::vector<double> hold(6, 0.0);
+  double worst_accel = 0, worst_yaw = 0, worst_qdd = 0, largest_accel = 0, largest_qdd = 0;
+  for (int k = 0; k < 14000; ++k) {  // through the start, the stop (9 s) and the turn (11 s)
+    plant.observe(obs);
+    const double t = obs.time;
+    if (k >= 2) {
+      const BaseKinematics b = plant.scenario().base.at(t - 0.002);
+      const double c = std::cos(b.pose.yaw), s = std::sin(b.pose.yaw);
+      const double ax = c * b.ax + s * b.ay, ay = -s * b.ax + c * b.ay;
+      worst_accel =
+          std::max({worst_accel, std::abs(obs.extras[extra_index(info, "imu.accel_x")] - 0.1 - ax),
+                    std::abs(obs.extras[extra_index(info, "imu.accel_y")] - ay)});
+      worst_yaw = std::max(
+          {worst_yaw, std::abs(obs.extras[extra_index(info, "imu.gyro_z")] - b.yaw_rate),
+           std::abs(obs.extras[extra_index(info, "imu.angular_accel_z")] - b.yaw_acceleration)});
+      largest_accel = std::max(largest_accel, std::abs(ax));
+    }
+    // qdd_ref is the derivative of qd_ref (central difference of the move profile).
+    double p0 = 0, v0 = 0, p1 = 0, v1 = 0;
+    plant.scenario().joints[2].at(t - 1e-6, p0, v0);
+    plant.scenario().joints[2].at(t + 1e-6, p1, v1);
+    worst_qdd = std::max(worst_qdd, std::abs(obs.qdd_ref[2] - (v1 - v0) / 2e-6));
+    largest_qdd = std::max(largest_qdd, std::abs(obs.qdd_ref[2]));
+    // Effort: hold the arm loosely; the IMU does not depend on the arm.
+    std::vector<double> effort(6);
+    for (std::size_t j = 0; j < 6; ++j)
+      effort[j] = 300.0 * (obs.q_ref[j] - obs.q[j]) - 20 * obs.qd[j];
+    if (!plant.step(effort).ok()) break;
+  }
+  EXPECT_LT(worst_accel, 1e-12);
+  EXPECT_LT(worst_yaw, 1e-12);
+  EXPECT_GT(largest_accel, 1.0);  // the stop is in the window
+  EXPECT_LT(worst_qdd, 1e-3);
+  EXPECT_GT(largest_qdd, 0.1);
 }
 
 }  // namespace
