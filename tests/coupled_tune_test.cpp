@@ -322,3 +322,35 @@ study:
 
 }  // namespace
 }  // namespace simtune
+
+namespace simtune {
+namespace {
+
+// A `tune` stage over several joints puts one candidate over all of them; a seeded list
+// parameter gets each joint's gain from the controller it replaces, in the order of `joints`.
+// nonlinear_pid with relative gains at 1 and its nonlinearity off is then P control with the
+// baseline's gains (1 on a, 3 on b), so the first trial costs what the baseline does.
+TEST(MultiJointTune, OneCandidateOverSeveralJointsIsSeededPerJoint) {
+  testing::TempDir out;
+  const auto s = run_study(integrators_spec(R"(  - stage: tune
+    from: baseline
+    joints: [a, b]
+    candidate: {plugin: nonlinear_pid, relative: true, kp_min: 1.0, kp_max: 2.0, kd_max: 0.0,
+                tau_p: 0.0, tau_d: 0.0, search: {kp_min: [0.5, 2.0]}}
+    optimizer: {plugin: test.random, evaluations: 3}
+)"),
+                           out.path() / "run", 1);
+  const auto& group = s["stages"][0]["joints"][0];
+  EXPECT_EQ(group["joint"], "a+b");
+  EXPECT_DOUBLE_EQ(group["seeded_from"]["a"]["kp"].get<double>(), 1.0) << group.dump();
+  EXPECT_DOUBLE_EQ(group["seeded_from"]["b"]["kp"].get<double>(), 3.0) << group.dump();
+  EXPECT_NEAR(group["history"][0].get<double>(), s["compare"]["baseline"]["cost"].get<double>(),
+              1e-9 * s["compare"]["baseline"]["cost"].get<double>());
+  ASSERT_EQ(s["sets"]["tuned"].size(), 1u) << s["sets"]["tuned"].dump();
+  const auto& member = s["sets"]["tuned"][0];
+  EXPECT_EQ(member["joints"], nlohmann::json::array({"a", "b"}));
+  EXPECT_EQ(member["parameters"]["init.kp"], nlohmann::json::array({1.0, 3.0}));
+}
+
+}  // namespace
+}  // namespace simtune

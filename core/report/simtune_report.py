@@ -983,6 +983,114 @@ def figure_lines(figures, name):
     return []
 
 
+def leaderboard_stages(summary):
+    """The compare stages on cases, in order; a run with two or more gets a leaderboard."""
+    return [st for st in summary.get("stages") or [] if isinstance(st, dict)
+            and st.get("stage") == "compare" and isinstance(st.get("cases"), dict)]
+
+
+def episode_figures(result):
+    """J, IAE, the worst joint's peak error after events, the RMS over joints of each joint's RMS
+    effort and the worst joint's fraction of the episode at its torque limit, from one compare
+    result (the standard metrics of simtune/metrics.hpp)."""
+    metrics = result.get("metrics") or {} if isinstance(result, dict) else {}
+
+    def per_joint(prefix):
+        return [v for k, v in metrics.items() if k.startswith(prefix + ".")
+                and k.count(".") == 1 and isinstance(v, (int, float))]
+    peaks, rms, saturated = (per_joint("peak_error_after_events"), per_joint("rms_effort"),
+                             per_joint("saturated_fraction"))
+    return [result.get("cost") if isinstance(result, dict) else None, metrics.get("iae"),
+            max(peaks) if peaks else None,
+            math.sqrt(sum(v * v for v in rms) / len(rms)) if rms else None,
+            max(saturated) if saturated else None]
+
+
+def leaderboard_columns(stages):
+    """One (label, table rows by set) per compare stage and role."""
+    columns = []
+    for st in stages:
+        cases = st["cases"]
+        names = cases.get("names") or {}
+        for role, table in (cases.get("tables") or {}).items():
+            if not isinstance(table, list):
+                continue
+            count = len(names.get(role) or [])
+            label = f"stage {st.get('index', '?')} {ROLE_TITLES.get(role, role).lower()}" + \
+                (f" ({count})" if count else "")
+            columns.append((label, {r.get("controller_set"): r for r in table
+                                    if isinstance(r, dict)}))
+    return columns
+
+
+def leaderboard_section(summary):
+    """One table of every set: the episode of the first compare stage on cases (J, IAE, peak error
+    after base events, RMS effort, time at the torque limit), and for each compare stage's role
+    the mean J and the wins / losses against the stage's baseline, case by case; ranked by the
+    episode's J."""
+    stages = leaderboard_stages(summary)
+    if len(stages) < 2:
+        return []
+    first = stages[0]
+    results = first.get("results") or {}
+    sets = list(first.get("controllers") or results.keys())
+    columns = leaderboard_columns(stages)
+    baseline = first["cases"].get("baseline", sets[0] if sets else "?")
+    ranked = sorted(sets, key=lambda n: (not isinstance(episode_figures(results.get(n))[0],
+                                                        (int, float)),
+                                         episode_figures(results.get(n))[0] or 0))
+    rows = []
+    for rank, name in enumerate(ranked, 1):
+        figures = episode_figures(results.get(name))
+        row = [rank, name] + figures[:4] + \
+            [None if figures[4] is None else f"{100 * figures[4]:.2f} %"]
+        for _, table in columns:
+            r = table.get(name) or {}
+            wl = "" if "wins" not in r else f" ({r.get('wins')}/{r.get('losses')})"
+            failed = f", {r.get('failures')} failed" if r.get("failures") else ""
+            row.append(f"{fmt(r.get('cost_mean'))}{wl}{failed}" if r else "")
+        rows.append(row)
+    header = ["rank", "set", "J (episode)", "IAE", "peak error after events [rad]",
+              "RMS effort [N·m]", "time at torque limit"] + \
+        [f"J mean, {label} (wins/losses vs {baseline})" for label, _ in columns]
+    return ["## Leaderboard", "",
+            "Every set on the spec's episode (first compare stage on cases) and the mean J of "
+            "each compare stage's cases, with the cases won and lost against "
+            f"{md_text(baseline)} on the same episode; ranked by the episode's J.", "",
+            md_table(header, rows), ""]
+
+
+def plot_leaderboard(figures, summary):
+    """Mean J per set and compare stage/role, relative to the baseline's."""
+    plt = figures.plt
+    stages = leaderboard_stages(summary)
+    columns = leaderboard_columns(stages)
+    if not columns:
+        return
+    baseline = stages[0]["cases"].get("baseline")
+    sets = list(stages[0].get("controllers") or [])
+    fig, ax = plt.subplots(figsize=(max(8, 0.9 * len(sets) + 3), 5))
+    width = 0.8 / len(columns)
+    for c, (label, table) in enumerate(columns):
+        reference = (table.get(baseline) or {}).get("cost_mean")
+        values = []
+        for name in sets:
+            v = (table.get(name) or {}).get("cost_mean")
+            values.append(v / reference if isinstance(v, (int, float)) and reference else math.nan)
+        ax.bar([i + (c - (len(columns) - 1) / 2) * width for i in range(len(sets))], values,
+               width, label=label, color=f"C{c % 10}")
+    ax.axhline(1.0, color="black", linewidth=0.8)
+    ax.set_yscale("log")
+    ax.set_xticks(range(len(sets)), sets, rotation=35, ha="right", fontsize=8)
+    ax.set_ylabel(f"mean J / mean J of {baseline}")
+    ax.set_title("Leaderboard: mean J per suite, relative to the baseline", fontsize=11)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    figures.save(fig, "leaderboard",
+                 "mean J of every set on each compare stage's cases (role), divided by the "
+                 "baseline's; below 1 is better (log scale)")
+
+
 def write_report(run_dir, summary, trials, traces, trace_problems, figures, notes):
     kind = summary.get("kind", "run")
     joints = plotted_joints(traces, summary) if traces else tuned_joints(summary)
@@ -1024,6 +1132,8 @@ def write_report(run_dir, summary, trials, traces, trace_problems, figures, note
         if runs:
             lines += [tuning_table(runs), ""] + figure_lines(figures, "cost_vs_iteration")
 
+        lines += leaderboard_section(summary)
+        lines += figure_lines(figures, "leaderboard")
         lines += ["## Comparison", ""]
         compare = summary.get("compare") or {}
         if compare:
@@ -1119,6 +1229,8 @@ def main(argv=None):
         if any(isinstance(st, dict) and st.get("stage") == "compare"
                and isinstance(st.get("cases"), dict) for st in summary.get("stages") or []):
             draw("case costs", plot_case_costs, summary.get("stages") or [])
+        if len(leaderboard_stages(summary)) >= 2:
+            draw("leaderboard", plot_leaderboard, summary)
         traces, trace_problems = load_compare_traces(run_dir, summary)
         joints = plotted_joints(traces, summary)
         if traces and joints:

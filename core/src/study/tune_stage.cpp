@@ -481,6 +481,8 @@ TuningCandidate prepare_one_candidate(const TrialFactory& factory, const StageSp
         };
         if (gains.size() == 1) {
           tc.base_params.set(p->name, pick(gains[0]));
+        } else if (p->type != ParamType::kRealList) {
+          continue;  // one number cannot hold a gain per joint: left as the candidate gives it
         } else {
           std::vector<double> per_joint;
           for (const auto& g : gains) per_joint.push_back(pick(g));

@@ -1,0 +1,73 @@
+# Ablation of the study (bench/specs/paper.yaml): is it the nonlinearity or the tuning? The paper's
+# procedure exactly (classic ZN, then per joint 20 GP-EI evaluations on the joint's J over the
+# grab-and-go manoeuvre, each joint from the previous best), once with the paper's nonlinear PID
+# and once with the same law's nonlinearity switched off (tau_p = tau_d = 0: Kp = kp_min and
+# Kd = kd_max, a linear PID with Ki from ZN, which is `pid` bit for bit: docs/controllers.md,
+# section 3), the same seeding (multiples of the joint's ZN gains), cost, optimiser and budget.
+# docs/reproduction.md, section 9.
+spec_version: 1
+name: paper-linear-pid-ablation
+description: The paper's NLPID against a linear PID tuned by the same GP-EI budget, seeding and cost
+seed: 7
+plant:
+  plugin: simbody.mobile_manipulator
+  model: ../../models/robots/mir100_ur5_bh282.urdf
+  scenario: ../../models/scenarios/grab_and_go.yaml
+  payload: {mass: 3.5}
+  control_rate: 1000
+  integrator: {method: rk4, substeps: 1}
+  actuator: {effort_limit: [150, 150, 150, 28, 28, 28], lag: 0.003}
+  sensor: {delay_ticks: 1}
+controllers:
+  baseline:
+    - plugin: pid
+      joints: all
+      # P-only trials of 1.5 s each, bracketing + regula falsi on Kp until the oscillation
+      # neither grows nor decays (docs/controllers.md, section 4).
+      tuning: {method: ziegler_nichols, experiment: ultimate_gain, rule: classic, max_duration: 1.5}
+      # ZN's Ki (1e5..1e6 N*m/(rad*s) here) winds up while a joint sits at its torque limit and
+      # spins the wrist off its range within 1.3 s; conditional integration prevents that.
+      antiwindup: {method: clamping}
+objective: {plugin: quadratic_cost, p: 1.0, q: 0.5, samples: 246}
+episode: {max_saturation_time: 2.0, trial_timeout: 300}
+study:
+  - {stage: calibrate, controllers: [baseline]}
+  - stage: tune_sequential
+    from: baseline
+    as: tuned
+    joints: [shoulder_pan, shoulder_lift, elbow]
+    cost_on: tuned_joints
+    candidate:
+      plugin: nonlinear_pid
+      relative: true          # kp_min, kp_max, kd_max are multiples of the joint's ZN kp, kd
+      antiwindup: {method: clamping}
+      kp_min: 1.0
+      kp_max: 1.0
+      kd_max: 1.0
+      search:
+        kp_min: [0.2, 1.0]
+        kp_max: [1.0, 3.0]
+        tau_p: [0.5, 50.0, log]
+        kd_max: [0.5, 3.0]
+        tau_d: [0.5, 50.0, log]
+    # The study: GP with a squared-exponential kernel (ARD), expected improvement, 20 evaluations.
+    optimizer: {plugin: gp_ei, kernel: se_ard, evaluations: 20}
+  - stage: tune_sequential
+    from: baseline
+    as: linear_bo
+    joints: [shoulder_pan, shoulder_lift, elbow]
+    cost_on: tuned_joints
+    candidate:
+      plugin: nonlinear_pid
+      relative: true
+      antiwindup: {method: clamping}
+      kp_min: 1.0
+      kp_max: 3.0             # unused with tau_p = 0; at the top of kp_min's range
+      kd_max: 1.0
+      tau_p: 0.0              # Kp(e) = kp_min
+      tau_d: 0.0              # Kd(e) = kd_max
+      search:
+        kp_min: [0.2, 3.0]
+        kd_max: [0.5, 3.0]
+    optimizer: {plugin: gp_ei, kernel: se_ard, evaluations: 20}
+  - {stage: compare, controllers: [baseline, tuned, linear_bo]}
