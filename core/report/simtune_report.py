@@ -1012,7 +1012,10 @@ def leaderboard_columns(stages):
     for st in stages:
         cases = st["cases"]
         names = cases.get("names") or {}
-        for role, table in (cases.get("tables") or {}).items():
+        tables = cases.get("tables") or {}
+        for role in [r for r in ROLE_TITLES if r in tables] + \
+                [r for r in tables if r not in ROLE_TITLES]:
+            table = tables[role]
             if not isinstance(table, list):
                 continue
             count = len(names.get(role) or [])
@@ -1081,6 +1084,9 @@ def plot_leaderboard(figures, summary):
                width, label=label, color=f"C{c % 10}")
     ax.axhline(1.0, color="black", linewidth=0.8)
     ax.set_yscale("log")
+    ticks = [t for t in (0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0) if ax.get_ylim()[0] <= t <= ax.get_ylim()[1]]
+    ax.set_yticks(ticks, [f"{t:g}" for t in ticks])
+    ax.minorticks_off()
     ax.set_xticks(range(len(sets)), sets, rotation=35, ha="right", fontsize=8)
     ax.set_ylabel(f"mean J / mean J of {baseline}")
     ax.set_title("Leaderboard: mean J per suite, relative to the baseline", fontsize=11)

@@ -505,6 +505,55 @@ class CaseRoles(unittest.TestCase):
         self.assertEqual(drawn, [(0.5, 1.5)])  # one grey band, around the held-out case only
 
 
+class Leaderboard(unittest.TestCase):
+    """A run with two or more compare stages on cases gets one leaderboard: every set's episode
+    figures from the first such stage's results and each stage's mean J with wins / losses,
+    ranked by the episode's J (issue 25)."""
+
+    @staticmethod
+    def summary():
+        def stage(index, role, means, wins):
+            table = [{"controller_set": s, "episodes": 2, "failures": 0, "cost_mean": means[s]}
+                     for s in ("zn", "ct")]
+            table[1].update({"wins": wins, "losses": 2 - wins, "ties": 0})
+            results = {"zn": {"cost": 9.0, "metrics": {
+                           "iae": 2.0, "peak_error_after_events.a": 0.1,
+                           "peak_error_after_events.b": 0.3, "rms_effort.a": 3.0,
+                           "rms_effort.b": 4.0, "saturated_fraction.a": 0.25,
+                           "saturated_fraction.b": 0.5}},
+                       "ct": {"cost": 4.0, "metrics": {
+                           "iae": 1.0, "peak_error_after_events.a": 0.01,
+                           "rms_effort.a": 2.0, "saturated_fraction.a": 0.0}}}
+            return {"stage": "compare", "index": index, "controllers": ["zn", "ct"],
+                    "results": results,
+                    "cases": {"baseline": "zn", "names": {role: ["x", "y"]},
+                              "tables": {role: table}, "results": []}}
+        return {"stages": [stage(1, "held_out", {"zn": 10.0, "ct": 5.0}, 2),
+                           stage(2, "cases", {"zn": 20.0, "ct": 30.0}, 0)]}
+
+    def test_table_ranks_by_episode_j_with_each_suites_mean_and_wins(self):
+        m = report_module()
+        text = "\n".join(m.leaderboard_section(self.summary()))
+        self.assertIn("## Leaderboard", text)
+        rows = [line for line in text.splitlines() if line.startswith("| 1 ") or
+                line.startswith("| 2 ")]
+        self.assertEqual(len(rows), 2, text)
+        self.assertTrue(rows[0].startswith("| 1 | ct |"), rows[0])
+        # RMS effort over joints: sqrt((9 + 16) / 2); worst peak 0.3; worst saturation 50 %.
+        self.assertIn(f"{m.fmt(math.sqrt(12.5))}", rows[1])
+        self.assertIn("| 0.3 |", rows[1])
+        self.assertIn("50.00 %", rows[1])
+        self.assertIn("5 (2/0)", rows[0])
+        self.assertIn("30 (0/2)", rows[0])
+        self.assertIn("stage 1 held-out cases (2)", text)
+
+    def test_one_compare_stage_on_cases_gets_no_leaderboard(self):
+        m = report_module()
+        summary = self.summary()
+        summary["stages"] = summary["stages"][:1]
+        self.assertEqual(m.leaderboard_section(summary), [])
+
+
 class JointsAndBaselineFromTheSummary(unittest.TestCase):
     """The plotted joints are the ones the run tuned and the baseline is the compare stage's
     first set (a bench's declared one): nothing of the paper's study is assumed."""
