@@ -36,6 +36,7 @@ class MobileManipulatorPlant final : public Plant {
   void observe_truth(std::span<double> out) const override;
   StepStatus step(std::span<const double> effort) override;
   [[nodiscard]] nlohmann::json episode_stats() const override;
+  bool refine_numerics(int factor) override;
 
   // For tests and benchmarks: the model behind the plant.
   [[nodiscard]] const RobotDescription& robot() const { return robot_; }
