@@ -172,19 +172,15 @@ void RobotModel::base_torques(const double* q, const double* qd, const BaseMotio
   for (std::size_t j = 0; j < m.n; ++j) out[j] -= m.scratch[j];
 }
 
-void RobotModel::gravity_and_base_torques(const double* q, const double* qd, const BaseMotion& base,
-                                          double* gravity_out, double* base_out) {
+void RobotModel::gravity_plus_base_torques(const double* q, const double* qd,
+                                           const BaseMotion& base, double* out) {
   Impl& m = *impl_;
-  // c at (q, q') on a base at rest, then c + g at the same state (no new realisation: only the
-  // applied forces differ), then c + g + b with the base's motion (one more velocity stage when
-  // the base turns): g = (c + g) - c, b = (c + g + b) - (c + g).
+  // c at (q, q') on a base at rest, then c + g + b with the base's motion: g + b is the
+  // difference. While the base does not turn both passes share one realised state (only the
+  // applied forces and the base's accelerations differ).
   m.solve(q, qd, nullptr, nullptr, false, m.scratch.data());
-  m.solve(q, qd, nullptr, nullptr, true, gravity_out);
-  m.solve(q, qd, nullptr, &base, true, base_out);
-  for (std::size_t j = 0; j < m.n; ++j) {
-    base_out[j] -= gravity_out[j];
-    gravity_out[j] -= m.scratch[j];
-  }
+  m.solve(q, qd, nullptr, &base, true, out);
+  for (std::size_t j = 0; j < m.n; ++j) out[j] -= m.scratch[j];
 }
 
 void RobotModel::mass_matrix_diagonal(const double* q, double* out, bool with_rotor) {

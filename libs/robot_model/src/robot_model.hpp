@@ -68,9 +68,9 @@ class RobotModel {
   void coriolis(const double* q, const double* qd, double* out);
   // b(q, q'; base): the torques the base's motion induces, no gravity (zero on a base at rest).
   void base_torques(const double* q, const double* qd, const BaseMotion& base, double* out);
-  // g(q) and b(q, q'; base) at one configuration, cheaper than gravity() and base_torques().
-  void gravity_and_base_torques(const double* q, const double* qd, const BaseMotion& base,
-                                double* gravity_out, double* base_out);
+  // g(q) + b(q, q'; base) in two passes (gravity() and base_torques() take three).
+  void gravity_plus_base_torques(const double* q, const double* qd, const BaseMotion& base,
+                                 double* out);
   // The diagonal of M(q) + diag(I_r) (`with_rotor` false: of M(q)), without the whole matrix.
   void mass_matrix_diagonal(const double* q, double* out, bool with_rotor = true);
   // The modelled friction torque at q' (0 when unmodelled).

@@ -39,8 +39,7 @@ void GravityCompensatedPid::bind(const PlantInfo& info, std::span<const std::siz
   const std::size_t m = model_->dof();
   q_.assign(m, 0.0);
   qd_.assign(m, 0.0);
-  gravity_.assign(m, 0.0);
-  base_.assign(m, 0.0);
+  feed_forward_.assign(m, 0.0);
 }
 
 void GravityCompensatedPid::reset() {
@@ -55,16 +54,14 @@ void GravityCompensatedPid::update(const Observation& obs, std::span<double> eff
     qd_[k] = obs.qd[map_.channel_of_joint[k]];
   }
   if (base_feed_forward_) {
-    model_->gravity_and_base_torques(q_.data(), qd_.data(), imu_.read(obs), gravity_.data(),
-                                     base_.data());
+    model_->gravity_plus_base_torques(q_.data(), qd_.data(), imu_.read(obs), feed_forward_.data());
   } else {
-    model_->gravity(q_.data(), gravity_.data());
+    model_->gravity(q_.data(), feed_forward_.data());
   }
   for (std::size_t j = 0; j < channels_.size(); ++j) {
     const std::size_t c = channels_[j], k = map_.joint_of_owned[j];
     const pid_law::ChannelSignals signals{obs.q[c], obs.qd[c], obs.q_ref[c], obs.qd_ref[c]};
-    terms_[j] =
-        laws_[j].step(signals, gains_[j].kp, gains_[j].ki, gains_[j].kd, gravity_[k] + base_[k]);
+    terms_[j] = laws_[j].step(signals, gains_[j].kp, gains_[j].ki, gains_[j].kd, feed_forward_[k]);
     effort[c] = terms_[j].u;
   }
 }
@@ -72,7 +69,7 @@ void GravityCompensatedPid::update(const Observation& obs, std::span<double> eff
 std::vector<std::string> GravityCompensatedPid::telemetry_names() const {
   std::vector<std::string> names;
   for (const auto& n : names_) {
-    for (const char* term : {".e", ".p", ".i", ".d", ".g", ".b", ".u"}) names.push_back(n + term);
+    for (const char* term : {".e", ".p", ".i", ".d", ".ff", ".u"}) names.push_back(n + term);
   }
   return names;
 }
@@ -86,8 +83,7 @@ void GravityCompensatedPid::telemetry(std::span<double> out) const {
     out[i++] = t.p;
     out[i++] = t.i;
     out[i++] = t.d;
-    out[i++] = gravity_[k];
-    out[i++] = base_[k];
+    out[i++] = feed_forward_[k];
     out[i++] = t.u;
   }
 }

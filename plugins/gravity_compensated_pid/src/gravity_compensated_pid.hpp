@@ -44,7 +44,7 @@ class GravityCompensatedPid final : public Controller, public ExposesLinearGains
   std::vector<LinearGains> gains_;
   std::vector<pid_law::PidLaw> laws_;
   std::vector<pid_law::LawTerms> terms_;
-  std::vector<double> q_, qd_, gravity_, base_;  // per model joint
+  std::vector<double> q_, qd_, feed_forward_;  // per model joint; g^ [+ b^]
 };
 
 }  // namespace simtune::gravity_compensated_pid

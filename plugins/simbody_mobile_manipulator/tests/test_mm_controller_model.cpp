@@ -109,11 +109,12 @@ TEST(ControllerModel, EqualsThePlantsDynamicsTo1e9At50States) {
     model.inverse_dynamics(q.data(), qd.data(), qdd.data(), robot_model::BaseMotion{},
                            at_rest.data());
     largest_base_effect = std::max(largest_base_effect, largest(tau, at_rest));
-    // g and b in one call equal gravity() and base_torques().
-    std::vector<double> g2(6), b2(6), b(6);
-    model.gravity_and_base_torques(q.data(), qd.data(), imu, g2.data(), b2.data());
+    // g + b in one call equals gravity() plus base_torques().
+    std::vector<double> g_plus_b(6), b(6), sum(6);
+    model.gravity_plus_base_torques(q.data(), qd.data(), imu, g_plus_b.data());
     model.base_torques(q.data(), qd.data(), imu, b.data());
-    worst_g = std::max({worst_g, largest(g2, g_plant), largest(b2, b)});
+    for (std::size_t c = 0; c < 6; ++c) sum[c] = g[c] + b[c];
+    worst_g = std::max(worst_g, largest(g_plus_b, sum));
   }
   EXPECT_LT(worst_m, 1e-9);
   EXPECT_LT(worst_g, 1e-9);
