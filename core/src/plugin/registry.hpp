@@ -48,14 +48,28 @@ struct RegistryOptions {
   std::vector<std::string> plugin_paths;  // --plugin-path, searched first
   bool use_environment = true;            // SIMTUNE_PLUGIN_PATH (colon-separated)
   bool use_default_dirs = true;           // build tree / install prefix next to the binary
-  bool allow_unsafe = false;              // accept world-writable or foreign-owned plugin files
-  bool probe_in_child = false;            // load each library in a child first (run --isolate)
+  // When set, searched instead of the binary's tree (the study API's folder next to libsimtune,
+  // for programs such as python3 that live outside simtune's tree).
+  std::string own_plugin_dir;
+  bool allow_unsafe = false;    // accept world-writable or foreign-owned plugin files
+  bool probe_in_child = false;  // load each library in a child first (run --isolate)
 };
 
 // Why a name from a plugin's manifest cannot be used (empty, too long, not printable ASCII), or "".
 SIMTUNE_API std::string plugin_name_problem(const char* name);
 // Why a schema from a plugin cannot be used (unusable parameter names, empty bounds), or "".
 SIMTUNE_API std::string schema_problem(const Schema& schema);
+
+// A note of the plugin call in progress ("plugin 'pid' (FILE) create()"), kept in a buffer that
+// a parent process can read after a crash: `simtune --isolate` runs a command in a child and names
+// the plugin whose call ended it. No buffer set: nothing is noted.
+SIMTUNE_API void set_plugin_call_buffer(char* buffer, std::size_t size) noexcept;
+SIMTUNE_API void note_plugin_call(const std::string& plugin, const std::string& file,
+                                  const char* call) noexcept;
+
+// Why `dir` cannot be searched for plugins ("does not exist", "is not a folder", "Too many levels
+// of symbolic links", ...), or "" when it is a folder.
+SIMTUNE_API std::string search_dir_problem(const std::filesystem::path& dir);
 
 class SIMTUNE_API Registry {
  public:
@@ -84,6 +98,7 @@ class SIMTUNE_API Registry {
 
   template <class T>
   [[nodiscard]] Instance<T> create(const PluginRecord& record, const Parameters& params) const {
+    note_plugin_call(record.name, record.library, "create()");
     void* raw = record.entry->create(&params);
     if (raw == nullptr)
       throw std::runtime_error("plugin '" + record.name + "' (" + record.library +

@@ -95,6 +95,9 @@ struct StageSpec {
   // compare: the cases with their roles (train, held_out).
   std::vector<PlantCase> cases;
   SourceMark cases_mark;
+  // The suite files the cases were read from, each with the hash of the bytes read (fingerprinted
+  // for --resume: a case's seeds, names and overrides come from there).
+  std::vector<std::pair<std::string, std::string>> case_files;
   Aggregate aggregate = Aggregate::kNone;
   double alpha = 0;  // cvar's level
   // tune* with cases: when set, a failed case counts with this cost; otherwise the candidate fails.
@@ -129,6 +132,9 @@ SIMTUNE_API void read_episode_settings(const YAML::Node& node, const std::string
 
 // Parses and checks the structure; throws InputError with every problem.
 SIMTUNE_API Spec load_spec(const std::filesystem::path& file);
+// The same for a spec given as text, read as if it were `file` (which need not exist): messages
+// name `file`, and paths inside the spec are relative to its folder.
+SIMTUNE_API Spec load_spec_text(const std::string& text, const std::filesystem::path& file);
 // Checks plugins exist and parameters against their schemas; fills params/record.
 SIMTUNE_API void validate_spec(Spec& spec, const Registry& registry);
 
