@@ -128,9 +128,10 @@ TEST(PluginLoading, TruncatedLibraryIsRefusedNamingTheFileWithoutACrash) {
                                    &out),
               0)
         << command << ": " << out;
-    if (command == "plugins -v")
+    if (command == "plugins -v") {
       EXPECT_NE(out.find(half.string() + ": refusing to load: it is truncated"), std::string::npos)
           << out;
+    }
   }
 }
 
