@@ -54,24 +54,6 @@ nlohmann::json Trace::decimated(std::size_t points) const {
   return out;
 }
 
-bool interpolate_ultimate(const TrialRecord& lo, const TrialRecord& hi, double& ku, double& tu) {
-  // The zero-growth point between (or, when both ends have one sign, beyond) the two trials.
-  const bool both = std::isfinite(lo.growth_per_period) && std::isfinite(hi.growth_per_period) &&
-                    hi.growth_per_period != lo.growth_per_period;
-  const bool bracket = lo.growth_per_period < 0 && hi.growth_per_period >= 0;
-  double weight = 0.5;  // share of hi
-  if (both) weight = -lo.growth_per_period / (hi.growth_per_period - lo.growth_per_period);
-  if (bracket) weight = std::clamp(weight, 0.0, 1.0);
-  ku = std::exp((1 - weight) * std::log(lo.kp) + weight * std::log(hi.kp));
-  // Tu is the period of the oscillation at the growing end. A linear loop's period hardly changes
-  // across a bracket 0.1 % wide, so this is the interpolated period to within that; a loop with
-  // Coulomb friction jumps from a decaying transient (whose friction-slowed period can be 20 %
-  // longer) to a growing oscillation within the bracket, and then an interpolation between the
-  // two would depend on how far the growth jumped, i.e. on where the search happened to stop.
-  tu = hi.period > 0 ? hi.period : lo.period;
-  return (both || bracket) && std::isfinite(ku) && tu > 0;
-}
-
 double sustained_period(const std::vector<TrialRecord>& trials, double ku, double fallback) {
   // Every growing trial near Ku (within 20 % of it in gain) of the same mode (its period within
   // 20 % of the bracket's): their period against their growth, fitted by a line and read at zero
@@ -269,16 +251,7 @@ TrialRecord JointExperiment::raised_trial(double kp, Trace* trace) {
   }
 }
 
-TrialRecord JointExperiment::trial_at(double kp) { return raised_trial(kp, nullptr); }
-
-UltimateGainResult JointExperiment::ultimate_gain() { return search(config_.gain_start, 2.0); }
-
-UltimateGainResult JointExperiment::ultimate_gain_near(double ku) {
-  // The bracket steps by 2 % from the earlier Ku: a Ku that moved less brackets in two trials.
-  return search(ku, 1.02);
-}
-
-UltimateGainResult JointExperiment::search(double start, double factor) {
+UltimateGainResult JointExperiment::ultimate_gain() {
   UltimateGainResult result;
   Trace trace, best_trace;
   double best_growth = kInf;
@@ -298,11 +271,12 @@ UltimateGainResult JointExperiment::search(double start, double factor) {
 
   // Bracket: lo decays, hi grows (or saturates).
   TrialRecord lo, hi;
-  TrialRecord first = run(start);
+  constexpr double kFactor = 2.0;
+  TrialRecord first = run(config_.gain_start);
   if (first.growth_per_period < 0) {
     lo = first;
     for (;;) {
-      const double kp = lo.kp * factor;
+      const double kp = lo.kp * kFactor;
       if (kp > config_.gain_max || too_many())
         fail("no sustained oscillation for Kp up to tuning.gain_max = " +
              short_number(config_.gain_max) + " (at Kp = " + short_number(lo.kp) + ": " +
@@ -318,7 +292,7 @@ UltimateGainResult JointExperiment::search(double start, double factor) {
   } else {
     hi = first;
     for (;;) {
-      const double kp = hi.kp / factor;
+      const double kp = hi.kp / kFactor;
       if (kp < config_.gain_min || too_many())
         fail("the loop is unstable (or saturates) for every Kp down to tuning.gain_min = " +
              short_number(config_.gain_min) + " (at Kp = " + short_number(hi.kp) + ": " +
@@ -365,9 +339,19 @@ UltimateGainResult JointExperiment::search(double start, double factor) {
     }
   }
 
-  interpolate_ultimate(lo, hi, result.ku, result.tu);
-  result.lo = lo;
-  result.hi = hi;
+  // Interpolate the zero-growth point between the final bracket ends.
+  const bool both = std::isfinite(lo.growth_per_period) && std::isfinite(hi.growth_per_period) &&
+                    hi.growth_per_period != lo.growth_per_period;
+  double weight = 0.5;  // share of hi
+  if (both) weight = -lo.growth_per_period / (hi.growth_per_period - lo.growth_per_period);
+  weight = std::clamp(weight, 0.0, 1.0);
+  result.ku = std::exp((1 - weight) * std::log(lo.kp) + weight * std::log(hi.kp));
+  // The bracket's period is the growing end's. A linear loop's period hardly changes across a
+  // bracket 0.1 % wide, so this is the interpolated period to within that; a loop with Coulomb
+  // friction jumps from a decaying transient (whose friction-slowed period can be 20 % longer) to
+  // a growing oscillation within the bracket, and an interpolation between the two would depend
+  // on how far the growth jumped, i.e. on where the search happened to stop.
+  result.tu = hi.period > 0 ? hi.period : lo.period;
   result.tu = sustained_period(result.trials, result.ku, result.tu);
   if (!(result.tu > 0))
     fail("the Kp bracket [" + short_number(lo.kp) + ", " + short_number(hi.kp) +

@@ -66,14 +66,7 @@ struct UltimateGainResult {
   double ku = 0, tu = 0;
   std::vector<TrialRecord> trials;
   Trace trace;  // the trial closest to sustained oscillation
-  // The final bracket: the last damped (lo) and growing (hi) trials.
-  TrialRecord lo, hi;
 };
-
-// Ku and Tu from the trials at the two ends of a bracket: the zero-growth point, interpolated in
-// ln Kp (extrapolated when both grow or both decay), and the period there. False when the two
-// trials do not give a finite estimate.
-bool interpolate_ultimate(const TrialRecord& lo, const TrialRecord& hi, double& ku, double& tu);
 
 // Tu as the period of a sustained oscillation: the periods of the growing trials near `ku` (of
 // the same mode as `fallback`, the bracket's period) extrapolated to zero growth; `fallback` when
@@ -101,18 +94,11 @@ class JointExperiment {
   // over the second half (its static load, e.g. gravity). Throws RuntimeFailure.
   std::vector<double> measure_biases(double settle_time);
   UltimateGainResult ultimate_gain();  // throws RuntimeFailure when no Ku exists in the range
-  // The same search started at `ku` with a bracket that steps by 2 % (for re-measuring a known
-  // ultimate point, e.g. on a plant with finer numerics).
-  UltimateGainResult ultimate_gain_near(double ku);
-  // One P-only trial at `kp` (with the step raised above the floor as configured); throws
-  // RuntimeFailure when its swings stay below the floor after every raise.
-  TrialRecord trial_at(double kp);
-  RelayResult relay();  // throws RuntimeFailure when no limit cycle forms
+  RelayResult relay();                 // throws RuntimeFailure when no limit cycle forms
 
   [[nodiscard]] const std::string& joint() const { return joint_; }
 
  private:
-  UltimateGainResult search(double start, double factor);
   TrialRecord p_only_trial(double kp, double step, Trace* trace);
   TrialRecord raised_trial(double kp, Trace* trace);
   RelayResult relay_with(double relay_amplitude);
