@@ -40,7 +40,7 @@ Suite load_suite(const fs::path& file_in, const Registry& registry) {
   suite.hash = fnv1a_hex(text);
   // The spec's reader: the same messages for the same mistakes in both file kinds.
   SpecReader r(file, "suite");
-  const YAML::Node root = yaml_node(r.parse(text, file));
+  const YAML::Node root = yaml_node(parse_yaml_tree(text, file));
   std::vector<Diagnostic>& problems = r.problems;
   if (!root.IsMap()) throw InputError({{{file, 1, 1}, "", "a suite is a YAML map"}});
   r.check_keys(root, "",

@@ -1,20 +1,26 @@
 #pragma once
-// The core's side of InputNode: the yaml-cpp node behind it. The spec and suite loaders keep
-// yaml-cpp nodes for plugin parameters (read later against the plugin's schema) and walk them with
-// the same InputReader as everything else through these two functions.
+// The core's side of InputNode: the document behind it. A node is either a node of a compact
+// YamlDocument (what InputReader::load() and parse() give, so that a plugin's large inputs take
+// memory in proportion to their text) or a yaml-cpp node: the spec and suite loaders keep yaml-cpp
+// nodes for plugin parameters (read later against the plugin's schema) and walk them with the same
+// InputReader as everything else through the functions below.
 #include <yaml-cpp/yaml.h>
 
 #include <string>
 
 #include "simtune/input_reader.hpp"
+#include "spec/yaml_document.hpp"
 
 namespace simtune {
 
 struct InputNode::State {
-  YAML::Node node;  // keeps the parsed document alive
+  std::shared_ptr<const YamlDocument> doc;  // a compact document's node: the document ...
+  YamlDocument::Index index = 0;            // ... and the node's index in it
+  YAML::Node node;                          // else a yaml-cpp node (it keeps its tree alive)
   Kind kind = Kind::kMissing;
   std::string path;
   SourceMark mark;
+  std::string text;  // a compact scalar's text (InputNode::text() returns a reference)
 };
 
 struct InputNodeAccess {
@@ -29,7 +35,16 @@ struct InputNodeAccess {
 InputNode input_node(const YAML::Node& node, const std::string& path, const std::string& file,
                      const SourceMark& fallback = {});
 
-// The yaml-cpp node behind an InputNode (an undefined node for a missing one).
-YAML::Node yaml_node(const InputNode& node);
+// Node `index` of `doc` at key path `path` of `file`.
+InputNode input_node(std::shared_ptr<const YamlDocument> doc, YamlDocument::Index index,
+                     const std::string& path, const std::string& file);
+
+// The yaml-cpp node behind an InputNode (an undefined node for a missing one; a copy of the
+// subtree, without marks, for a compact document's node).
+SIMTUNE_API YAML::Node yaml_node(const InputNode& node);
+
+// What InputReader::parse() did before it built compact documents: `text` (checked as parse()
+// checks it) as a yaml-cpp tree, whose nodes carry their marks for the spec and suite loaders.
+SIMTUNE_API InputNode parse_yaml_tree(const std::string& text, const std::string& file);
 
 }  // namespace simtune

@@ -26,6 +26,20 @@ InputNode::Kind kind_of(const YAML::Node& node) {
   return InputNode::Kind::kMissing;
 }
 
+InputNode::Kind kind_of(YamlDocument::Kind kind) {
+  switch (kind) {
+    case YamlDocument::Kind::kNull:
+      return InputNode::Kind::kNull;
+    case YamlDocument::Kind::kScalar:
+      return InputNode::Kind::kScalar;
+    case YamlDocument::Kind::kList:
+      return InputNode::Kind::kList;
+    case YamlDocument::Kind::kMap:
+      break;
+  }
+  return InputNode::Kind::kMap;
+}
+
 std::string child_path(const std::string& path, std::string_view key) {
   return path.empty() ? std::string(key) : path + "." + std::string(key);
 }
@@ -49,12 +63,50 @@ InputNode input_node(const YAML::Node& node, const std::string& path, const std:
   return InputNodeAccess::make(std::move(state));
 }
 
+InputNode input_node(std::shared_ptr<const YamlDocument> doc, YamlDocument::Index index,
+                     const std::string& path, const std::string& file) {
+  auto state = std::make_shared<InputNode::State>();
+  const YamlDocument::Node& n = doc->node(index);
+  state->kind = kind_of(n.kind);
+  if (n.kind == YamlDocument::Kind::kScalar) state->text = std::string(doc->text(index));
+  state->path = path;
+  state->mark = SourceMark{file, static_cast<int>(n.line) + 1, static_cast<int>(n.column) + 1};
+  state->doc = std::move(doc);
+  state->index = index;
+  return InputNodeAccess::make(std::move(state));
+}
+
 YAML::Node yaml_node(const InputNode& node) {
   const InputNode::State* s = InputNodeAccess::state(node);
-  return s ? s->node : YAML::Node(YAML::NodeType::Undefined);
+  if (!s || s->kind == InputNode::Kind::kMissing) return YAML::Node(YAML::NodeType::Undefined);
+  return s->doc ? s->doc->to_yaml(s->index) : s->node;
+}
+
+InputNode parse_yaml_tree(const std::string& text, const std::string& file) {
+  // The structure check first: it stops on texts yaml-cpp 0.7 would loop on, and reports
+  // duplicate keys, which yaml-cpp accepts silently.
+  if (auto problems = check_yaml_text(text, file); !problems.empty())
+    throw InputError(std::move(problems));
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(
+        {{{file, e.mark.line + 1, e.mark.column + 1}, "", "not valid YAML: " + e.msg}});
+  }
+  return input_node(root, "", file, SourceMark{file, 1, 1});
 }
 
 // ---- InputNode -----------------------------------------------------------------------------
+
+namespace {
+
+// A missing node at `path`, placed where `near` (the nearest node that exists) is.
+InputNode missing_near(const InputNode& near, const std::string& path) {
+  return input_node(YAML::Node(YAML::NodeType::Undefined), path, near.mark().file, near.mark());
+}
+
+}  // namespace
 
 InputNode::InputNode() = default;
 InputNode::~InputNode() = default;
@@ -71,7 +123,8 @@ const std::string& InputNode::path() const { return state_ ? state_->path : empt
 SourceMark InputNode::mark() const { return state_ ? state_->mark : SourceMark{}; }
 
 const std::string& InputNode::text() const {
-  return is_scalar() ? state_->node.Scalar() : empty_text();
+  if (!is_scalar()) return empty_text();
+  return state_->doc ? state_->text : state_->node.Scalar();
 }
 
 std::string InputNode::shown() const {
@@ -87,32 +140,41 @@ std::string InputNode::shown() const {
       break;
   }
   YAML::Emitter e;
-  e << YAML::Flow << state_->node;
+  e << YAML::Flow << yaml_node(*this);
   return e.c_str();
 }
 
-std::size_t InputNode::size() const { return is_list() || is_map() ? state_->node.size() : 0; }
+std::size_t InputNode::size() const {
+  if (!is_list() && !is_map()) return 0;
+  return state_->doc ? state_->doc->node(state_->index).count : state_->node.size();
+}
 
 InputNode InputNode::operator[](std::string_view key) const {
-  if (!is_map()) {
-    // A missing key of a missing map: still at the place of the nearest node that exists.
-    return input_node(YAML::Node(YAML::NodeType::Undefined), child_path(path(), key), mark().file,
-                      mark());
+  // A missing key of a missing map: still at the place of the nearest node that exists.
+  if (!is_map()) return missing_near(*this, child_path(path(), key));
+  const std::string& file = mark().file;
+  if (const YamlDocument* doc = state_->doc.get()) {
+    for (std::size_t k = 0; k < doc->node(state_->index).count; ++k) {
+      const YamlDocument::Index key_node = doc->key(state_->index, k);
+      if (doc->node(key_node).kind == YamlDocument::Kind::kScalar && doc->text(key_node) == key)
+        return input_node(state_->doc, doc->value(state_->index, k), child_path(path(), key), file);
+    }
+    return missing_near(*this, child_path(path(), key));
   }
   // Looked up by walking the entries: yaml-cpp's own lookup converts keys and, on a non-const
   // node, inserts the key it does not find.
   for (auto it = state_->node.begin(); it != state_->node.end(); ++it) {
     if (it->first.IsScalar() && it->first.Scalar() == key)
-      return input_node(it->second, child_path(path(), key), mark().file, mark());
+      return input_node(it->second, child_path(path(), key), file, mark());
   }
-  return input_node(YAML::Node(YAML::NodeType::Undefined), child_path(path(), key), mark().file,
-                    mark());
+  return missing_near(*this, child_path(path(), key));
 }
 
 InputNode InputNode::operator[](std::size_t index) const {
   const std::string item_path = path() + "[" + std::to_string(index) + "]";
-  if (!is_list() || index >= size())
-    return input_node(YAML::Node(YAML::NodeType::Undefined), item_path, mark().file, mark());
+  if (!is_list() || index >= size()) return missing_near(*this, item_path);
+  if (state_->doc)
+    return input_node(state_->doc, state_->doc->item(state_->index, index), item_path, mark().file);
   const YAML::Node& list = state_->node;
   return input_node(list[index], item_path, mark().file, mark());
 }
@@ -120,6 +182,21 @@ InputNode InputNode::operator[](std::size_t index) const {
 std::vector<InputNode::Entry> InputNode::entries() const {
   std::vector<Entry> out;
   if (!is_map()) return out;
+  if (const YamlDocument* doc = state_->doc.get()) {
+    const std::size_t count = doc->node(state_->index).count;
+    out.reserve(count);
+    for (std::size_t k = 0; k < count; ++k) {
+      Entry e;
+      const YamlDocument::Index key_node = doc->key(state_->index, k);
+      if (doc->node(key_node).kind == YamlDocument::Kind::kScalar)
+        e.key = std::string(doc->text(key_node));
+      const std::string entry_path = e.key.empty() ? path() : child_path(path(), e.key);
+      e.key_node = input_node(state_->doc, key_node, entry_path, mark().file);
+      e.value = input_node(state_->doc, doc->value(state_->index, k), entry_path, mark().file);
+      out.push_back(std::move(e));
+    }
+    return out;
+  }
   for (auto it = state_->node.begin(); it != state_->node.end(); ++it) {
     Entry e;
     e.key = it->first.IsScalar() ? it->first.Scalar() : std::string();
@@ -133,26 +210,37 @@ std::vector<InputNode::Entry> InputNode::entries() const {
 
 std::vector<InputNode> InputNode::items() const {
   std::vector<InputNode> out;
+  out.reserve(size());
   for (std::size_t i = 0; is_list() && i < size(); ++i) out.push_back((*this)[i]);
   return out;
 }
 
-std::optional<double> InputNode::as_number() const {
-  double v = 0;
-  if (!is_scalar() || !YAML::convert<double>::decode(state_->node, v)) return std::nullopt;
+namespace {
+
+// A scalar's text read as yaml-cpp reads a scalar node (its notations for numbers and booleans).
+template <typename T>
+std::optional<T> decoded(const InputNode& n, const YAML::Node& node) {
+  T v{};
+  if (!n.is_scalar()) return std::nullopt;
+  const bool ok = node.IsDefined() && node.IsScalar()
+                      ? YAML::convert<T>::decode(node, v)
+                      : YAML::convert<T>::decode(YAML::Node(n.text()), v);
+  if (!ok) return std::nullopt;
   return v;
+}
+
+}  // namespace
+
+std::optional<double> InputNode::as_number() const {
+  return decoded<double>(*this, state_ ? state_->node : YAML::Node());
 }
 
 std::optional<std::int64_t> InputNode::as_integer() const {
-  std::int64_t v = 0;
-  if (!is_scalar() || !YAML::convert<std::int64_t>::decode(state_->node, v)) return std::nullopt;
-  return v;
+  return decoded<std::int64_t>(*this, state_ ? state_->node : YAML::Node());
 }
 
 std::optional<bool> InputNode::as_boolean() const {
-  bool v = false;
-  if (!is_scalar() || !YAML::convert<bool>::decode(state_->node, v)) return std::nullopt;
-  return v;
+  return decoded<bool>(*this, state_ ? state_->node : YAML::Node());
 }
 
 // ---- InputReader ---------------------------------------------------------------------------
@@ -185,14 +273,14 @@ InputNode InputReader::parse(const std::string& text, const std::string& file) {
   // duplicate keys, which yaml-cpp accepts silently.
   if (auto problems = check_yaml_text(text, file); !problems.empty())
     throw InputError(std::move(problems));
-  YAML::Node root;
+  std::shared_ptr<const YamlDocument> doc;
   try {
-    root = YAML::Load(text);
+    doc = YamlDocument::parse(text);
   } catch (const YAML::Exception& e) {
     throw InputError(
         {{{file, e.mark.line + 1, e.mark.column + 1}, "", "not valid YAML: " + e.msg}});
   }
-  return input_node(root, "", file, SourceMark{file, 1, 1});
+  return input_node(std::move(doc), 0, "", file);
 }
 
 void InputReader::error(const InputNode& at, const std::string& message) {

@@ -120,7 +120,7 @@ std::vector<PlantCase> read_case_source(SpecReader& r, const YAML::Node& node,
       SpecReader sr(file.string(), "suite");
       const std::string text = read_input_file(file.string(), "suite");
       st.case_files.emplace_back(file.string(), fnv1a_hex(text));
-      const YAML::Node root = yaml_node(sr.parse(text, file.string()));
+      const YAML::Node root = yaml_node(parse_yaml_tree(text, file.string()));
       if (!root.IsMap() || !root["suite_version"].IsDefined()) {
         r.error(suite_node, path, file.string() + " is not a suite (no suite_version)");
         return {};
@@ -312,8 +312,7 @@ namespace {
 
 // The spec file's bytes, checked and parsed; fills the spec's file, folder and hash.
 // The document of `file_in`, or, when `given` is set, that text as if it were the file's.
-YAML::Node read_document(SpecReader& r, const fs::path& file_in, Spec& spec,
-                         const std::string* given = nullptr) {
+YAML::Node read_document(const fs::path& file_in, Spec& spec, const std::string* given = nullptr) {
   std::error_code ec;
   if (!given && !fs::exists(file_in, ec))
     throw InputError({{{file_in.string(), 0, 0}, "", "spec file does not exist"}});
@@ -322,7 +321,7 @@ YAML::Node read_document(SpecReader& r, const fs::path& file_in, Spec& spec,
   const std::string file = file_in.string();
   const std::string text = given ? *given : read_input_file(file, "spec");
   spec.hash = fnv1a_hex(text);
-  return yaml_node(r.parse(text, file));
+  return yaml_node(parse_yaml_tree(text, file));
 }
 
 // The top-level keys, spec_version, name, description and seed. A root that is not a map ends
@@ -698,7 +697,7 @@ namespace {
 Spec read_spec(const fs::path& file_in, const std::string* text) {
   Spec spec;
   SpecReader r(file_in.string());
-  const YAML::Node root = read_document(r, file_in, spec, text);
+  const YAML::Node root = read_document(file_in, spec, text);
   read_header(r, root, spec);
   read_plant_objective_episode(r, root, spec);
   read_controller_sets(r, root, spec);
