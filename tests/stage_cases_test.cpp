@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "comparable_summary.hpp"
+#include "expect_throws.hpp"
 #include "spec/spec.hpp"
 #include "store/journal.hpp"
 #include "study/aggregate.hpp"
@@ -314,6 +315,63 @@ TEST(StageCases, CompareOnTrainAndHeldOutCasesTablesPerRole) {
       EXPECT_NEAR(r["cost"].get<double>(), baseline_cost_on("3.0", "1.0", "heavier"), 1e-12);
     }
   }
+}
+
+
+// A case's `controller:` block sets a parameter of every controller that declares it (what the
+// controllers believe in that case) and leaves the others as they are: a soft PD that believes
+// the stiff gain scores exactly what the stiff PD scores, and a controller without that
+// parameter scores what it scores on the nominal case.
+TEST(StageCases, ACaseSetsTheControllerParametersThatItsControllersDeclare) {
+  const std::string text = R"(spec_version: 1
+name: oscillator-beliefs
+seed: 5
+plant: {plugin: test.oscillator, duration: 2.0, x0: 1.0}
+controllers:
+  soft:
+    - {plugin: test.pd, joints: all, kp: 2.0, kd: 0.5}
+  stiff:
+    - {plugin: test.pd, joints: all, kp: 8.0, kd: 0.5}
+  scaled:
+    - {plugin: test.scaled_pd, joints: all, base_kp: 2.0, base_kd: 0.5}
+objective: {plugin: test.iae, effort_weight: 0.01}
+study:
+  - stage: compare
+    controllers: [soft, stiff, scaled]
+    cases:
+      cases:
+        - {name: nominal}
+        - {name: believes_stiff, controller: {kp: 8.0}}
+)";
+  testing::TempDir out;
+  const Ran ran = run_spec(text, out.path() / "run", 2);
+  std::map<std::string, double> cost;
+  for (const auto& r : ran.summary["stages"][0]["cases"]["results"])
+    cost[r["controller_set"].get<std::string>() + "@" + r["case"].get<std::string>()] =
+        r["cost"].get<double>();
+  ASSERT_EQ(cost.size(), 6u);
+  EXPECT_NE(cost["soft@nominal"], cost["stiff@nominal"]);
+  EXPECT_EQ(cost["soft@believes_stiff"], cost["stiff@nominal"]);
+  EXPECT_EQ(cost["stiff@believes_stiff"], cost["stiff@nominal"]);
+  EXPECT_EQ(cost["scaled@believes_stiff"], cost["scaled@nominal"]);
+
+  // A parameter no controller of the run has, and a value its controllers refuse, are errors
+  // at check time with the case's line.
+  auto registry = testing::test_and_first_party_registry();
+  testing::TempDir spec_dir;
+  std::string unknown = text;
+  unknown.replace(unknown.find("controller: {kp: 8.0}"), 21, "controller: {kq: 8.0}");
+  Spec bad = load_spec(spec_dir.write("unknown.yaml", unknown));
+  SIMTUNE_EXPECT_THROWS_MESSAGE(
+      validate_spec(bad, *registry), InputError,
+      "unknown.yaml:19:51: study\\[0\\]\\.cases\\.cases\\[1\\]\\.controller\\.kq: no controller of this run "
+      "has a parameter 'kq' for the case to set; its controllers: test.pd, test.scaled_pd");
+  std::string refused = text;
+  refused.replace(refused.find("controller: {kp: 8.0}"), 21, "controller: {kp: abc}");
+  Spec bad_value = load_spec(spec_dir.write("refused.yaml", refused));
+  SIMTUNE_EXPECT_THROWS_MESSAGE(validate_spec(bad_value, *registry), InputError,
+                                "^[^\\n]*refused.yaml:19:51: [^\\n]*controller\\.kp: expected real "
+                                "list, found 'abc' \\(for controller 'test.pd'\\)$");
 }
 
 }  // namespace

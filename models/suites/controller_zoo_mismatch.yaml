@@ -5,8 +5,10 @@ description: >-
   believes the URDF's robot with a 3.5 kg drill, no friction (friction is never modelled there, so
   every case, the nominal one included, has unmodelled friction) and an ideal IMU: the true payload
   0 or 5 kg, the true links 20 % heavier or lighter, twice the friction, a noisy IMU and a slow,
-  late one. The PID families meet the same cases (they model nothing, so for them these are
-  robustness cases).
+  late one; and the world nominal while the controllers believe a 0 or 5 kg drill (each case's
+  `controller:` block sets payload.mass of every controller that has a model). The PID families
+  meet the same cases (they model nothing, so for them these are robustness cases, and the two
+  belief cases are the nominal one).
 seed: 2024
 seeds: 1
 plant:
@@ -31,3 +33,6 @@ cases:
   - {name: imu_noise, plant: {imu: {accel_noise_std: 0.2, gyro_noise_std: 0.02}}}
   - {name: imu_100hz_10ms_late, plant: {imu: {rate: 100.0, delay_ticks: 10}}}
   - {name: hard_stop_imu_noise, plant: {scenario: ../scenarios/hard_stop.yaml, imu: {accel_noise_std: 0.2, gyro_noise_std: 0.02}}}
+  # The belief wrong, the world right: the true drill is 3.5 kg; the models believe otherwise.
+  - {name: believes_payload_0kg, controller: {payload: {mass: 0.0}}}
+  - {name: believes_payload_5kg, controller: {payload: {mass: 5.0}}}

@@ -231,6 +231,7 @@ std::vector<Spec> suite_case_specs(const Suite& suite) {
     s.plant = suite.cases[i].plant;
     s.objective = suite.objective;
     s.episode = suite.episode;
+    s.controller_overrides = suite.cases[i].controller_overrides;
   }
   return specs;
 }
@@ -398,6 +399,8 @@ BenchSummary run_bench(const Suite& suite, const std::vector<BenchEntry>& entrie
       r.controller_set = entries[j.s].set.name;
       nlohmann::json overrides = nlohmann::json::object();
       for (const auto& [k, v] : sc.overrides) overrides[k] = flow_text(v);
+      for (const auto& o : sc.controller_overrides)
+        overrides["controller." + o.key] = flow_text(o.value);
       r.parameters = overrides;
       fill_result(r, res);
     }
@@ -428,6 +431,8 @@ BenchSummary run_bench(const Suite& suite, const std::vector<BenchEntry>& entrie
     BenchCaseSummary& cs = summary.cases.emplace_back();
     cs.name = c.name;
     for (const auto& [k, v] : c.overrides) cs.overrides[k] = flow_text(v);
+    for (const auto& o : c.controller_overrides)
+      cs.overrides["controller." + o.key] = flow_text(o.value);
   }
   summary.table = bench_table(entries, records, baseline);
   for (const auto& r : records)

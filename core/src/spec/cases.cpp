@@ -97,7 +97,7 @@ std::vector<CaseSpec> read_cases(SpecReader& r, const YAML::Node& root, const st
           r.add({c.mark, cpath, "expected {name: ..., plant: {parameter: value}}"});
           continue;
         }
-        r.check_keys(list[i], cpath, {"name", "plant"});
+        r.check_keys(list[i], cpath, {"name", "plant", "controller"});
         c.name = list[i]["name"].Scalar();
         // A case's name keys its journal rows, results and seeds; "" is the key of what is not
         // a case (a tune candidate's aggregate, a compare stage's plain episode).
@@ -110,6 +110,17 @@ std::vector<CaseSpec> read_cases(SpecReader& r, const YAML::Node& root, const st
             r.expect_map(list[i]["plant"], cpath + ".plant", "the case's plant parameters");
           else
             flatten_yaml(list[i]["plant"], "", c.overrides);
+        }
+        if (const YAML::Node belief = list[i]["controller"]; belief.IsDefined()) {
+          if (!belief.IsMap()) {
+            r.expect_map(belief, cpath + ".controller", "the case's controller parameters");
+          } else {
+            std::vector<std::pair<std::string, YAML::Node>> flat;
+            flatten_yaml(belief, "", flat);
+            for (auto& [key, value] : flat)
+              c.controller_overrides.push_back(
+                  {key, value, mark_of(value, file), cpath + ".controller." + key, dir});
+          }
         }
         cases.push_back(std::move(c));
       }

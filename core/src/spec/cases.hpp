@@ -16,10 +16,22 @@ namespace simtune {
 
 struct ComponentSpec;
 
+// A controller parameter set by a case's `controller:` block: what every controller that declares
+// the parameter believes in that case (a model-based controller's payload, say), whatever the
+// set's own value. Controllers that do not declare it are left as they are.
+struct ParameterOverride {
+  std::string key;       // the parameter's name ("payload.mass")
+  YAML::Node value;
+  SourceMark mark;
+  std::string key_path;  // where it was written ("cases[3].controller.payload.mass")
+  std::filesystem::path dir;  // a relative path value is resolved against it
+};
+
 struct CaseSpec {
   std::string name;
   SourceMark mark;
   std::vector<std::pair<std::string, YAML::Node>> overrides;  // plant parameters
+  std::vector<ParameterOverride> controller_overrides;
   std::filesystem::path dir;  // relative paths among the overrides are resolved against it
   std::string role;           // compare stages: "train" or "held_out"; "" elsewhere
 };

@@ -1,5 +1,6 @@
 #include "spec/spec.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -727,9 +728,114 @@ std::vector<Spec> stage_case_specs(const Spec& spec) {
       s.plant = c.plant;
       s.objective = spec.objective;
       s.episode = spec.episode;
+      s.controller_overrides = c.controller_overrides;
     }
   return out;
 }
+
+namespace {
+
+// One parameter's value as `node` writes it, checked against `spec` (a relative path resolved
+// against `base_dir`); nullopt after a problem, which goes to `problems` at `mark` and `key`. A path
+// that does not exist is a problem but still given back, so that it is not also "missing".
+std::optional<Value> read_value(const ParamSpec& spec_in, const YAML::Node& node,
+                                const fs::path& base_dir, const SourceMark& mark,
+                                const std::string& key, std::vector<Diagnostic>& problems) {
+  const ParamSpec* spec = &spec_in;
+  const std::string bad =
+      std::string("expected ") + to_string(spec->type) + ", found " + render(node);
+  Value value;
+  bool ok = true;
+  switch (spec->type) {
+    case ParamType::kReal: {
+      double d = 0;
+      ok = node.IsScalar() && YAML::convert<double>::decode(node, d);
+      value = d;
+      break;
+    }
+    case ParamType::kInteger: {
+      std::int64_t i = 0;
+      ok = node.IsScalar() && YAML::convert<std::int64_t>::decode(node, i);
+      value = i;
+      break;
+    }
+    case ParamType::kBool: {
+      bool b = false;
+      ok = node.IsScalar() && YAML::convert<bool>::decode(node, b);
+      value = b;
+      break;
+    }
+    case ParamType::kString:
+    case ParamType::kEnum:
+      ok = node.IsScalar();
+      if (ok) value = node.Scalar();
+      break;
+    case ParamType::kPath: {
+      ok = node.IsScalar();
+      if (!ok) break;
+      fs::path p = node.Scalar();
+      if (!p.empty() && p.is_relative()) p = (base_dir / p).lexically_normal();
+      std::error_code ec;
+      if (!node.Scalar().empty() && !fs::exists(fs::status(p, ec))) {
+        // ec says why when there is more to say than "not there" (a symlink loop, no access).
+        const std::string why = ec && ec != std::errc::no_such_file_or_directory
+                                    ? "cannot use " + p.string() + ": " + ec.message()
+                                    : "file not found: " + p.string();
+        problems.push_back({mark, key,
+                            why + " (relative paths are resolved against the spec file's folder " +
+                                base_dir.string() + ")"});
+        return Value(p.string());
+      }
+      value = node.Scalar().empty() ? std::string() : p.string();
+      break;
+    }
+    case ParamType::kRealList: {
+      std::vector<double> v;
+      if (node.IsScalar()) {
+        double d = 0;
+        ok = YAML::convert<double>::decode(node, d);
+        v.push_back(d);
+      } else if (node.IsSequence()) {
+        for (std::size_t i = 0; ok && i < node.size(); ++i) {
+          double d = 0;
+          ok = node[i].IsScalar() && YAML::convert<double>::decode(node[i], d);
+          v.push_back(d);
+        }
+      } else {
+        ok = false;
+      }
+      value = std::move(v);
+      break;
+    }
+    case ParamType::kStringList: {
+      std::vector<std::string> v;
+      if (node.IsScalar()) {
+        v.push_back(node.Scalar());
+      } else if (node.IsSequence()) {
+        for (std::size_t i = 0; ok && i < node.size(); ++i) {
+          ok = node[i].IsScalar();
+          if (ok) v.push_back(node[i].Scalar());
+        }
+      } else {
+        ok = false;
+      }
+      value = std::move(v);
+      break;
+    }
+  }
+  if (!ok) {
+    problems.push_back({mark, key, bad});
+    return std::nullopt;
+  }
+  const std::string why = check_value(*spec, value);
+  if (!why.empty()) {
+    problems.push_back({mark, key, why});
+    return std::nullopt;
+  }
+  return value;
+}
+
+}  // namespace
 
 Parameters read_parameters(const ComponentSpec& component, const Schema& schema,
                            const fs::path& base_dir, std::vector<Diagnostic>& problems) {
@@ -747,99 +853,8 @@ Parameters read_parameters(const ComponentSpec& component, const Schema& schema,
            "unknown parameter for plugin '" + component.plugin + "'; known: " + join(known)});
       continue;
     }
-    const std::string bad =
-        std::string("expected ") + to_string(spec->type) + ", found " + render(node);
-    Value value;
-    bool ok = true;
-    switch (spec->type) {
-      case ParamType::kReal: {
-        double d = 0;
-        ok = node.IsScalar() && YAML::convert<double>::decode(node, d);
-        value = d;
-        break;
-      }
-      case ParamType::kInteger: {
-        std::int64_t i = 0;
-        ok = node.IsScalar() && YAML::convert<std::int64_t>::decode(node, i);
-        value = i;
-        break;
-      }
-      case ParamType::kBool: {
-        bool b = false;
-        ok = node.IsScalar() && YAML::convert<bool>::decode(node, b);
-        value = b;
-        break;
-      }
-      case ParamType::kString:
-      case ParamType::kEnum:
-        ok = node.IsScalar();
-        if (ok) value = node.Scalar();
-        break;
-      case ParamType::kPath: {
-        ok = node.IsScalar();
-        if (!ok) break;
-        fs::path p = node.Scalar();
-        if (!p.empty() && p.is_relative()) p = (base_dir / p).lexically_normal();
-        std::error_code ec;
-        if (!node.Scalar().empty() && !fs::exists(fs::status(p, ec))) {
-          // ec says why when there is more to say than "not there" (a symlink loop, no access).
-          const std::string why = ec && ec != std::errc::no_such_file_or_directory
-                                      ? "cannot use " + p.string() + ": " + ec.message()
-                                      : "file not found: " + p.string();
-          problems.push_back({mark, prefix + name,
-                              why +
-                                  " (relative paths are resolved against the spec file's folder " +
-                                  base_dir.string() + ")"});
-          given.set(name, p.string(), mark);  // reported: not "required parameter is missing" too
-          continue;
-        }
-        value = node.Scalar().empty() ? std::string() : p.string();
-        break;
-      }
-      case ParamType::kRealList: {
-        std::vector<double> v;
-        if (node.IsScalar()) {
-          double d = 0;
-          ok = YAML::convert<double>::decode(node, d);
-          v.push_back(d);
-        } else if (node.IsSequence()) {
-          for (std::size_t i = 0; ok && i < node.size(); ++i) {
-            double d = 0;
-            ok = node[i].IsScalar() && YAML::convert<double>::decode(node[i], d);
-            v.push_back(d);
-          }
-        } else {
-          ok = false;
-        }
-        value = std::move(v);
-        break;
-      }
-      case ParamType::kStringList: {
-        std::vector<std::string> v;
-        if (node.IsScalar()) {
-          v.push_back(node.Scalar());
-        } else if (node.IsSequence()) {
-          for (std::size_t i = 0; ok && i < node.size(); ++i) {
-            ok = node[i].IsScalar();
-            if (ok) v.push_back(node[i].Scalar());
-          }
-        } else {
-          ok = false;
-        }
-        value = std::move(v);
-        break;
-      }
-    }
-    if (!ok) {
-      problems.push_back({mark, prefix + name, bad});
-      continue;
-    }
-    const std::string why = check_value(*spec, value);
-    if (!why.empty()) {
-      problems.push_back({mark, prefix + name, why});
-      continue;
-    }
-    given.set(name, std::move(value), mark);
+    if (auto value = read_value(*spec, node, base_dir, mark, prefix + name, problems))
+      given.set(name, std::move(*value), mark);
   }
   try {
     return complete(schema, std::move(given), prefix);
@@ -851,6 +866,44 @@ Parameters read_parameters(const ComponentSpec& component, const Schema& schema,
     }
   }
   return {};
+}
+
+Parameters with_controller_overrides(Parameters params, const Schema& schema,
+                                     const std::vector<ParameterOverride>& overrides,
+                                     std::vector<Diagnostic>& problems) {
+  for (const ParameterOverride& o : overrides) {
+    const ParamSpec* spec = schema.find(o.key);
+    if (!spec) continue;  // another controller's parameter: this one has no such belief
+    if (auto value = read_value(*spec, o.value, o.dir, o.mark, o.key_path, problems))
+      params.set(o.key, std::move(*value), o.mark);
+  }
+  return params;
+}
+
+void check_controller_overrides(const std::vector<ParameterOverride>& overrides,
+                                const std::vector<const PluginRecord*>& controllers,
+                                std::vector<Diagnostic>& problems) {
+  for (const ParameterOverride& o : overrides) {
+    std::vector<std::string> names;
+    bool declared = false;
+    for (const PluginRecord* c : controllers) {
+      // Unknown plugins are reported already; a plugin in several sets is checked once.
+      if (!c || std::find(names.begin(), names.end(), c->name) != names.end()) continue;
+      names.push_back(c->name);
+      if (!c->schema.find(o.key)) continue;
+      declared = true;
+      std::vector<Diagnostic> found;
+      (void)with_controller_overrides(Parameters{}, c->schema, {o}, found);
+      for (auto& d : found) {
+        d.message += " (for controller '" + c->name + "')";
+        problems.push_back(std::move(d));
+      }
+    }
+    if (!declared)
+      problems.push_back({o.mark, o.key_path,
+                          "no controller of this run has a parameter '" + o.key +
+                              "' for the case to set; its controllers: " + join(names)});
+  }
 }
 
 namespace {
@@ -964,6 +1017,14 @@ void validate_spec(Spec& spec, const Registry& registry) {
     }
     if (st.kind == StageKind::kCompare) needs_objective = true;
   }
+  std::vector<const PluginRecord*> controllers;
+  for (const auto& set : spec.controllers)
+    for (const auto& e : set.entries) controllers.push_back(e.component.record);
+  for (const auto& st : spec.study)
+    if (is_tune_stage(st.kind)) controllers.push_back(st.candidate.record);
+  for (const auto& st : spec.study)
+    for (const auto& c : st.cases)
+      check_controller_overrides(c.controller_overrides, controllers, problems);
   if (spec.objective.plugin.empty() && needs_objective)
     problems.push_back({{spec.file.string(), 0, 0},
                         "objective",

@@ -118,6 +118,8 @@ struct Spec {
   ComponentSpec objective;
   EpisodeSettings episode;
   std::vector<StageSpec> study;
+  // A case's spec (stage_case_specs, suite_case_specs): the case's controller parameters.
+  std::vector<ParameterOverride> controller_overrides;
 };
 
 // One spec per stage case, in the order of the stages and their cases: trial factory
@@ -143,6 +145,17 @@ SIMTUNE_API void validate_spec(Spec& spec, const Registry& registry);
 SIMTUNE_API Parameters read_parameters(const ComponentSpec& component, const Schema& schema,
                                        const std::filesystem::path& base_dir,
                                        std::vector<Diagnostic>& problems);
+// `params` (a controller's validated parameters, on `schema`) with every override whose key the
+// schema declares, each checked as the spec's own values are; the other overrides are skipped.
+// Problems go to `problems` (and the value is left as it was).
+SIMTUNE_API Parameters with_controller_overrides(Parameters params, const Schema& schema,
+                                                 const std::vector<ParameterOverride>& overrides,
+                                                 std::vector<Diagnostic>& problems);
+// Check time of a case's controller overrides against the controllers a run can use: each key
+// must be a parameter of at least one of them, and its value valid for each that declares it.
+SIMTUNE_API void check_controller_overrides(const std::vector<ParameterOverride>& overrides,
+                                            const std::vector<const PluginRecord*>& controllers,
+                                            std::vector<Diagnostic>& problems);
 SIMTUNE_API SourceMark mark_of(const YAML::Node& node, const std::string& file);
 SIMTUNE_API std::string fnv1a_hex(const std::string& bytes);
 

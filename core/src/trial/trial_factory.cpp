@@ -142,8 +142,18 @@ ControllerSet TrialFactory::make_controllers(const ResolvedSet& set) const {
   ControllerSet cs;
   for (const auto& m : set.members) {
     Instance<Controller> controller;
+    Parameters params;
+    if (!spec_.controller_overrides.empty()) {
+      // The case's beliefs (checked when the run was validated; a value a member's schema refuses
+      // is a failed trial, never a silently unchanged controller).
+      std::vector<Diagnostic> problems;
+      params = with_controller_overrides(m.params, m.record->schema, spec_.controller_overrides,
+                                         problems);
+      if (!problems.empty()) throw ParameterError(problems.front().key_path, problems.front().message);
+    }
+    const Parameters& used = spec_.controller_overrides.empty() ? m.params : params;
     try {
-      controller = registry_.create<Controller>(*m.record, m.params);
+      controller = registry_.create<Controller>(*m.record, used);
     } catch (const ParameterError&) {
       throw;
     } catch (const std::exception& e) {
