@@ -4,6 +4,7 @@
 
 #include <sys/stat.h>
 
+#include "expect_throws.hpp"
 #include "test_support.hpp"
 
 namespace simtune {
@@ -29,52 +30,44 @@ TEST(Registry, LoadsGoodPluginWithSchemaAndCreatesObjects) {
 
 TEST(Registry, RefusesWrongAbiBeforeReadingEntries) {
   Registry registry(isolated_options({}));
-  try {
-    registry.load_file(plugin_dir("wrong_abi") / "simtune_wrong_abi.so");
-    FAIL() << "expected a PluginLoadError";
-  } catch (const PluginLoadError& e) {
-    const std::string expected = "built against simtune ABI " +
-                                 std::to_string(SIMTUNE_ABI_VERSION + 98) + ", this is ABI " +
-                                 std::to_string(SIMTUNE_ABI_VERSION) + ": rebuild the plugin";
-    EXPECT_NE(e.reason.find(expected), std::string::npos) << e.reason;
-    EXPECT_NE(e.file.find("simtune_wrong_abi.so"), std::string::npos);
-  }
+  const std::string expected = "built against simtune ABI " +
+                               std::to_string(SIMTUNE_ABI_VERSION + 98) + ", this is ABI " +
+                               std::to_string(SIMTUNE_ABI_VERSION) + ": rebuild the plugin";
+  const auto e = testing::thrown<PluginLoadError>(
+      [&] { registry.load_file(plugin_dir("wrong_abi") / "simtune_wrong_abi.so"); }, expected);
+  ASSERT_TRUE(e);
+  EXPECT_NE(e->reason.find(expected), std::string::npos) << e->reason;
+  EXPECT_NE(e->file.find("simtune_wrong_abi.so"), std::string::npos);
   EXPECT_TRUE(registry.plugins().empty());
 }
 
 TEST(Registry, RefusesLibraryWithoutManifest) {
   Registry registry(isolated_options({}));
-  try {
-    registry.load_file(plugin_dir("no_manifest") / "simtune_not_a_plugin.so");
-    FAIL() << "expected a PluginLoadError";
-  } catch (const PluginLoadError& e) {
-    EXPECT_NE(e.reason.find("not a simtune plugin"), std::string::npos) << e.reason;
-    EXPECT_NE(e.reason.find("simtune_plugin_manifest"), std::string::npos) << e.reason;
-  }
+  const auto e = testing::thrown<PluginLoadError>(
+      [&] { registry.load_file(plugin_dir("no_manifest") / "simtune_not_a_plugin.so"); },
+      "not a simtune plugin");
+  ASSERT_TRUE(e);
+  EXPECT_NE(e->reason.find("not a simtune plugin"), std::string::npos) << e->reason;
+  EXPECT_NE(e->reason.find("simtune_plugin_manifest"), std::string::npos) << e->reason;
 }
 
 TEST(Registry, MissingFileIsAClearError) {
   Registry registry(isolated_options({}));
-  try {
-    registry.load_file("/nonexistent/simtune_nothing.so");
-    FAIL();
-  } catch (const PluginLoadError& e) {
-    EXPECT_EQ(e.reason, "plugin file does not exist");
-    EXPECT_EQ(e.file, "/nonexistent/simtune_nothing.so");
-  }
+  const auto e = testing::thrown<PluginLoadError>(
+      [&] { registry.load_file("/nonexistent/simtune_nothing.so"); }, "does not exist");
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->reason, "plugin file does not exist");
+  EXPECT_EQ(e->file, "/nonexistent/simtune_nothing.so");
 }
 
 TEST(Registry, DuplicateNameNamesBothFiles) {
   Registry registry(
       isolated_options({plugin_dir("good").string(), plugin_dir("duplicate").string()}));
-  try {
-    registry.discover();
-    FAIL() << "expected a duplicate-name error";
-  } catch (const PluginLoadError& e) {
-    EXPECT_NE(e.reason.find("duplicate plant plugin name 'test.oscillator'"), std::string::npos);
-    EXPECT_NE(e.reason.find("simtune_test_plugins.so"), std::string::npos) << e.reason;
-    EXPECT_NE(e.reason.find("simtune_duplicate.so"), std::string::npos) << e.reason;
-  }
+  const auto e = testing::thrown<PluginLoadError>(
+      [&] { registry.discover(); }, "duplicate plant plugin name 'test\\.oscillator'");
+  ASSERT_TRUE(e);
+  EXPECT_NE(e->reason.find("simtune_test_plugins.so"), std::string::npos) << e->reason;
+  EXPECT_NE(e->reason.find("simtune_duplicate.so"), std::string::npos) << e->reason;
 }
 
 TEST(Registry, UnknownNameListsWhatExistsAndLoadProblems) {
@@ -82,21 +75,14 @@ TEST(Registry, UnknownNameListsWhatExistsAndLoadProblems) {
       isolated_options({plugin_dir("good").string(), plugin_dir("wrong_abi").string()}));
   registry.discover();
   ASSERT_EQ(registry.problems().size(), 1u);
-  try {
-    (void)registry.find(SIMTUNE_KIND_CONTROLLER, "pdd");
-    FAIL();
-  } catch (const PluginLoadError& e) {
-    EXPECT_EQ(e.requested, "pdd");
-    EXPECT_EQ(e.available, "test.pd, test.scaled_pd");
-    EXPECT_NE(e.reason.find("could not load"), std::string::npos) << e.reason;
-    EXPECT_NE(e.reason.find("ABI"), std::string::npos) << e.reason;
-  }
-  try {
-    (void)registry.find(SIMTUNE_KIND_CONTROLLER, "test.oscillator");
-    FAIL();
-  } catch (const PluginLoadError& e) {
-    EXPECT_NE(e.reason.find("is a plant plugin"), std::string::npos) << e.reason;
-  }
+  const auto e = testing::thrown<PluginLoadError>(
+      [&] { (void)registry.find(SIMTUNE_KIND_CONTROLLER, "pdd"); }, "could not load");
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->requested, "pdd");
+  EXPECT_EQ(e->available, "test.pd, test.scaled_pd");
+  EXPECT_NE(e->reason.find("ABI"), std::string::npos) << e->reason;
+  SIMTUNE_EXPECT_THROWS_MESSAGE((void)registry.find(SIMTUNE_KIND_CONTROLLER, "test.oscillator"),
+                                PluginLoadError, "is a plant plugin");
 }
 
 TEST(Registry, SearchOrderPutsFlagsBeforeEnvironment) {
@@ -120,12 +106,7 @@ TEST(Registry, RefusesWorldWritablePluginUnlessAllowed) {
   std::filesystem::copy_file(plugin_dir("good") / "simtune_test_plugins.so", copy);
   ::chmod(copy.c_str(), 0777);
   Registry strict(isolated_options({}));
-  try {
-    strict.load_file(copy);
-    FAIL();
-  } catch (const PluginLoadError& e) {
-    EXPECT_NE(e.reason.find("world-writable"), std::string::npos) << e.reason;
-  }
+  SIMTUNE_EXPECT_THROWS_MESSAGE(strict.load_file(copy), PluginLoadError, "world-writable");
   auto lenient_options = isolated_options({});
   lenient_options.allow_unsafe = true;
   Registry lenient(lenient_options);

@@ -54,31 +54,32 @@ TEST_P(SpecErrors, NamesLineKeyAndProblem) {
   testing::TempDir tmp;
   const auto file = tmp.write("spec.yaml", bad.text);
   auto registry = testing::test_registry();
-  try {
-    Spec spec = load_spec(file);
-    validate_spec(spec, *registry);
-    Study study(spec, *registry, RunOptions{});
-    FAIL() << "spec was accepted: " << bad.name;
-  } catch (const InputError& e) {
-    ASSERT_FALSE(e.diagnostics().empty());
-    bool matched = false;
-    std::string all;
-    for (const auto& d : e.diagnostics()) {
-      all += d.str() + "\n";
-      if (d.key_path == bad.key_path && d.mark.line == bad.line &&
-          d.message.find(bad.message) != std::string::npos) {
-        matched = true;
-        EXPECT_EQ(d.mark.file, file.string());
-        // The rendered message carries file:line:column and the key path.
-        EXPECT_NE(d.str().find(file.string() + ":" + std::to_string(bad.line) + ":"),
-                  std::string::npos);
-        EXPECT_NE(d.str().find(bad.key_path), std::string::npos);
-      }
+  const auto e = testing::thrown<InputError>(
+      [&] {
+        Spec spec = load_spec(file);
+        validate_spec(spec, *registry);
+        Study study(spec, *registry, RunOptions{});
+      },
+      "", bad.name);
+  ASSERT_TRUE(e) << "spec was accepted: " << bad.name;
+  ASSERT_FALSE(e->diagnostics().empty());
+  bool matched = false;
+  std::string all;
+  for (const auto& d : e->diagnostics()) {
+    all += d.str() + "\n";
+    if (d.key_path == bad.key_path && d.mark.line == bad.line &&
+        d.message.find(bad.message) != std::string::npos) {
+      matched = true;
+      EXPECT_EQ(d.mark.file, file.string());
+      // The rendered message carries file:line:column and the key path.
+      EXPECT_NE(d.str().find(file.string() + ":" + std::to_string(bad.line) + ":"),
+                std::string::npos);
+      EXPECT_NE(d.str().find(bad.key_path), std::string::npos);
     }
-    EXPECT_TRUE(matched) << bad.name << ": expected line " << bad.line << ", key '" << bad.key_path
-                         << "', message with '" << bad.message << "'; got:\n"
-                         << all;
   }
+  EXPECT_TRUE(matched) << bad.name << ": expected line " << bad.line << ", key '" << bad.key_path
+                       << "', message with '" << bad.message << "'; got:\n"
+                       << all;
 }
 
 const std::string g = kGoodSpec;

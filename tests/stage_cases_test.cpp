@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "comparable_summary.hpp"
+#include "expect_throws.hpp"
 #include "spec/spec.hpp"
 #include "store/journal.hpp"
 #include "study/aggregate.hpp"
@@ -248,18 +249,14 @@ cases:
 
   text.replace(text.find("[light, far]"), 12, "[light, feather]");
   const auto bad = dir.write("bad.yaml", text);
-  try {
-    (void)load_spec(bad);
-    FAIL() << "unknown case accepted";
-  } catch (const InputError& e) {
-    ASSERT_EQ(e.diagnostics().size(), 1u);
-    const Diagnostic& d = e.diagnostics()[0];
-    EXPECT_EQ(d.key_path, "study[0].cases.only");
-    EXPECT_EQ(d.mark.line, 13);
-    EXPECT_NE(d.message.find("unknown case 'feather' in train.yaml; its cases: light, heavy, far"),
-              std::string::npos)
-        << d.message;
-  }
+  const auto e = testing::thrown<InputError>(
+      [&] { (void)load_spec(bad); },
+      "unknown case 'feather' in train\\.yaml; its cases: light, heavy, far");
+  ASSERT_TRUE(e);
+  ASSERT_EQ(e->diagnostics().size(), 1u);
+  const Diagnostic& d = e->diagnostics()[0];
+  EXPECT_EQ(d.key_path, "study[0].cases.only");
+  EXPECT_EQ(d.mark.line, 13);
 }
 
 // A compare stage on training and held-out cases: every set on every case, a table per role

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "comparable_summary.hpp"
+#include "expect_throws.hpp"
 #include "test_support.hpp"
 
 namespace simtune::testing {
@@ -31,16 +32,14 @@ TEST(StudyApi, ParseReportsEveryProblemInTheTextAsTheGivenFile) {
       "objective: {plugin: iae_cost}\n"
       "study:\n"
       "  - {stage: compare, controllers: [baseline]}\n";
-  try {
-    (void)api::StudySpec::parse(text, dir.path() / "inline.yaml", plugins);
-    FAIL() << "expected an InputError";
-  } catch (const InputError& e) {
-    ASSERT_EQ(e.diagnostics().size(), 3u) << e.what();
-    for (const Diagnostic& d : e.diagnostics())
-      EXPECT_EQ(d.mark.file, (dir.path() / "inline.yaml").string());
-    EXPECT_EQ(e.diagnostics()[0].mark.line, 2);
-    EXPECT_EQ(e.diagnostics()[2].mark.line, 5);
-  }
+  const auto e = testing::thrown<InputError>(
+      [&] { (void)api::StudySpec::parse(text, dir.path() / "inline.yaml", plugins); }, "");
+  ASSERT_TRUE(e);
+  ASSERT_EQ(e->diagnostics().size(), 3u) << e->what();
+  for (const Diagnostic& d : e->diagnostics())
+    EXPECT_EQ(d.mark.file, (dir.path() / "inline.yaml").string());
+  EXPECT_EQ(e->diagnostics()[0].mark.line, 2);
+  EXPECT_EQ(e->diagnostics()[2].mark.line, 5);
 }
 
 TEST(StudyApi, AStoppedRunResumesToTheUninterruptedSummary) {
@@ -101,14 +100,11 @@ TEST(StudyApi, AProblemEvaluatesWhatTheStageJournaled) {
 TEST(StudyApi, AProblemOfACompareStageNamesTheStage) {
   const api::Plugins plugins;
   const api::StudySpec spec = api::StudySpec::load(kTwoLoops, plugins);
-  try {
-    (void)spec.problem(1, "", {});
-    FAIL() << "expected an InputError";
-  } catch (const InputError& e) {
-    ASSERT_EQ(e.diagnostics().size(), 1u);
-    EXPECT_EQ(e.diagnostics()[0].key_path, "study[1]");
-    EXPECT_NE(e.diagnostics()[0].message.find("is a compare stage"), std::string::npos);
-  }
+  const auto e =
+      testing::thrown<InputError>([&] { (void)spec.problem(1, "", {}); }, "is a compare stage");
+  ASSERT_TRUE(e);
+  ASSERT_EQ(e->diagnostics().size(), 1u);
+  EXPECT_EQ(e->diagnostics()[0].key_path, "study[1]");
 }
 
 TEST(StudyApi, PluginsAreWhatTheCliLists) {
@@ -118,6 +114,41 @@ TEST(StudyApi, PluginsAreWhatTheCliLists) {
   EXPECT_EQ(plugins.list(), nlohmann::json::parse(out));
   EXPECT_EQ(plugins.describe("pid")["name"], "pid");
   EXPECT_THROW((void)plugins.describe("no_such_plugin"), InputError);
+}
+
+// An optimiser and a Problem by NAME:key=value, as bench_optimizers names them: the settings
+// reach the object (a shorter initial step asks a different second point), the problem
+// is the one named, and a bad setting, an unknown name or a plugin of another kind is an
+// InputError naming the key and what is allowed.
+TEST(StudyApi, PluginsMakeOptimizersAndProblemsFromTheirArguments) {
+  const api::Plugins plugins;
+  const auto problem = plugins.make_problem("synthetic:function=branin");
+  ASSERT_TRUE(problem->known_minimum());
+  EXPECT_NEAR(*problem->known_minimum(), 0.397887, 1e-6);
+  ASSERT_EQ(problem->space().size(), 2u);
+  EXPECT_EQ(problem->space().dimensions()[0].lower, -5.0);
+  auto second_ask = [&](const std::string& argument) {
+    const auto optimizer = plugins.make_optimizer(argument);
+    optimizer->begin(problem->space(), 10, 3);
+    const auto first = optimizer->ask();
+    optimizer->tell(first, problem->evaluate(problem->space().to_physical(first)));
+    return optimizer->ask();
+  };
+  EXPECT_EQ(second_ask("nlopt:method=sbplx"), second_ask("nlopt:method=sbplx"));
+  EXPECT_NE(second_ask("nlopt:initial_step=0.05"), second_ask("nlopt"));
+
+  const auto bad = thrown<InputError>([&] { (void)plugins.make_optimizer("nlopt:method=sbplex"); },
+                                      "sbplex", "a bad method");
+  ASSERT_TRUE(bad);
+  ASSERT_EQ(bad->diagnostics().size(), 1u);
+  EXPECT_EQ(bad->diagnostics()[0].key_path, "optimizer.method");
+  EXPECT_NE(bad->diagnostics()[0].message.find("sbplx"), std::string::npos);
+  SIMTUNE_EXPECT_THROWS_MESSAGE((void)plugins.make_optimizer("no_such_optimizer", "--optimizer"),
+                                InputError, "no optimizer plugin named 'no_such_optimizer'");
+  SIMTUNE_EXPECT_THROWS_MESSAGE((void)plugins.make_problem("gp_ei"), InputError,
+                                "'gp_ei' is a optimizer plugin");
+  SIMTUNE_EXPECT_THROWS_MESSAGE((void)plugins.make_problem("synthetic:function=nope"), InputError,
+                                "nope");
 }
 
 }  // namespace

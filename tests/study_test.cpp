@@ -13,6 +13,7 @@
 
 #include "bench/bench.hpp"
 #include "comparable_summary.hpp"
+#include "expect_throws.hpp"
 #include "spec/spec.hpp"
 #include "store/journal.hpp"
 #include "study_runner.hpp"
@@ -177,12 +178,8 @@ TEST(Study, ExistingRunDirectoryIsNeverOverwritten) {
 TEST(Study, ResumeWithAnotherSpecIsRefused) {
   testing::TempDir out;
   (void)run_study(study_spec(3, 1), out.path() / "run", 1);
-  try {
-    (void)run_study(study_spec(4, 1), out.path() / "run", 1, true);
-    FAIL();
-  } catch (const RuntimeFailure& e) {
-    EXPECT_NE(std::string(e.what()).find("another spec"), std::string::npos) << e.what();
-  }
+  SIMTUNE_EXPECT_THROWS_MESSAGE((void)run_study(study_spec(4, 1), out.path() / "run", 1, true),
+                                RuntimeFailure, "another spec");
 }
 
 // Issue 16, item 15: a wrongly typed gain in a run folder's summary gave no file or key path.
@@ -194,28 +191,23 @@ TEST(Bench, ControllersFromARunFolderWithABadGainNameFileAndKey) {
   auto registry = testing::test_registry();
   PlantInfo info;
   info.channels.push_back({"x", 10.0, -1.0, 1.0, 1e300});
-  try {
-    (void)load_bench_controllers({(tmp.path() / "run").string()}, *registry, info);
-    FAIL() << "a gain of \"abc\" was accepted";
-  } catch (const InputError& e) {
-    ASSERT_EQ(e.diagnostics().size(), 1u);
-    const auto& d = e.diagnostics()[0];
-    EXPECT_EQ(d.mark.file, summary.string());
-    EXPECT_EQ(d.key_path, "sets.tuned[0].parameters.kp");
-    EXPECT_NE(d.message.find("\"abc\""), std::string::npos) << d.message;
-  }
+  const auto e = testing::thrown<InputError>(
+      [&] { (void)load_bench_controllers({(tmp.path() / "run").string()}, *registry, info); },
+      "\"abc\"");
+  ASSERT_TRUE(e);
+  ASSERT_EQ(e->diagnostics().size(), 1u);
+  const auto& d = e->diagnostics()[0];
+  EXPECT_EQ(d.mark.file, summary.string());
+  EXPECT_EQ(d.key_path, "sets.tuned[0].parameters.kp");
+  EXPECT_NE(d.message.find("\"abc\""), std::string::npos) << d.message;
 }
 
 TEST(Journal, ForeignFileIsRefusedAndLeftUntouched) {
   testing::TempDir out;
   const auto file = out.write("journal.sqlite", "this is not a database, it is a text file\n");
   const auto before = std::filesystem::file_size(file);
-  try {
-    (void)Journal::resume(file, "x", 1, "run");
-    FAIL();
-  } catch (const RuntimeFailure& e) {
-    EXPECT_NE(std::string(e.what()).find("not a simtune journal"), std::string::npos) << e.what();
-  }
+  SIMTUNE_EXPECT_THROWS_MESSAGE((void)Journal::resume(file, "x", 1, "run"), RuntimeFailure,
+                                "not a simtune journal");
   EXPECT_EQ(std::filesystem::file_size(file), before);
   std::ifstream in(file);
   std::string first;

@@ -3,22 +3,26 @@
 // over seeds) as simple regret (best minus the problem's known minimum) when the problem knows
 // its minimum, and the median optimiser overhead per iteration (ask + tell, evaluation excluded)
 // with the overhead of the last iteration separately (the one with the most points in the model).
+// --per-seed FILE writes every seed's result at every checkpoint (CSV or JSON) for significance
+// tests (bench/optimizers/compare_optimizers.py).
 //
-// Optimisers and problems are plugins, loaded like `simtune` loads them (--plugin-path,
-// SIMTUNE_PLUGIN_PATH, then the plugin folder next to this program), so a third-party Problem is
-// benchmarked exactly like the built-in `synthetic` functions:
+// Optimisers and problems are plugins, made through the public study API (simtune/study_api.hpp:
+// Plugins::make_optimizer, make_problem) as `simtune` finds them (--plugin-path,
+// SIMTUNE_PLUGIN_PATH, then the plugin folder next to libsimtune), so a third-party optimiser or
+// Problem is benchmarked exactly like the built-in ones:
 //
-//   bench_optimizers [--json] [--seeds S] [--first-seed K] [--evaluations N] [--batch Q]
-//                    [--plugin-path DIR ...] [--allow-unsafe-plugins]
-//                    [--optimizers gp_ei,gp_hybrid,...] [--problems branin,hartmann6,...]
-//                    [--problem PLUGIN[:key=value,...] ...]
+//   bench_optimizers [--json] [--per-seed FILE.csv|FILE.json] [--seeds S] [--first-seed K]
+//                    [--evaluations N] [--batch Q] [--plugin-path DIR ...]
+//                    [--allow-unsafe-plugins]
+//                    [--optimizers gp_ei,gp_hybrid,...] [--optimizer PLUGIN[:key=value,...] ...]
+//                    [--problems branin,hartmann6,...] [--problem PLUGIN[:key=value,...] ...]
 //                    [--gp KEY=VALUE ...]   (override a gp_ei / gp_hybrid parameter)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <fstream>
 #include <iostream>
-#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -26,28 +30,27 @@
 #include <string>
 #include <vector>
 
-#include "plugin/plugin_argument.hpp"
-#include "plugin/registry.hpp"
 #include "simtune/error.hpp"
 #include "simtune/optimizer.hpp"
-#include "simtune/plugin.hpp"
+#include "simtune/study_api.hpp"
 
 namespace {
 
-using simtune::Instance;
 using simtune::Optimizer;
-using simtune::Parameters;
-using simtune::PluginRecord;
 using simtune::Problem;
-using simtune::Registry;
+using simtune::api::Plugins;
 
-// The optimisers of the table: a plugin and fixed settings (the nlopt methods are one plugin).
+using Settings = std::vector<std::pair<std::string, std::string>>;
+
+// An optimiser of the table: its label, its plugin and its settings.
 struct OptimizerConfig {
   std::string name;
   std::string plugin;
-  std::vector<std::pair<std::string, std::string>> settings;
+  Settings settings;
 };
 
+// Short names for the shipped optimisers' usual configurations (the nlopt methods are one
+// plugin); any other plugin or setting is named with --optimizer PLUGIN:key=value.
 std::vector<OptimizerConfig> known_optimizers() {
   return {{"gp_ei", "gp_ei", {}},
           // The paper's GP-EI (bench/specs/paper.yaml): squared-exponential ARD kernel.
@@ -57,22 +60,21 @@ std::vector<OptimizerConfig> known_optimizers() {
           {"sobol", "sobol", {}},
           {"nlopt_bobyqa", "nlopt", {{"method", "bobyqa"}}},
           {"nlopt_neldermead", "nlopt", {{"method", "neldermead"}}},
-          {"nlopt_cobyla", "nlopt", {{"method", "cobyla"}}}};
+          {"nlopt_cobyla", "nlopt", {{"method", "cobyla"}}},
+          {"nlopt_sbplx", "nlopt", {{"method", "sbplx"}}}};
 }
 
-// A name without parameters is a Problem plugin when one has that name, else a synthetic
-// function: "branin" is synthetic:function=branin.
-std::string problem_argument(const Registry& registry, const std::string& name) {
-  if (name.find(':') != std::string::npos) return name;
-  const auto* r = registry.find_any(name);
-  if (r && r->kind == simtune::plugin_detail::kind_of<Problem>()) return name;
-  return "synthetic:function=" + name;
+std::string settings_text(const Settings& settings) {
+  std::string out;
+  for (const auto& [k, v] : settings) out += (out.empty() ? "" : ",") + k + "=" + v;
+  return out;
 }
 
-std::string problem_label(const simtune::PluginArgument& arg) {
-  if (arg.plugin == "synthetic" && arg.settings.size() == 1 && arg.settings[0].first == "function")
-    return arg.settings[0].second;
-  return arg.text;
+// "PLUGIN:key=value,..." -> {PLUGIN, "key=value,..."}; the API reads and validates the settings.
+std::pair<std::string, std::string> split_argument(const std::string& text) {
+  const auto colon = text.find(':');
+  if (colon == std::string::npos) return {text, ""};
+  return {text.substr(0, colon), text.substr(colon + 1)};
 }
 
 std::vector<std::string> split(const std::string& text) {
@@ -82,6 +84,28 @@ std::vector<std::string> split(const std::string& text) {
   while (std::getline(ss, item, ','))
     if (!item.empty()) out.push_back(item);
   return out;
+}
+
+// The names and kinds of every discovered plugin.
+bool is_plugin_of_kind(const Plugins& plugins, const std::string& name, const std::string& kind) {
+  for (const auto& p : plugins.list())
+    if (p.at("name") == name && p.at("kind") == kind) return true;
+  return false;
+}
+
+// A name without parameters is a Problem plugin when one has that name, else a synthetic
+// function: "branin" is synthetic:function=branin.
+std::string problem_argument(const Plugins& plugins, const std::string& name) {
+  if (name.find(':') != std::string::npos || is_plugin_of_kind(plugins, name, "problem"))
+    return name;
+  return "synthetic:function=" + name;
+}
+
+std::string problem_label(const std::string& argument) {
+  const std::string prefix = "synthetic:function=";
+  if (argument.rfind(prefix, 0) == 0 && argument.find(',') == std::string::npos)
+    return argument.substr(prefix.size());
+  return argument;
 }
 
 double quantile(std::vector<double> values, double q) {  // linear interpolation (type 7)
@@ -94,22 +118,30 @@ double quantile(std::vector<double> values, double q) {  // linear interpolation
 
 struct ProblemCase {
   std::string label;
-  Instance<Problem> problem;
+  std::shared_ptr<Problem> problem;
   std::optional<double> minimum;
 };
 
-struct CaseResult {
-  std::vector<std::vector<double>> best;  // [checkpoint][seed], inf when nothing succeeded
-  std::vector<double> overhead_ms;        // every iteration of every seed
-  std::vector<double> last_overhead_ms;   // the last iteration of every seed
-  std::size_t failures = 0;
+struct ChosenOptimizer {
+  std::string name;
+  std::string plugin;
+  std::string settings;  // "key=value,..." as given to the plugin
 };
 
-CaseResult run_case(const Registry& registry, const PluginRecord& record, const Parameters& params,
-                    Problem& problem, std::size_t seeds, std::uint64_t first_seed,
-                    std::size_t evaluations, std::size_t batch,
+// One seed's run: the best cost at every checkpoint, its failed trials, and its overheads.
+struct SeedResult {
+  std::uint64_t seed = 0;
+  std::vector<double> best;           // [checkpoint], inf when nothing succeeded yet
+  std::vector<std::size_t> failures;  // [checkpoint], failed trials so far
+  std::vector<double> overhead_ms;    // every iteration
+  double last_overhead_ms = 0;        // the last iteration
+};
+
+SeedResult run_seed(const Plugins& plugins, const ChosenOptimizer& chosen, Problem& problem,
+                    std::uint64_t seed, std::size_t evaluations, std::size_t batch,
                     const std::vector<std::size_t>& checkpoints) {
-  CaseResult result{std::vector<std::vector<double>>(checkpoints.size()), {}, {}, 0};
+  SeedResult result;
+  result.seed = seed;
   // Process CPU time (every thread: NLopt's methods run on a worker thread), so that the overhead
   // does not depend on how busy the machine is.
   auto cpu_now = [] {
@@ -117,36 +149,38 @@ CaseResult run_case(const Registry& registry, const PluginRecord& record, const 
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
     return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
   };
-  for (std::size_t s = 0; s < seeds; ++s) {
-    auto optimizer = registry.create<Optimizer>(record, params);
-    optimizer->begin(problem.space(), evaluations, first_seed + s);
-    double best = INFINITY;
-    std::size_t done = 0;
-    double per_point = 0;
-    while (done < evaluations) {
-      const std::size_t q = std::min(batch, evaluations - done);
-      const double t0 = cpu_now();
-      const auto points =
-          q == 1 ? std::vector<std::vector<double>>{optimizer->ask()} : optimizer->ask_batch(q);
-      double spent = cpu_now() - t0;
-      for (const auto& u : points) {
-        const auto outcome = problem.evaluate(problem.space().to_physical(u));
-        const double t1 = cpu_now();
-        optimizer->tell(u, outcome);
-        spent += cpu_now() - t1;
-        if (outcome.ok && std::isfinite(outcome.cost))
-          best = std::min(best, outcome.cost);
-        else
-          ++result.failures;
-        ++done;
-        for (std::size_t c = 0; c < checkpoints.size(); ++c)
-          if (checkpoints[c] == done) result.best[c].push_back(best);
-      }
-      // Overhead per evaluated point, so that batch and sequential runs compare directly.
-      per_point = spent / static_cast<double>(points.size());
-      for (std::size_t j = 0; j < points.size(); ++j) result.overhead_ms.push_back(per_point);
+  const std::string argument =
+      chosen.settings.empty() ? chosen.plugin : chosen.plugin + ":" + chosen.settings;
+  const std::shared_ptr<Optimizer> optimizer = plugins.make_optimizer(argument, "--optimizer");
+  optimizer->begin(problem.space(), evaluations, seed);
+  double best = INFINITY;
+  std::size_t done = 0, failures = 0;
+  while (done < evaluations) {
+    const std::size_t q = std::min(batch, evaluations - done);
+    const double t0 = cpu_now();
+    const auto points =
+        q == 1 ? std::vector<std::vector<double>>{optimizer->ask()} : optimizer->ask_batch(q);
+    double spent = cpu_now() - t0;
+    for (const auto& u : points) {
+      const auto outcome = problem.evaluate(problem.space().to_physical(u));
+      const double t1 = cpu_now();
+      optimizer->tell(u, outcome);
+      spent += cpu_now() - t1;
+      if (outcome.ok && std::isfinite(outcome.cost))
+        best = std::min(best, outcome.cost);
+      else
+        ++failures;
+      ++done;
+      for (std::size_t checkpoint : checkpoints)
+        if (checkpoint == done) {
+          result.best.push_back(best);
+          result.failures.push_back(failures);
+        }
     }
-    result.last_overhead_ms.push_back(per_point);
+    // Overhead per evaluated point, so that batch and sequential runs compare directly.
+    const double per_point = spent / static_cast<double>(points.size());
+    for (std::size_t j = 0; j < points.size(); ++j) result.overhead_ms.push_back(per_point);
+    result.last_overhead_ms = per_point;
   }
   return result;
 }
@@ -156,15 +190,83 @@ int fail(const std::string& message) {
   return 2;
 }
 
+int fail(const simtune::InputError& e) {
+  for (const auto& d : e.diagnostics()) std::cerr << "error: " << d.str() << "\n";
+  return 2;
+}
+
+// A CSV field, quoted when it holds a separator or a quote (problem arguments hold commas).
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+std::string number_text(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.17g", v);
+  return buffer;
+}
+
+// The per-seed rows, one per (problem, optimiser, seed, checkpoint).
+struct PerSeedRow {
+  std::string problem, optimizer, plugin, settings;
+  std::uint64_t seed;
+  std::size_t evaluations;
+  double best_cost;
+  std::optional<double> known_minimum;
+  std::size_t failures;
+  double overhead_ms;
+};
+
+void write_per_seed(const std::string& file, const std::vector<PerSeedRow>& rows) {
+  std::ofstream out(file);
+  if (!out) throw std::runtime_error("cannot write " + file);
+  const bool json = file.size() >= 5 && file.compare(file.size() - 5, 5, ".json") == 0;
+  if (json) {
+    nlohmann::json all = nlohmann::json::array();
+    for (const auto& r : rows) {
+      nlohmann::json j{{"problem", r.problem},    {"optimizer", r.optimizer},
+                       {"plugin", r.plugin},      {"settings", r.settings},
+                       {"seed", r.seed},          {"evaluations", r.evaluations},
+                       {"failures", r.failures},  {"overhead_ms", r.overhead_ms},
+                       {"best_cost", nullptr},    {"regret", nullptr},
+                       {"known_minimum", nullptr}};
+      // No success yet: null, not inf (JSON has no infinity).
+      if (std::isfinite(r.best_cost)) j["best_cost"] = r.best_cost;
+      if (r.known_minimum) {
+        j["known_minimum"] = *r.known_minimum;
+        if (std::isfinite(r.best_cost)) j["regret"] = r.best_cost - *r.known_minimum;
+      }
+      all.push_back(j);
+    }
+    out << all.dump(1) << "\n";
+    return;
+  }
+  out << "problem,optimizer,plugin,settings,seed,evaluations,best_cost,regret,known_minimum,"
+         "failures,overhead_ms\n";
+  for (const auto& r : rows) {
+    const bool found = std::isfinite(r.best_cost);
+    out << csv_field(r.problem) << ',' << csv_field(r.optimizer) << ',' << csv_field(r.plugin)
+        << ',' << csv_field(r.settings) << ',' << r.seed << ',' << r.evaluations << ','
+        << (found ? number_text(r.best_cost) : "") << ','
+        << (found && r.known_minimum ? number_text(r.best_cost - *r.known_minimum) : "") << ','
+        << (r.known_minimum ? number_text(*r.known_minimum) : "") << ',' << r.failures << ','
+        << number_text(r.overhead_ms) << '\n';
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   bool json = false;
   std::size_t seeds = 20, evaluations = 30, batch = 1;
   std::uint64_t first_seed = 1;
-  std::vector<std::string> optimizer_names, problem_texts;
-  std::vector<std::pair<std::string, std::string>> gp_overrides;
-  simtune::RegistryOptions registry_options;
+  std::string per_seed_file;
+  std::vector<std::string> optimizer_names, optimizer_texts, problem_texts;
+  Settings gp_overrides;
+  simtune::api::PluginSearch search;
   try {
     for (int i = 1; i < argc; ++i) {
       const std::string arg = argv[i];
@@ -174,6 +276,8 @@ int main(int argc, char** argv) {
       };
       if (arg == "--json")
         json = true;
+      else if (arg == "--per-seed")
+        per_seed_file = value();
       else if (arg == "--seeds")
         seeds = std::stoul(value());
       else if (arg == "--first-seed")
@@ -183,15 +287,17 @@ int main(int argc, char** argv) {
       else if (arg == "--batch")
         batch = std::stoul(value());
       else if (arg == "--optimizers")
-        optimizer_names = split(value());
+        for (const auto& o : split(value())) optimizer_names.push_back(o);
+      else if (arg == "--optimizer")
+        optimizer_texts.push_back(value());
       else if (arg == "--problems")
         for (const auto& p : split(value())) problem_texts.push_back(p);
       else if (arg == "--problem")
         problem_texts.push_back(value());
       else if (arg == "--plugin-path")
-        registry_options.plugin_paths.push_back(value());
+        search.paths.push_back(value());
       else if (arg == "--allow-unsafe-plugins")
-        registry_options.allow_unsafe = true;
+        search.allow_unsafe = true;
       else if (arg == "--gp") {
         const std::string text = value();
         const auto eq = text.find('=');
@@ -200,15 +306,18 @@ int main(int argc, char** argv) {
         gp_overrides.emplace_back(text.substr(0, eq), text.substr(eq + 1));
       } else if (arg == "--help" || arg == "-h") {
         std::cout
-            << "usage: bench_optimizers [--json] [--seeds S] [--first-seed K] [--evaluations N]\n"
-               "         [--batch Q] [--plugin-path DIR]... [--allow-unsafe-plugins]\n"
-               "         [--optimizers a,b] [--problems f,g] [--problem PLUGIN[:k=v,...]]...\n"
-               "         [--gp KEY=VALUE]...\n"
-               "Optimizers: gp_ei, gp_ei_paper (kernel se_ard), gp_hybrid, random_search, sobol,\n"
-               "nlopt_bobyqa, "
-               "nlopt_neldermead, nlopt_cobyla. --problems takes synthetic function names;\n"
-               "--problem any Problem plugin with its parameters (e.g. "
-               "synthetic:function=levy10).\n";
+            << "usage: bench_optimizers [--json] [--per-seed FILE.csv|FILE.json] [--seeds S]\n"
+               "         [--first-seed K] [--evaluations N] [--batch Q] [--plugin-path DIR]...\n"
+               "         [--allow-unsafe-plugins] [--optimizers a,b]\n"
+               "         [--optimizer PLUGIN[:k=v,...]]... [--problems f,g]\n"
+               "         [--problem PLUGIN[:k=v,...]]... [--gp KEY=VALUE]...\n"
+               "--optimizers takes short names: gp_ei, gp_ei_paper (kernel se_ard), gp_hybrid,\n"
+               "random_search, sobol, nlopt_bobyqa, nlopt_neldermead, nlopt_cobyla, nlopt_sbplx,\n"
+               "or optimizer plugins without settings; --optimizer any optimizer plugin with its\n"
+               "settings (e.g. nlopt:method=sbplx,xtol=1e-6). --problems takes synthetic\n"
+               "function names; --problem any Problem plugin with its parameters (e.g.\n"
+               "synthetic:function=levy10). --per-seed writes one row per problem, optimizer,\n"
+               "seed and checkpoint.\n";
         return 0;
       } else {
         throw std::invalid_argument("unknown option " + arg);
@@ -220,81 +329,86 @@ int main(int argc, char** argv) {
     return fail(e.what());
   }
 
-  Registry registry(registry_options);
-  registry.discover();
+  const Plugins plugins(search);
 
-  // Optimisers: the chosen configs, their plugins found and their parameters validated up front.
-  struct ChosenOptimizer {
-    std::string name;
-    const PluginRecord* record;
-    Parameters params;
-  };
+  // Optimisers: the short names, then --optimizer arguments; each one built once here so that an
+  // unknown plugin or a bad setting is reported before anything runs.
   std::vector<ChosenOptimizer> optimizers;
   const auto known = known_optimizers();
   for (const auto& o : optimizer_names)
-    if (std::none_of(known.begin(), known.end(), [&](const auto& c) { return c.name == o; })) {
+    if (std::none_of(known.begin(), known.end(), [&](const auto& c) { return c.name == o; }) &&
+        !is_plugin_of_kind(plugins, o, "optimizer")) {
       std::string names;
       for (const auto& c : known) names += (names.empty() ? "" : ", ") + c.name;
-      return fail("unknown optimizer '" + o + "'; known: " + names);
+      return fail("unknown optimizer '" + o + "'; known: " + names +
+                  ", or an optimizer plugin (simtune plugins; with settings: --optimizer)");
     }
   for (const auto& [key, v] : gp_overrides) {
     bool used = false;
-    for (const char* gp : {"gp_ei", "gp_hybrid"})
-      if (const auto* r = registry.find_any(gp); r && r->schema.find(key)) used = true;
+    for (const char* gp : {"gp_ei", "gp_hybrid"}) {
+      if (!is_plugin_of_kind(plugins, gp, "optimizer")) continue;
+      for (const auto& p : plugins.describe(gp).at("parameters"))
+        if (p.at("name") == key) used = true;
+    }
     if (!used)
       return fail("--gp " + key + "=" + v + ": neither gp_ei nor gp_hybrid has '" + key + "'");
   }
+  auto has_parameter = [&](const std::string& plugin, const std::string& key) {
+    for (const auto& p : plugins.describe(plugin).at("parameters"))
+      if (p.at("name") == key) return true;
+    return false;
+  };
   try {
+    const bool all = optimizer_names.empty() && optimizer_texts.empty();
     for (const auto& config : known) {
-      if (!optimizer_names.empty() && std::find(optimizer_names.begin(), optimizer_names.end(),
-                                                config.name) == optimizer_names.end())
+      if (!all && std::find(optimizer_names.begin(), optimizer_names.end(), config.name) ==
+                      optimizer_names.end())
         continue;
-      const PluginRecord& record =
-          registry.find(simtune::plugin_detail::kind_of<Optimizer>(), config.plugin);
       auto settings = config.settings;
       if (config.plugin == "gp_ei" || config.plugin == "gp_hybrid")
         for (const auto& kv : gp_overrides) {
-          if (!record.schema.find(kv.first)) continue;
+          if (!has_parameter(config.plugin, kv.first)) continue;
           std::erase_if(settings, [&](const auto& s) { return s.first == kv.first; });
           settings.push_back(kv);
         }
-      optimizers.push_back({config.name, &record,
-                            simtune::parameters_from_settings(record.schema, settings,
-                                                              "optimizer(" + config.name + ")")});
+      optimizers.push_back({config.name, config.plugin, settings_text(settings)});
     }
-  } catch (const simtune::PluginLoadError& e) {
-    return fail(std::string(e.what()));
+    for (const auto& o : optimizer_names)
+      if (std::none_of(known.begin(), known.end(), [&](const auto& c) { return c.name == o; }))
+        optimizers.push_back({o, o, ""});
+    for (const auto& text : optimizer_texts) {
+      const auto [plugin, settings] = split_argument(text);
+      optimizers.push_back({text, plugin, settings});
+    }
+    for (const auto& o : optimizers)
+      static_cast<void>(
+          plugins.make_optimizer(o.settings.empty() ? o.plugin : o.plugin + ":" + o.settings,
+                                 "optimizer(" + o.name + ")"));
   } catch (const simtune::InputError& e) {
-    for (const auto& d : e.diagnostics()) std::cerr << "error: " << d.str() << "\n";
-    return 2;
+    return fail(e);
+  } catch (const std::exception& e) {
+    return fail(e.what());
   }
 
   // Problems: every synthetic function unless some are named.
   if (problem_texts.empty()) {
-    const auto* synthetic = registry.find_any("synthetic");
-    if (!synthetic) return fail("no Problem named 'synthetic' found; check --plugin-path");
-    for (const auto& name : synthetic->schema.find("function")->allowed)
-      problem_texts.push_back(name);
+    try {
+      for (const auto& p : plugins.describe("synthetic").at("parameters"))
+        if (p.at("name") == "function")
+          for (const auto& name : p.at("allowed")) problem_texts.push_back(name);
+    } catch (const simtune::InputError&) {
+      return fail("no Problem named 'synthetic' found; check --plugin-path");
+    }
   }
   std::vector<ProblemCase> problems;
   for (const auto& text : problem_texts) {
+    const std::string argument = problem_argument(plugins, text);
     try {
-      const auto arg =
-          simtune::parse_plugin_argument(problem_argument(registry, text), "--problem");
-      const PluginRecord& record =
-          registry.find(simtune::plugin_detail::kind_of<Problem>(), arg.plugin);
-      const Parameters params = simtune::parameters_from_settings(record.schema, arg.settings,
-                                                                  "problem(" + arg.plugin + ")");
-      auto problem = registry.create<Problem>(record, params);
+      auto problem = plugins.make_problem(argument, "--problem");
       const auto minimum = problem->known_minimum();
-      problems.push_back({problem_label(arg), std::move(problem), minimum});
-    } catch (const simtune::PluginLoadError& e) {
-      return fail(std::string(e.what()));
+      problems.push_back({problem_label(argument), std::move(problem), minimum});
     } catch (const simtune::InputError& e) {
-      for (const auto& d : e.diagnostics()) std::cerr << "error: " << d.str() << "\n";
-      return 2;
-    } catch (const simtune::ParameterError& e) {
-      return fail("problem '" + text + "': " + e.key() + ": " + e.what());
+      return fail(e);
     } catch (const std::exception& e) {
       return fail("problem '" + text + "' could not be built: " + e.what());
     }
@@ -306,6 +420,7 @@ int main(int argc, char** argv) {
   if (checkpoints.empty() || checkpoints.back() != evaluations) checkpoints.push_back(evaluations);
 
   nlohmann::json out = nlohmann::json::array();
+  std::vector<PerSeedRow> per_seed;
   if (!json) {
     std::printf(
         "%zu seeds x %zu evaluations (batch %zu); median [q25, q75] over seeds of the "
@@ -320,28 +435,47 @@ int main(int argc, char** argv) {
   }
   for (auto& p : problems) {
     for (const auto& o : optimizers) {
-      CaseResult r;
+      std::vector<SeedResult> runs;
       try {
-        r = run_case(registry, *o.record, o.params, *p.problem, seeds, first_seed, evaluations,
-                     batch, checkpoints);
+        for (std::size_t s = 0; s < seeds; ++s)
+          runs.push_back(
+              run_seed(plugins, o, *p.problem, first_seed + s, evaluations, batch, checkpoints));
       } catch (const std::exception& e) {
         return fail(o.name + " on " + p.label + ": " + e.what());
       }
+      std::vector<std::vector<double>> best(checkpoints.size());
+      std::vector<double> overhead, last_overhead;
+      std::size_t failures = 0;
+      for (const auto& r : runs) {
+        for (std::size_t c = 0; c < checkpoints.size(); ++c) {
+          best[c].push_back(r.best[c]);
+          per_seed.push_back({p.label, o.name, o.plugin, o.settings, r.seed, checkpoints[c],
+                              r.best[c], p.minimum, r.failures[c], quantile(r.overhead_ms, 0.5)});
+        }
+        overhead.insert(overhead.end(), r.overhead_ms.begin(), r.overhead_ms.end());
+        last_overhead.push_back(r.last_overhead_ms);
+        failures += r.failures.back();
+      }
       const double offset = p.minimum.value_or(0.0);
-      auto stat = [&](std::size_t c, double q) { return quantile(r.best[c], q) - offset; };
-      const double overhead = quantile(r.overhead_ms, 0.5);
-      const double last = quantile(r.last_overhead_ms, 0.5);
+      auto stat = [&](std::size_t c, double q) { return quantile(best[c], q) - offset; };
+      const double median_overhead = quantile(overhead, 0.5);
+      const double last = quantile(last_overhead, 0.5);
       if (json) {
-        nlohmann::json row{{"optimizer", o.name},     {"problem", p.label},
-                           {"seeds", seeds},          {"evaluations", evaluations},
-                           {"overhead_ms", overhead}, {"last_overhead_ms", last},
-                           {"failures", r.failures}};
+        nlohmann::json row{{"optimizer", o.name},
+                           {"plugin", o.plugin},
+                           {"settings", o.settings},
+                           {"problem", p.label},
+                           {"seeds", seeds},
+                           {"evaluations", evaluations},
+                           {"overhead_ms", median_overhead},
+                           {"last_overhead_ms", last},
+                           {"failures", failures}};
         if (p.minimum) row["known_minimum"] = *p.minimum;
         for (std::size_t c = 0; c < checkpoints.size(); ++c) {
           const std::string k = std::to_string(checkpoints[c]);
-          row["best_median_" + k] = quantile(r.best[c], 0.5);
-          row["best_q25_" + k] = quantile(r.best[c], 0.25);
-          row["best_q75_" + k] = quantile(r.best[c], 0.75);
+          row["best_median_" + k] = quantile(best[c], 0.5);
+          row["best_q25_" + k] = quantile(best[c], 0.25);
+          row["best_q75_" + k] = quantile(best[c], 0.75);
           if (p.minimum) {
             row["regret_median_" + k] = stat(c, 0.5);
             row["regret_q25_" + k] = stat(c, 0.25);
@@ -354,11 +488,18 @@ int main(int argc, char** argv) {
         for (std::size_t c = 0; c < checkpoints.size(); ++c)
           std::printf(" %9.3g [%7.3g, %7.3g]%s |", stat(c, 0.5), stat(c, 0.25), stat(c, 0.75),
                       p.minimum ? " " : "*");
-        std::printf(" %16.3f | %12.3f |\n", overhead, last);
+        std::printf(" %16.3f | %12.3f |\n", median_overhead, last);
         std::fflush(stdout);
       }
     }
   }
   if (json) std::cout << out.dump(2) << "\n";
+  if (!per_seed_file.empty()) {
+    try {
+      write_per_seed(per_seed_file, per_seed);
+    } catch (const std::exception& e) {
+      return fail(e.what());
+    }
+  }
   return 0;
 }

@@ -281,8 +281,10 @@ bool is_suite_file(const std::string& file) {
   }
 }
 
-// Validates a suite: every case's plant parameters (load_suite), then builds every case's plant
-// and the objective as a benchmark would.
+// Validates a suite: the plant's and the objective's parameters against their schemas
+// (load_suite), then builds every case's plant and, in each case's trial factory, the objective
+// to ask how many samples it needs (an objective whose constructor throws is not reported here:
+// docs/spec.md).
 int check_suite(const std::string& suite_file, Registry& registry) {
   try {
     const Suite suite = load_suite(suite_file, registry);

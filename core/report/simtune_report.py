@@ -77,8 +77,9 @@ def load_summary(run_dir):
     return summary
 
 
-# summary.json's layout is docs/schemas/{run,bench}_summary.schema.json, the same files the C++
-# tests validate real outputs against. Installed next to this script in schemas/.
+# summary.json's layout is docs/schemas/{run,bench}_summary.schema.json, the same files the
+# report.real_run test (tests/test_report_real_run.py) validates real outputs against. Installed
+# next to this script in schemas/.
 SUMMARY_VERSION = 1
 SCHEMA_DIRS = [os.path.join(os.path.dirname(os.path.abspath(__file__)), "schemas"),
                os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "docs",

@@ -24,7 +24,7 @@ endforeach()
 
 add_executable(faults_tests faults_test.cpp kill_resume_test.cpp plugin_loading_test.cpp
   run_folder_test.cpp refusals_test.cpp)
-target_link_libraries(faults_tests PRIVATE simtune::core simtune::build_options GTest::gtest_main
+target_link_libraries(faults_tests PRIVATE simtune::core simtune_testing simtune::build_options GTest::gtest_main
   yaml-cpp SQLite::SQLite3)
 target_include_directories(faults_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
   ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/core/src)

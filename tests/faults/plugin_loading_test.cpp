@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "expect_throws.hpp"
 #include "journal_check.hpp"
 #include "spec/spec.hpp"
 #include "test_support.hpp"
@@ -60,12 +61,8 @@ TEST(PluginLoading, CreateReturningNullIsAnErrorNotACrash) {
   registry.load_file(bad_manifest(0));
   const PluginRecord& record = registry.find(SIMTUNE_KIND_CONTROLLER, "bad_manifest.controller");
   Parameters params;
-  try {
-    (void)registry.create<Controller>(record, params);
-    FAIL() << "a null object was accepted";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("returned no object"), std::string::npos) << e.what();
-  }
+  SIMTUNE_EXPECT_THROWS_MESSAGE((void)registry.create<Controller>(record, params),
+                                std::runtime_error, "returned no object");
 }
 
 TEST(PluginLoading, CrashingManifestCostsOnlyTheChildWhenProbed) {
@@ -211,17 +208,12 @@ TEST(PluginLoading, UnknownPluginErrorNamesTheRefusedLibrary) {
       {testing::plugin_dir("bad_manifest").string(), testing::plugin_dir("faulty").string()}));
   registry.discover();
   Spec spec = load_spec(spec_file);
-  try {
-    validate_spec(spec, registry);
-    FAIL() << "an unknown controller plugin was accepted";
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("unknown controller plugin 'absent.controller'"), std::string::npos)
-        << what;
-    EXPECT_NE(what.find("simtune_bad_manifest_1.so: manifest entry 0 has kind 99"),
-              std::string::npos)
-        << what;
-  }
+  const auto e = testing::thrown<InputError>([&] { validate_spec(spec, registry); },
+                                             "unknown controller plugin 'absent\\.controller'");
+  ASSERT_TRUE(e);
+  const std::string what = e->what();
+  EXPECT_NE(what.find("simtune_bad_manifest_1.so: manifest entry 0 has kind 99"), std::string::npos)
+      << what;
 }
 
 }  // namespace

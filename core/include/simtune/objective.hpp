@@ -8,6 +8,13 @@
 
 namespace simtune {
 
+// The one parameter name of an objective that the core writes, part of its public vocabulary
+// like `cost` and the standard metrics: a tune stage with `cost_on: tuned_joints` (the default)
+// sets an objective's string-list parameter of this name, when its schema declares one, to the
+// joints the stage tunes, so that the cost is theirs alone. An objective without it scores
+// whatever it scores.
+inline constexpr const char* kObjectiveJointsParameter = "joints";
+
 struct Score {
   double cost = 0;                        // lower is better; must be finite
   std::map<std::string, double> metrics;  // e.g. "iae.shoulder_pan", "cost.elbow", "peak_effort"

@@ -60,6 +60,17 @@ class SIMTUNE_API Plugins {
   // Libraries that could not be loaded ({file, reason}).
   [[nodiscard]] nlohmann::json problems() const;
 
+  // An optimiser or a Problem named as a command line names it: "NAME" or
+  // "NAME:key=value,key=value" (list values separate their items with ';'). The settings are read
+  // with the types the plugin's schema declares, defaults filled and bounds checked as a spec's
+  // parameters are. Throws InputError naming `origin`, the key, the value found and what is
+  // allowed; also for an unknown name (with the names available) or a plugin of another kind.
+  // The object keeps these plugins' libraries loaded while it lives.
+  [[nodiscard]] std::shared_ptr<Optimizer> make_optimizer(
+      const std::string& argument, const std::string& origin = "optimizer") const;
+  [[nodiscard]] std::shared_ptr<Problem> make_problem(const std::string& argument,
+                                                      const std::string& origin = "problem") const;
+
   struct Impl;
   [[nodiscard]] const std::shared_ptr<Impl>& impl() const { return impl_; }
 

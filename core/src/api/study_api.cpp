@@ -77,6 +77,44 @@ nlohmann::json Plugins::problems() const {
   return out;
 }
 
+namespace {
+// A plugin object shared with its registry: the deleter (inside the plugin's library) runs while
+// the registry, and so the library, is still alive.
+template <class Kind>
+std::shared_ptr<Kind> make_shared_plugin(const std::shared_ptr<Plugins::Impl>& plugins,
+                                         const std::string& argument, const std::string& origin) {
+  const PluginArgument arg = parse_plugin_argument(argument, origin);
+  const Registry& registry = *plugins->registry;
+  const PluginRecord* record = nullptr;
+  try {
+    record = &registry.find(plugin_detail::kind_of<Kind>(), arg.plugin);
+  } catch (const PluginLoadError& e) {
+    throw InputError({{{}, origin, e.what()}});
+  }
+  const Parameters params = parameters_from_settings(record->schema, arg.settings, origin);
+  try {
+    Instance<Kind> object = registry.create<Kind>(*record, params);
+    Kind* raw = object.get();
+    return std::shared_ptr<Kind>(
+        raw, [plugins, owned = std::make_shared<Instance<Kind>>(std::move(object))](Kind*) mutable {
+          owned->reset();
+        });
+  } catch (const ParameterError& e) {
+    throw InputError({{{}, origin + "." + e.key(), "'" + argument + "': " + e.what()}});
+  }
+}
+}  // namespace
+
+std::shared_ptr<Optimizer> Plugins::make_optimizer(const std::string& argument,
+                                                   const std::string& origin) const {
+  return make_shared_plugin<Optimizer>(impl_, argument, origin);
+}
+
+std::shared_ptr<Problem> Plugins::make_problem(const std::string& argument,
+                                               const std::string& origin) const {
+  return make_shared_plugin<Problem>(impl_, argument, origin);
+}
+
 // ---------------------------------------------------------------------------------------------
 // StudySpec
 

@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "errors/number_text.hpp"
+
 namespace simtune {
 
 const char* to_string(ParamType type) {
@@ -202,12 +204,11 @@ std::string check_number(const ParamSpec& spec, double v) {
   if (!std::isfinite(v)) return "value " + format_number(v) + " is not finite";
   if ((spec.min && v < *spec.min) || (spec.max && v > *spec.max)) {
     // Built with append() rather than a chain of operator+ (GCC 12 -Wrestrict false positive).
-    std::string out = "value ";
-    out.append(format_number(v)).append(" is out of range; allowed: [");
-    out.append(spec.min ? format_number(*spec.min) : std::string("-inf")).append(", ");
-    out.append(spec.max ? format_number(*spec.max) : std::string("inf")).append("]");
-    if (!spec.unit.empty()) out.append(" ").append(spec.unit);
-    return out;
+    std::string allowed = "[";
+    allowed.append(spec.min ? format_number(*spec.min) : std::string("-inf")).append(", ");
+    allowed.append(spec.max ? format_number(*spec.max) : std::string("inf")).append("]");
+    if (!spec.unit.empty()) allowed.append(" ").append(spec.unit);
+    return out_of_range_message(format_number(v), allowed);
   }
   return {};
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "errors/number_text.hpp"
 #include "simtune/input.hpp"
 #include "spec/input_node_yaml.hpp"
 
@@ -268,8 +269,8 @@ std::optional<double> InputReader::number_at(const InputNode& node, const Number
     return std::nullopt;
   }
   if (*v < range.lower || *v > range.upper) {
-    error(node, "value " + number_text(*v) + (range.unit.empty() ? "" : " " + range.unit) +
-                    " is out of range; allowed: " + range_text(range));
+    error(node, out_of_range_message(number_text(*v) + (range.unit.empty() ? "" : " " + range.unit),
+                                     range_text(range)));
     return std::nullopt;
   }
   return v;
@@ -301,7 +302,7 @@ std::optional<std::int64_t> InputReader::integer(const InputNode& map, std::stri
       allowed = ">= " + std::to_string(lower);
     else
       allowed = "<= " + std::to_string(upper);
-    error(v, "value " + std::to_string(*n) + " is out of range; allowed: " + allowed);
+    error(v, out_of_range_message(std::to_string(*n), allowed));
     return std::nullopt;
   }
   return n;

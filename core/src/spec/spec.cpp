@@ -5,6 +5,7 @@
 #include <set>
 #include <sstream>
 
+#include "errors/number_text.hpp"
 #include "params/params_json.hpp"
 #include "simtune/input.hpp"
 #include "spec/file_names.hpp"
@@ -230,9 +231,9 @@ void read_tune_cases(SpecReader& r, const YAML::Node& s, const std::string& path
     if (st.aggregate != Aggregate::kCvar)
       r.error(s["alpha"], path + ".alpha", "'alpha' is the level of aggregate: cvar only");
     else if (!(*alpha > 0 && *alpha <= 1))
-      r.error(s["alpha"], path + ".alpha",
-              "value " + render(s["alpha"]) +
-                  " is out of range; allowed: 0 < alpha <= 1 (the worst fraction averaged)");
+      r.error(
+          s["alpha"], path + ".alpha",
+          out_of_range_message(render(s["alpha"]), "0 < alpha <= 1 (the worst fraction averaged)"));
     st.alpha = *alpha;
   } else if (st.aggregate == Aggregate::kCvar) {
     r.error(agg, path + ".alpha",
@@ -288,7 +289,7 @@ void read_episode_settings(const YAML::Node& ep, const std::string& file, Episod
     if (auto v = r.number<std::int64_t>(ep, "record_every", "episode", false, "an integer")) {
       if (*v < 1)
         r.error(ep["record_every"], "episode.record_every",
-                "value " + std::to_string(*v) + " is out of range; allowed: >= 1");
+                out_of_range_message(std::to_string(*v), ">= 1"));
       else
         out.record_every = *v;
     }
@@ -296,7 +297,7 @@ void read_episode_settings(const YAML::Node& ep, const std::string& file, Episod
       if (auto v = r.number<double>(ep, key, "episode", false, "a number")) {
         if (!(*v >= 0))
           r.error(ep[key], std::string("episode.") + key,
-                  "value " + std::to_string(*v) + " is out of range; allowed: >= 0 s");
+                  out_of_range_message(short_number(*v), ">= 0 s"));
         else
           target = *v;
       }
@@ -585,9 +586,7 @@ void read_optimizer_count(SpecReader& r, const YAML::Node& opt, const std::strin
                           const char* key, std::int64_t& target) {
   auto n = r.number<std::int64_t>(opt, key, path, false, "an integer");
   if (!n) return;
-  if (*n < 1)
-    r.error(opt[key], path + "." + key,
-            "value " + std::to_string(*n) + " is out of range; allowed: >= 1");
+  if (*n < 1) r.error(opt[key], path + "." + key, out_of_range_message(std::to_string(*n), ">= 1"));
   target = *n;
 }
 

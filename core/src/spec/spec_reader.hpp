@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "errors/number_text.hpp"
 #include "simtune/input_reader.hpp"
 #include "spec/input_node_yaml.hpp"
 #include "spec/spec.hpp"
@@ -78,7 +79,7 @@ class SpecReader : public InputReader {
     if (!n) return 1;
     if (*n < 1) {
       error(map["seeds"], join_path(path, "seeds"),
-            "value " + std::to_string(*n) + " is out of range; allowed: >= 1 (episodes per case)");
+            out_of_range_message(std::to_string(*n), ">= 1 (episodes per case)"));
       return 1;
     }
     return *n;

@@ -206,8 +206,9 @@ TrialResult TrialFactory::evaluate(const ResolvedSet& set, std::uint64_t seed, T
   } else {
     try {
       Parameters objective_params = spec_.objective.params;
-      if (!objective_joints.empty() && spec_.objective.record->schema.find("joints"))
-        objective_params.set("joints", objective_joints);
+      if (!objective_joints.empty() &&
+          spec_.objective.record->schema.find(kObjectiveJointsParameter))
+        objective_params.set(kObjectiveJointsParameter, objective_joints);
       auto objective = registry_.create<Objective>(*spec_.objective.record, objective_params);
       Score score = objective->evaluate(trace);
       if (!std::isfinite(score.cost)) {

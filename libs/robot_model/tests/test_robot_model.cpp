@@ -10,6 +10,7 @@
 #include <cmath>
 #include <string>
 
+#include "expect_throws.hpp"
 #include "robot_model.hpp"
 #include "simtune/error.hpp"
 
@@ -93,21 +94,15 @@ TEST(RobotModel, InverseDynamicsSumsEveryTermAndTheBeliefChangesThem) {
 TEST(RobotModel, BadBeliefsAreErrorsNamingTheKey) {
   ModelBelief b = pendulum();
   b.payload_link = "no_such_link";
-  try {
-    RobotModel model(b);
-    FAIL() << "an unknown payload link was accepted";
-  } catch (const simtune::ParameterError& e) {
-    EXPECT_EQ(e.key(), "payload.link");
-    EXPECT_NE(std::string(e.what()).find("no_such_link"), std::string::npos);
-  }
+  auto e = simtune::testing::thrown<simtune::ParameterError>([&] { RobotModel model(b); },
+                                                             "no_such_link");
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->key(), "payload.link");
   b = pendulum();
   b.rotor_inertia = {0.1, 0.2};
-  try {
-    RobotModel model(b);
-    FAIL() << "two rotor inertias for one joint were accepted";
-  } catch (const simtune::ParameterError& e) {
-    EXPECT_EQ(e.key(), "rotor_inertia");
-  }
+  e = simtune::testing::thrown<simtune::ParameterError>([&] { RobotModel model(b); }, "");
+  ASSERT_TRUE(e) << "two rotor inertias for one joint were accepted";
+  EXPECT_EQ(e->key(), "rotor_inertia");
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 
 #include "closed_loop.hpp"
 #include "computed_torque.hpp"
+#include "expect_throws.hpp"
 #include "mobile_manipulator_plant.hpp"
 #include "simtune/error.hpp"
 
@@ -131,24 +132,15 @@ TEST(ComputedTorque, RefusesSignalsThePlantDoesNotMeasureNamingSignalAndPlant) {
     }
   }
   const std::vector<std::size_t> all = {0, 1, 2, 3, 4, 5};
-  try {
-    ct.bind(info, all);
-    FAIL() << "a truth-only signal was accepted";
-  } catch (const ParameterError& e) {
-    EXPECT_EQ(e.key(), "base_feed_forward");
-    const std::string what = e.what();
-    EXPECT_NE(what.find("imu.accel_x"), std::string::npos) << what;
-    EXPECT_NE(what.find("simbody.mobile_manipulator"), std::string::npos) << what;
-    EXPECT_NE(what.find("ground truth"), std::string::npos) << what;
-  }
+  const auto e = ::simtune::testing::thrown<ParameterError>([&] { ct.bind(info, all); }, "");
+  ASSERT_TRUE(e) << "a truth-only signal was accepted";
+  EXPECT_EQ(e->key(), "base_feed_forward");
+  const std::string what = e->what();
+  EXPECT_NE(what.find("imu.accel_x"), std::string::npos) << what;
+  EXPECT_NE(what.find("simbody.mobile_manipulator"), std::string::npos) << what;
+  EXPECT_NE(what.find("ground truth"), std::string::npos) << what;
   info.truth_names.clear();
-  try {
-    ct.bind(info, all);
-    FAIL() << "an absent signal was accepted";
-  } catch (const ParameterError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("does not have"), std::string::npos) << what;
-  }
+  SIMTUNE_EXPECT_THROWS_MESSAGE(ct.bind(info, all), ParameterError, "does not have");
   // Without the feed-forward no IMU is needed.
   ComputedTorque plain(make_parameters(ComputedTorque::schema(), exact_model(false)));
   EXPECT_NO_THROW(plain.bind(info, all));

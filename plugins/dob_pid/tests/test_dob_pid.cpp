@@ -9,6 +9,7 @@
 
 #include "closed_loop.hpp"
 #include "dob_pid.hpp"
+#include "expect_throws.hpp"
 #include "lti_process.hpp"
 #include "simtune/error.hpp"
 
@@ -50,12 +51,13 @@ TEST(DobPid, CancelsAConstantLoadThatLeavesAPdWithAnOffset) {
 }
 
 TEST(DobPid, NeedsANominalInertiaOrAModel) {
-  try {
-    DobPid dob(make_parameters(DobPid::schema(), {{"kp", std::vector<double>{1.0}}}));
-    FAIL() << "a DOB without a nominal inertia was accepted";
-  } catch (const ParameterError& e) {
-    EXPECT_EQ(e.key(), "nominal_inertia");
-  }
+  const auto e = ::simtune::testing::thrown<ParameterError>(
+      [&] {
+        DobPid dob(make_parameters(DobPid::schema(), {{"kp", std::vector<double>{1.0}}}));
+      },
+      "");
+  ASSERT_TRUE(e) << "a DOB without a nominal inertia was accepted";
+  EXPECT_EQ(e->key(), "nominal_inertia");
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "closed_loop.hpp"
+#include "expect_throws.hpp"
 #include "gravity_compensated_pid.hpp"
 #include "mobile_manipulator_plant.hpp"
 #include "simtune/error.hpp"
@@ -90,12 +91,9 @@ TEST(GravityCompensatedPid, RelativeGainsMultiplyTheSeededGains) {
       GravityCompensatedPid::schema(), {{"model", model_path("robots/mir100_ur5_bh282.urdf")},
                                         {"relative", true},
                                         {"kp", std::vector<double>{0.5}}}));
-  try {
-    unseeded.bind(plant.info(), lift);
-    FAIL() << "relative gains without a seed were accepted";
-  } catch (const ParameterError& e) {
-    EXPECT_EQ(e.key(), "init.kp");
-  }
+  const auto e = testing::thrown<ParameterError>([&] { unseeded.bind(plant.info(), lift); }, "");
+  ASSERT_TRUE(e) << "relative gains without a seed were accepted";
+  EXPECT_EQ(e->key(), "init.kp");
 }
 
 }  // namespace

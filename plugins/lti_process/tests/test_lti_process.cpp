@@ -127,25 +127,28 @@ TEST(LtiProcess, WrittenTransferFunctionSelectsItself) {
 }
 
 TEST(LtiProcess, WrittenModelWithAnExplicitPresetIsAnError) {
-  try {
-    make_process({{"preset.name", std::string("lag")},
-                  {"num", std::vector<double>{1.0}},
-                  {"den", std::vector<double>{1.0, 1.0}}});
-    FAIL() << "two models were accepted";
-  } catch (const ParameterError& e) {
-    EXPECT_EQ(e.key(), "num");
-    EXPECT_NE(std::string(e.what()).find("preset.name 'lag'"), std::string::npos) << e.what();
-  }
+  const auto e = ::simtune::testing::thrown<ParameterError>(
+      [&] {
+        make_process({{"preset.name", std::string("lag")},
+                      {"num", std::vector<double>{1.0}},
+                      {"den", std::vector<double>{1.0, 1.0}}});
+      },
+      "");
+  ASSERT_TRUE(e) << "two models were accepted";
+  EXPECT_EQ(e->key(), "num");
+  EXPECT_NE(std::string(e->what()).find("preset.name 'lag'"), std::string::npos) << e->what();
 }
 
 TEST(LtiProcess, LeadingZeroOfTheDenominatorIsAnError) {
-  try {
-    make_process({{"num", std::vector<double>{1.0}}, {"den", std::vector<double>{0.0, 1.0, 1.0}}});
-    FAIL() << "den: [0, 1, 1] was accepted";
-  } catch (const ParameterError& e) {
-    EXPECT_EQ(e.key(), "den");
-    EXPECT_NE(std::string(e.what()).find("leading zeros"), std::string::npos) << e.what();
-  }
+  const auto e = ::simtune::testing::thrown<ParameterError>(
+      [&] {
+        make_process(
+            {{"num", std::vector<double>{1.0}}, {"den", std::vector<double>{0.0, 1.0, 1.0}}});
+      },
+      "");
+  ASSERT_TRUE(e) << "den: [0, 1, 1] was accepted";
+  EXPECT_EQ(e->key(), "den");
+  EXPECT_NE(std::string(e->what()).find("leading zeros"), std::string::npos) << e->what();
 }
 
 TEST(LtiProcess, DeadTimeThatIsNotAMultipleOfThePeriodIsRejected) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "simtune/error.hpp"
+#include "simtune/objective.hpp"
 
 namespace simtune::objectives {
 
@@ -64,7 +65,8 @@ void check_per_joint_length(const std::vector<double>& values, const JointSelect
 }
 
 void add_joints_parameter(Schema& schema) {
-  schema.string_list("joints", std::vector<std::string>{},
+  // The name the core writes the tuned joints into (cost_on: tuned_joints).
+  schema.string_list(kObjectiveJointsParameter, std::vector<std::string>{},
                      "joints to score, by channel name; empty or [all] = every channel");
 }
 

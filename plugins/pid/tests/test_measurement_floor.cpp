@@ -9,6 +9,7 @@
 #include <string>
 
 #include "closed_loop.hpp"
+#include "expect_throws.hpp"
 #include "lti_process.hpp"
 #include "oscillation_analysis.hpp"
 #include "pid_controller.hpp"
@@ -158,16 +159,17 @@ TEST(MeasurementFloor, TrialsBelowTheFloorRaiseTheStepAndTheLinearUltimatePointS
 TEST(MeasurementFloor, AFloorNoStepCanReachFailsNamingTheJointTheSwingAndTheFloor) {
   // A floor of 10 x 100 = 1000 with an effort limit of 100: at Kp near 8 the most the limit
   // leaves is a step of about 6, whose swings stay far below the floor.
-  try {
-    tune_behind(100.0, {{"tuning.rule", std::string("classic")}});
-    FAIL() << "expected a RuntimeFailure";
-  } catch (const RuntimeFailure& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("joint 'y'"), std::string::npos) << what;
-    EXPECT_NE(what.find("below the measurement floor"), std::string::npos) << what;
-    EXPECT_NE(what.find("floor 1000: 10 quanta of 100"), std::string::npos) << what;
-    EXPECT_NE(what.find("largest swing"), std::string::npos) << what;
-  }
+  const auto e = ::simtune::testing::thrown<RuntimeFailure>(
+      [&] {
+        tune_behind(100.0, {{"tuning.rule", std::string("classic")}});
+      },
+      "");
+  ASSERT_TRUE(e) << "expected a RuntimeFailure";
+  const std::string what = e->what();
+  EXPECT_NE(what.find("joint 'y'"), std::string::npos) << what;
+  EXPECT_NE(what.find("below the measurement floor"), std::string::npos) << what;
+  EXPECT_NE(what.find("floor 1000: 10 quanta of 100"), std::string::npos) << what;
+  EXPECT_NE(what.find("largest swing"), std::string::npos) << what;
 }
 
 TEST(MeasurementFloor, TheNumericsCheckOfAConvergedProcessMovesNothing) {

@@ -10,11 +10,12 @@
 #include <fstream>
 #include <random>
 
+#include "expect_throws.hpp"
 #include "simtune/error.hpp"
 #include "simtune/study_api.hpp"
 #include "study_stage_problem.hpp"
 
-namespace simtune::study_problem {
+namespace simtune::problems_study {
 namespace {
 
 namespace fs = std::filesystem;
@@ -109,13 +110,10 @@ TEST_F(StudyStage, ReferenceIsTheKnownMinimum) {
 TEST_F(StudyStage, BadParametersAreClearErrors) {
   Parameters joint;
   joint.set("joint", std::string("elbow"));
-  try {
-    (void)make(joint);
-    FAIL() << "expected a ParameterError";
-  } catch (const ParameterError& e) {
-    EXPECT_EQ(e.key(), "joint");
-    EXPECT_NE(std::string(e.what()).find("'elbow' is not tuned"), std::string::npos) << e.what();
-  }
+  const auto e = ::simtune::testing::thrown<ParameterError>([&] { (void)make(joint); }, "");
+  ASSERT_TRUE(e) << "expected a ParameterError";
+  EXPECT_EQ(e->key(), "joint");
+  EXPECT_NE(std::string(e->what()).find("'elbow' is not tuned"), std::string::npos) << e->what();
   Parameters stage;
   stage.set("stage", std::int64_t{0});
   EXPECT_THROW((void)make(stage), ParameterError);  // study[0] is a calibrate stage
@@ -128,4 +126,4 @@ TEST_F(StudyStage, BadParametersAreClearErrors) {
 }
 
 }  // namespace
-}  // namespace simtune::study_problem
+}  // namespace simtune::problems_study

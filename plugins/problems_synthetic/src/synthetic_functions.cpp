@@ -210,6 +210,29 @@ std::vector<FunctionInfo> make_functions() {
                   3.0 * kStyblinskiTangF,
                   {std::vector<double>(3, styblinski_tang_gain(kStyblinskiTangX))},
                   std::string(kVlse) + " (Styblinski-Tang) of 2 log10(k) - 1, k in [1e-2, 1e3]"});
+  // The held-out functions. Shekel's published minimum (-10.5364 at (4, 4, 4, 4)) is rounded;
+  // these are its minimiser and value polished to 1e-12 (Nelder-Mead from (4, 4, 4, 4)).
+  list.push_back({Function::kShekel4,
+                  "shekel4",
+                  "multimodal",
+                  cube(4, 0.0, 10.0),
+                  -10.536443153483530,
+                  {{4.00074687, 3.99950948, 4.00074687, 3.99950948}},
+                  std::string(kVlse) + " (m = 10)"});
+  list.push_back({Function::kColville4,
+                  "colville4",
+                  "valley",
+                  cube(4, -10.0, 10.0),
+                  0.0,
+                  {{1, 1, 1, 1}},
+                  std::string(kVlse) + "; " + kJamilYang});
+  list.push_back({Function::kBeale,
+                  "beale",
+                  "valley",
+                  cube(2, -4.5, 4.5),
+                  0.0,
+                  {{3.0, 0.5}},
+                  std::string(kVlse) + "; " + kJamilYang});
   return list;
 }
 
@@ -387,6 +410,38 @@ double styblinski_tang_log(std::span<const double> x) {
   return styblinski_tang(u);
 }
 
+// Shekel's foxholes: 10 wells of depth 1/beta_i at the columns of C (shekel.m).
+constexpr std::array<double, 10> kShekelBeta{0.1, 0.2, 0.2, 0.4, 0.4, 0.6, 0.3, 0.7, 0.5, 0.5};
+constexpr std::array<std::array<double, 10>, 4> kShekelC{
+    {{4.0, 1.0, 8.0, 6.0, 3.0, 2.0, 5.0, 8.0, 6.0, 7.0},
+     {4.0, 1.0, 8.0, 6.0, 7.0, 9.0, 3.0, 1.0, 2.0, 3.6},
+     {4.0, 1.0, 8.0, 6.0, 3.0, 2.0, 5.0, 8.0, 6.0, 7.0},
+     {4.0, 1.0, 8.0, 6.0, 7.0, 9.0, 3.0, 1.0, 2.0, 3.6}}};
+
+double shekel(std::span<const double> x) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < kShekelBeta.size(); ++i) {
+    double inner = kShekelBeta[i];
+    for (std::size_t j = 0; j < 4; ++j) inner += (x[j] - kShekelC[j][i]) * (x[j] - kShekelC[j][i]);
+    sum += 1.0 / inner;
+  }
+  return -sum;
+}
+
+double colville(std::span<const double> x) {
+  const double a = x[0] * x[0] - x[1], b = x[2] * x[2] - x[3];
+  return 100.0 * a * a + (x[0] - 1.0) * (x[0] - 1.0) + (x[2] - 1.0) * (x[2] - 1.0) + 90.0 * b * b +
+         10.1 * ((x[1] - 1.0) * (x[1] - 1.0) + (x[3] - 1.0) * (x[3] - 1.0)) +
+         19.8 * (x[1] - 1.0) * (x[3] - 1.0);
+}
+
+double beale(std::span<const double> x) {
+  const double a = 1.5 - x[0] + x[0] * x[1];
+  const double b = 2.25 - x[0] + x[0] * x[1] * x[1];
+  const double c = 2.625 - x[0] + x[0] * x[1] * x[1] * x[1];
+  return a * a + b * b + c * c;
+}
+
 double evaluate(Function function, std::span<const double> x) {
   switch (function) {
     case Function::kBranin:
@@ -425,6 +480,12 @@ double evaluate(Function function, std::span<const double> x) {
       return ellipsoid_log(x);
     case Function::kStyblinskiTang3Log:
       return styblinski_tang_log(x);
+    case Function::kShekel4:
+      return shekel(x);
+    case Function::kColville4:
+      return colville(x);
+    case Function::kBeale:
+      return beale(x);
   }
   throw std::logic_error("unhandled synthetic function");
 }

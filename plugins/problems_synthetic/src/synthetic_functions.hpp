@@ -39,6 +39,11 @@ enum class Function {
   kRosenbrock4Log,
   kEllipsoid6Log,
   kStyblinskiTang3Log,
+  // Held out (docs/optimizers.md, "Held-out problems"): added after the optimisers' defaults were
+  // chosen on the functions above, to report them on; never tune a default on these.
+  kShekel4,
+  kColville4,
+  kBeale,
 };
 
 // Everything a benchmark needs to know about one function.
@@ -80,6 +85,9 @@ double levy(std::span<const double> x);
 double rosenbrock_log(std::span<const double> x);
 double ellipsoid_log(std::span<const double> x);  // d = 6
 double styblinski_tang_log(std::span<const double> x);
+double shekel(std::span<const double> x);    // d = 4, m = 10
+double colville(std::span<const double> x);  // d = 4
+double beale(std::span<const double> x);     // d = 2
 double evaluate(Function function, std::span<const double> x);
 
 }  // namespace simtune::problems_synthetic

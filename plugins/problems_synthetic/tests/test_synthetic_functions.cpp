@@ -68,6 +68,14 @@ TEST(SyntheticFunctions, HandComputedValues) {
   EXPECT_NEAR(ellipsoid_log(std::vector<double>(6, 1.0)), ellipsoid_at_one,
               1e-9 * ellipsoid_at_one);
   EXPECT_NEAR(styblinski_tang_log(std::vector<double>(3, 1.0)), -30.0, 1e-12);
+  // Shekel at the first well's centre (4, 4, 4, 4) is -10.5363 (VLSE's rounded minimum), a
+  // little above the polished one; at the origin every well is far: -sum 1 / (|c_i|^2 + beta_i).
+  EXPECT_NEAR(shekel(std::vector<double>(4, 4.0)), -10.536283726219603, 1e-12);
+  EXPECT_GT(shekel(std::vector<double>(4, 4.0)), function_info("shekel4").minimum);
+  // Colville at the origin: 100 * 0 + 1 + 1 + 0 + 10.1 * 2 + 19.8 = 42.
+  EXPECT_NEAR(colville(std::vector<double>(4, 0.0)), 42.0, 1e-12);
+  // Beale at the origin: 1.5^2 + 2.25^2 + 2.625^2.
+  EXPECT_NEAR(beale(std::vector<double>{0.0, 0.0}), 2.25 + 5.0625 + 6.890625, 1e-12);
 }
 
 TEST(SyntheticFunctions, EveryFunctionHasASourceAndAMinimiserInItsBox) {

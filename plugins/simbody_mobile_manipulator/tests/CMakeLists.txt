@@ -3,7 +3,8 @@ include(GoogleTest)
 # One executable per concept; every test finds models/ through SIMTUNE_SOURCE_ROOT.
 function(mobile_manipulator_test name label)
   add_executable(${name} ${name}.cpp test_support.cpp)
-  target_link_libraries(${name} PRIVATE simtune_mobile_manipulator_impl GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE simtune_mobile_manipulator_impl simtune_testing
+                        GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE SIMTUNE_SOURCE_ROOT="${SIMTUNE_SOURCE_ROOT}")
   gtest_discover_tests(${name} PROPERTIES LABELS "${label}" DISCOVERY_TIMEOUT 60)
 endfunction()

@@ -7,6 +7,7 @@
 
 #include "actuator_model.hpp"
 #include "collision_monitor.hpp"
+#include "expect_throws.hpp"
 #include "robot_description.hpp"
 #include "sensor_model.hpp"
 #include "test_support.hpp"
@@ -162,21 +163,24 @@ TEST(MobileManipulatorPlant, NoPayloadLinkReportsNoPayloadAndRefusesPayloadValue
   // The default payload link reports its payload.
   EXPECT_TRUE(MobileManipulatorPlant(ur5_parameters(hold)).has_payload());
 
-  try {
-    (void)MobileManipulatorPlant(
-        ur5_parameters(hold, {{"payload.link", std::string()}, {"payload.mass", 2.0}}));
-    FAIL() << "payload.mass with no payload link was ignored";
-  } catch (const ParameterError& e) {
-    EXPECT_EQ(e.key(), "payload.mass");
-  }
-  try {
-    (void)MobileManipulatorPlant(ur5_parameters(testing::model_path("scenarios/heavy_payload.yaml"),
-                                                {{"payload.link", std::string()}}));
-    FAIL() << "the scenario's payload with no payload link was ignored";
-  } catch (const ParameterError& e) {
-    EXPECT_EQ(e.key(), "payload.link");
-    EXPECT_NE(std::string(e.what()).find("heavy_payload.yaml"), std::string::npos) << e.what();
-  }
+  const auto e = ::simtune::testing::thrown<ParameterError>(
+      [&] {
+        (void)MobileManipulatorPlant(
+            ur5_parameters(hold, {{"payload.link", std::string()}, {"payload.mass", 2.0}}));
+      },
+      "");
+  ASSERT_TRUE(e) << "payload.mass with no payload link was ignored";
+  EXPECT_EQ(e->key(), "payload.mass");
+  const auto e2 = ::simtune::testing::thrown<ParameterError>(
+      [&] {
+        (void)MobileManipulatorPlant(
+            ur5_parameters(testing::model_path("scenarios/heavy_payload.yaml"),
+                           {{"payload.link", std::string()}}));
+      },
+      "");
+  ASSERT_TRUE(e2) << "the scenario's payload with no payload link was ignored";
+  EXPECT_EQ(e2->key(), "payload.link");
+  EXPECT_NE(std::string(e2->what()).find("heavy_payload.yaml"), std::string::npos) << e2->what();
 }
 
 TEST(MobileManipulatorPlant, NonFiniteEffortIsAStatusAndTheEpisodeStaysFailedUntilReset) {

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "expect_throws.hpp"
 #include "robot_description.hpp"
 #include "simtune/error.hpp"
 #include "test_support.hpp"
@@ -45,17 +46,15 @@ TEST(RobotDescription, UnsupportedJointTypeIsAnErrorNamingTheJointAndLine) {
   </joint>
 </robot>
 )");
-  try {
-    (void)load_robot_description(path);
-    FAIL() << "a prismatic joint must be rejected";
-  } catch (const ParameterError& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(e.key(), "model");
-    EXPECT_NE(what.find("slider.urdf:7"), std::string::npos) << what;
-    EXPECT_NE(what.find("'linear_axis'"), std::string::npos) << what;
-    EXPECT_NE(what.find("'prismatic'"), std::string::npos) << what;
-    EXPECT_NE(what.find("revolute, continuous, fixed"), std::string::npos) << what;
-  }
+  const auto e =
+      ::simtune::testing::thrown<ParameterError>([&] { (void)load_robot_description(path); }, "");
+  ASSERT_TRUE(e) << "a prismatic joint must be rejected";
+  const std::string what = e->what();
+  EXPECT_EQ(e->key(), "model");
+  EXPECT_NE(what.find("slider.urdf:7"), std::string::npos) << what;
+  EXPECT_NE(what.find("'linear_axis'"), std::string::npos) << what;
+  EXPECT_NE(what.find("'prismatic'"), std::string::npos) << what;
+  EXPECT_NE(what.find("revolute, continuous, fixed"), std::string::npos) << what;
 }
 
 TEST(RobotDescription, MissingFileIsAnErrorNamingIt) {
@@ -220,14 +219,12 @@ TEST(RobotDescription, SymlinkLoopIsCalledOne) {
   const std::filesystem::path link = std::filesystem::path(dir).parent_path() / "self_loop.urdf";
   std::filesystem::remove(link);
   std::filesystem::create_symlink(link.filename(), link);
-  try {
-    (void)load_robot_description(link.string());
-    FAIL() << "a symlink loop loaded";
-  } catch (const ParameterError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("self_loop.urdf"), std::string::npos) << what;
-    EXPECT_NE(what.find("symbolic links"), std::string::npos) << what;
-  }
+  const auto e = ::simtune::testing::thrown<ParameterError>(
+      [&] { (void)load_robot_description(link.string()); }, "");
+  ASSERT_TRUE(e) << "a symlink loop loaded";
+  const std::string what = e->what();
+  EXPECT_NE(what.find("self_loop.urdf"), std::string::npos) << what;
+  EXPECT_NE(what.find("symbolic links"), std::string::npos) << what;
 }
 
 }  // namespace

@@ -21,7 +21,7 @@
 #include "simtune/parameters.hpp"
 #include "simtune/study_api.hpp"
 
-namespace simtune::study_problem {
+namespace simtune::problems_study {
 
 class StudyStageProblem : public Problem {
  public:
@@ -42,4 +42,4 @@ class StudyStageProblem : public Problem {
   std::optional<double> reference_;
 };
 
-}  // namespace simtune::study_problem
+}  // namespace simtune::problems_study

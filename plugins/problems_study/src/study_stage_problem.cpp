@@ -6,7 +6,7 @@
 
 #include "simtune/error.hpp"
 
-namespace simtune::study_problem {
+namespace simtune::problems_study {
 
 Schema StudyStageProblem::schema() {
   Schema s;
@@ -92,4 +92,4 @@ Outcome StudyStageProblem::evaluate(std::span<const double> physical_x) {
                           e.message);
 }
 
-}  // namespace simtune::study_problem
+}  // namespace simtune::problems_study
