@@ -248,8 +248,8 @@ TEST(Spec, GoodSpecValidatesAndResolvesPathsRelativeToTheSpec) {
   EXPECT_DOUBLE_EQ(spec.plant.params.real("mass"), 1.0);  // default filled
   EXPECT_TRUE(spec.plant.params.entry("mass").defaulted);
   ASSERT_EQ(spec.study.size(), 2u);
-  EXPECT_EQ(spec.study[0].search[1].log, true);
-  EXPECT_EQ(spec.study[0].output, "tuned");
+  EXPECT_EQ(spec.study[0].as<TuneStageSpec>().search[1].log, true);
+  EXPECT_EQ(spec.study[0].as<TuneStageSpec>().output, "tuned");
 }
 
 // Errors come in phases (docs/spec.md): the structure first, then every component's parameters.

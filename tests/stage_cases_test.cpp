@@ -10,9 +10,9 @@
 #include "comparable_summary.hpp"
 #include "spec/spec.hpp"
 #include "store/journal.hpp"
-#include "study/aggregate.hpp"
 #include "study/study.hpp"
 #include "test_support.hpp"
+#include "trial/aggregate.hpp"
 
 namespace simtune {
 namespace {
@@ -86,7 +86,10 @@ Ran run_spec(const std::string& text, const std::filesystem::path& dir, std::siz
     r.case_name = text_at(2);
     r.ok = sqlite3_column_int(q, 3) != 0;
     r.cost = sqlite3_column_double(q, 4);
-    r.reason = text_at(5);
+    // The row holds the reason's name; the record, the typed reason.
+    const auto reason = failure_reason_from_string(text_at(5));
+    EXPECT_TRUE(reason) << "unknown reason '" << text_at(5) << "'";
+    r.reason = reason.value_or(FailureReason::kPlantError);
     r.message = text_at(6);
     ran.trials.push_back(r);
   }
@@ -211,7 +214,7 @@ TEST(StageCases, FailedCaseFailsTheCandidateNamingItOrCostsThePenalty) {
   for (const auto& r : failing.trials)
     if (r.stage == "tune_sequential" && r.case_name.empty()) {
       EXPECT_FALSE(r.ok);
-      EXPECT_EQ(r.reason, "saturation");
+      EXPECT_EQ(r.reason, FailureReason::kSaturation);
       named = named || r.message.find("case 'weak' failed") != std::string::npos;
     }
   EXPECT_TRUE(named);

@@ -257,7 +257,7 @@ TEST(Journal, AFileSizeLimitIsCalledFileTooLarge) {
       Journal j = Journal::create(out.path() / "j.sqlite", "h", 1, "run");
       TrialRecord r;
       r.stage = "tune";
-      r.reason = "none";
+      r.reason = FailureReason::kNone;
       r.message = std::string(8000, 'x');
       for (r.trial = 0; r.trial < 1000; ++r.trial) j.record(r);
     } catch (const std::exception& e) {
@@ -285,7 +285,7 @@ TEST(Journal, RecordsOnceAndNeverOverwrites) {
   r.trial = 0;
   r.ok = true;
   r.cost = 1.5;
-  r.reason = "none";
+  r.reason = FailureReason::kNone;
   j.record(r);
   r.cost = 99;
   j.record(r);  // same key: ignored

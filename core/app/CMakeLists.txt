@@ -1,5 +1,5 @@
 # The `simtune` command-line program.
-add_executable(simtune main.cpp commands.cpp tables.cpp bench_traces.cpp)
+add_executable(simtune main.cpp commands.cpp bench_traces.cpp)
 set_target_properties(simtune PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${SIMTUNE_BIN_DIR}
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 target_link_libraries(simtune PRIVATE simtune::core simtune::build_options CLI11::CLI11

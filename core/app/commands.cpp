@@ -21,8 +21,9 @@
 #include "simtune/input.hpp"
 #include "simtune/input_reader.hpp"
 #include "spec/spec.hpp"
+#include "spec/stage_kind.hpp"
 #include "study/study.hpp"
-#include "tables.hpp"
+#include "text/tables.hpp"
 
 namespace simtune::cli {
 
@@ -224,35 +225,11 @@ void print_compare_table(const std::map<std::string, EpisodeSummary>& compare,
 void print_run_summary(const RunSummary& summary, const fs::path& out_dir) {
   std::vector<std::string> compare_order;
   for (const StageResult& st : summary.stages) {
-    if (const auto* cal = std::get_if<CalibrateStageSummary>(&st.body))
-      for (const auto& [set, members] : cal->results)
-        for (const CalibrationSummary& m : members) {
-          const auto& rep = m.report;
-          if (!rep.is_object() || !rep.contains("table")) continue;
-          const Table t = report_table(rep["table"]);
-          if (t.header.empty()) continue;
-          std::cout << "\nCalibration of " << set << " (" << m.plugin << "):\n" << t.str();
-        }
-    if (const auto* tune = std::get_if<TuneStageSummary>(&st.body)) {
-      Table t;
-      t.header = {"joint", "best J", "trial", "failures", "best parameters"};
-      t.right_align = {false, true, true, true, false};
-      for (const TunedGroupSummary& j : tune->joints) {
-        std::string params;
-        for (const auto& [k, v] : j.best_parameters)
-          params += (params.empty() ? "" : ", ") + k + "=" + format_number(v, 4);
-        t.rows.push_back({j.joint, j.best_cost ? format_number(*j.best_cost) : "-",
-                          j.best_trial ? std::to_string(*j.best_trial + 1) : "-",
-                          std::to_string(j.failures), params});
-      }
-      std::cout << "\nTuning (" << tune->candidate << " with " << tune->optimizer << ", "
-                << tune->evaluations
-                << (st.stage == "tune_coupled" ? " evaluations of one search over the joints"
-                                               : " evaluations per joint")
-                << ", set " << tune->as << "):\n"
-                << t.str();
-    }
-    if (const auto* compare = std::get_if<CompareStageSummary>(&st.body))
+    const StageKind* kind = find_stage_kind(st.stage);
+    if (kind && kind->print && st.body.has_value()) kind->print(std::cout, st);
+    // The run's compare table (every set's latest compare result) reads the last compare stage's
+    // sets in their order.
+    if (const auto* compare = std::any_cast<CompareStageSummary>(&st.body))
       compare_order = compare->controllers;
   }
   print_compare_table(summary.compare, compare_order);

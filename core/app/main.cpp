@@ -14,7 +14,7 @@
 #include <optional>
 
 #include "commands.hpp"
-#include "tables.hpp"
+#include "text/tables.hpp"
 #ifdef SIMTUNE_HAVE_MPI
 #include "exec/mpi_executor.hpp"
 #endif

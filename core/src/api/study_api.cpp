@@ -15,9 +15,9 @@
 #include "spec/spec.hpp"
 #include "store/journal.hpp"
 #include "store/summary.hpp"
-#include "store/trial_record.hpp"
 #include "study/stages.hpp"
 #include "study/study.hpp"
+#include "trial/trial_record.hpp"
 
 namespace simtune::api {
 
@@ -116,9 +116,9 @@ ResolvedSet calibrated_set(const Spec& spec, const TrialFactory& factory, const 
   const ControllerSetSpec* declared = declared_set(spec, name);
   ResolvedSet set = factory.resolve(*declared);
   for (std::size_t i = 0; i < before && i < spec.study.size(); ++i) {
-    const StageSpec& st = spec.study[i];
-    if (st.kind != StageKind::kCalibrate ||
-        std::find(st.sets.begin(), st.sets.end(), name) == st.sets.end())
+    const auto* calibrate = std::any_cast<CalibrateStageSpec>(&spec.study[i].body);
+    if (!calibrate ||
+        std::find(calibrate->sets.begin(), calibrate->sets.end(), name) == calibrate->sets.end())
       continue;
     for (std::size_t m = 0; m < set.members.size(); ++m) {
       ResolvedController& member = set.members[m];
@@ -139,7 +139,7 @@ Evaluation evaluation_of(const TrialRecord& r) {
   Evaluation e;
   e.ok = r.ok;
   e.cost = r.cost;
-  e.reason = r.reason;
+  e.reason = to_string(r.reason);
   e.message = r.message;
   e.trial = r.trial;
   e.wall_seconds = r.wall_seconds;
@@ -193,22 +193,24 @@ nlohmann::json StudySpec::stages() const {
   nlohmann::json out = nlohmann::json::array();
   for (std::size_t i = 0; i < impl_->spec.study.size(); ++i) {
     const StageSpec& st = impl_->spec.study[i];
-    nlohmann::json j = {{"index", i}, {"stage", to_string(st.kind)}};
-    if (is_tune_stage(st.kind)) {
-      j["from"] = st.from;
-      j["as"] = st.output;
-      j["joints"] = st.joints;
-      j["candidate"] = st.candidate.plugin;
-      j["optimizer"] = st.optimizer.plugin;
-      j["evaluations"] = st.evaluations;
-      j["batch"] = st.batch;
+    nlohmann::json j = {{"index", i}, {"stage", st.kind_name()}};
+    if (const auto* tune = std::any_cast<TuneStageSpec>(&st.body)) {
+      j["from"] = tune->from;
+      j["as"] = tune->output;
+      j["joints"] = tune->joints;
+      j["candidate"] = tune->candidate.plugin;
+      j["optimizer"] = tune->optimizer.plugin;
+      j["evaluations"] = tune->evaluations;
+      j["batch"] = tune->batch;
       nlohmann::json search = nlohmann::json::array();
-      for (const auto& p : st.search)
+      for (const auto& p : tune->search)
         search.push_back(
             {{"name", p.name}, {"lower", p.lower}, {"upper", p.upper}, {"log", p.log}});
       j["search"] = search;
-    } else {
-      j["sets"] = st.sets;
+    } else if (const auto* calibrate = std::any_cast<CalibrateStageSpec>(&st.body)) {
+      j["sets"] = calibrate->sets;
+    } else if (const auto* compare = std::any_cast<CompareStageSpec>(&st.body)) {
+      j["sets"] = compare->sets;
     }
     std::vector<std::string> cases;
     for (const auto& c : st.cases) cases.push_back(c.name);
@@ -279,15 +281,16 @@ struct StageProblem::Impl {
   std::int64_t next_trial = 0;
 
   [[nodiscard]] const StageSpec& stage() const { return spec.study[stage_index]; }
+  [[nodiscard]] const TuneStageSpec& tune() const { return stage().as<TuneStageSpec>(); }
 
   // The record a tune stage writes for trial `trial` at `x`, before its result.
   [[nodiscard]] TrialRecord record_head(std::int64_t trial, std::span<const double> x) const {
     TrialRecord r;
     r.stage_index = static_cast<std::int64_t>(stage_index);
-    r.stage = to_string(stage().kind);
+    r.stage = stage().kind_name();
     r.trial = trial;
     r.joint = candidate.label;
-    r.controller_set = stage().output;
+    r.controller_set = tune().output;
     r.parameters = nlohmann::json::object();
     for (std::size_t d = 0; d < candidate.dims.size(); ++d)
       r.parameters[candidate.dims[d].name] = x[d];
@@ -312,16 +315,14 @@ struct StageProblem::Impl {
                                              TrialTask& task) const {
     std::string invalid;
     const std::vector<ResolvedController> placed =
-        candidate_controllers(candidate, stage(), x, &invalid);
-    if (!invalid.empty()) {
-      TrialRecord r = record_head(trial, x);
-      fill_result(r, TrialResult::failed(FailureReason::kInvalidParameters, invalid));
-      return r;
-    }
+        candidate_controllers(candidate, tune(), x, &invalid);
+    if (!invalid.empty())
+      return record_of(record_head(trial, x),
+                       TrialResult::failed(FailureReason::kInvalidParameters, invalid));
     task.set = start;
     for (const ResolvedController& rc : placed) task.set.members.push_back(rc);
     task.seed = episode_seed(spec);
-    if (stage().objective_on_tuned_joints) task.objective_joints = candidate.joints;
+    if (tune().objective_on_tuned_joints) task.objective_joints = candidate.joints;
     return std::nullopt;
   }
 
@@ -367,20 +368,18 @@ struct StageProblem::Impl {
         continue;
       }
       if (episodes.empty()) {
-        TrialRecord r = record_head(trial, xs[i]);
-        fill_result(r, tasks[first_task[i]].result);
-        out.push_back(finish(r));
+        out.push_back(finish(record_of(record_head(trial, xs[i]), tasks[first_task[i]].result)));
         continue;
       }
-      std::vector<TrialRecord> per_case;
+      std::vector<CaseResult> per_case;
       for (std::size_t e = 0; e < episodes.size(); ++e) {
-        TrialRecord r = record_head(trial, xs[i]);
-        fill_result(r, tasks[first_task[i] + e].result);
+        per_case.push_back({episodes[e].label, tasks[first_task[i] + e].result});
+        TrialRecord r = record_of(record_head(trial, xs[i]), per_case.back().result);
         r.case_name = episodes[e].label;
         if (journal) journal->record(r);
-        per_case.push_back(std::move(r));
       }
-      out.push_back(finish(aggregate_case_records(stage(), record_head(trial, xs[i]), per_case)));
+      out.push_back(finish(record_of(record_head(trial, xs[i]),
+                                     aggregate_case_results(aggregation_of(tune()), per_case))));
     }
     next_trial += static_cast<std::int64_t>(xs.size());
     return out;
@@ -410,33 +409,34 @@ StageProblem StudySpec::problem(std::optional<std::size_t> stage_index, const st
     found = stage_index;
   } else {
     for (std::size_t i = 0; i < spec.study.size() && !found; ++i)
-      if (is_tune_stage(spec.study[i].kind)) found = i;
+      if (spec.study[i].is<TuneStageSpec>()) found = i;
     if (!found) throw InputError({{at_file, "study", "the spec has no tune stage"}});
   }
   const StageSpec& stage = spec.study[*found];
-  if (!is_tune_stage(stage.kind))
+  if (!stage.is<TuneStageSpec>())
     throw InputError({{stage.mark, stage.key_path,
                        "a problem is made of a tune, tune_sequential or tune_coupled stage; " +
-                           stage.key_path + " is a " + to_string(stage.kind) + " stage"}});
-  if (!declared_set(spec, stage.from))
+                           stage.key_path + " is a " + stage.kind_name() + " stage"}});
+  const TuneStageSpec& tune = stage.as<TuneStageSpec>();
+  if (!declared_set(spec, tune.from))
     throw InputError({{stage.mark, stage.key_path + ".from",
-                       "the stage starts from '" + stage.from +
+                       "the stage starts from '" + tune.from +
                            "', a set made by an earlier stage; a problem starts from a set the "
                            "spec declares (" +
                            joined(this->sets()) + ")"}});
   std::vector<std::string> group;
-  if (stage.kind == StageKind::kTuneCoupled) {
+  if (tune.mode == TuneMode::kCoupled) {
     if (!joint.empty())
       throw InputError({{stage.mark, stage.key_path + ".joints",
                          "a tune_coupled stage searches all its joints at once (" +
-                             joined(stage.joints) + "); give no joint"}});
-    group = stage.joints;
+                             joined(tune.joints) + "); give no joint"}});
+    group = tune.joints;
   } else {
-    const std::string j = joint.empty() ? stage.joints.front() : joint;
-    if (std::find(stage.joints.begin(), stage.joints.end(), j) == stage.joints.end())
+    const std::string j = joint.empty() ? tune.joints.front() : joint;
+    if (std::find(tune.joints.begin(), tune.joints.end(), j) == tune.joints.end())
       throw InputError({{stage.mark, stage.key_path + ".joints",
                          "'" + j + "' is not tuned by " + stage.key_path + "; it tunes " +
-                             joined(stage.joints)}});
+                             joined(tune.joints)}});
     group = {j};
   }
   p->stage_index = *found;
@@ -448,9 +448,9 @@ StageProblem StudySpec::problem(std::optional<std::size_t> stage_index, const st
     p->factories.push_back(p->case_factories.back().get());
   }
   p->episodes = case_episodes(stage);
-  p->start = calibrated_set(spec, *p->factory, stage.from, *found);
-  p->start.name = stage.output;
-  p->candidate = prepare_candidate(*p->factory, stage, p->start, group);
+  p->start = calibrated_set(spec, *p->factory, tune.from, *found);
+  p->start.name = tune.output;
+  p->candidate = prepare_candidate(*p->factory, tune, p->start, group);
   p->dims = p->candidate.dims;
 
   if (!options.out_dir.empty()) {
@@ -465,8 +465,8 @@ StageProblem StudySpec::problem(std::optional<std::size_t> stage_index, const st
     add(spec.plant);
     add(spec.objective);
     for (const Spec& s : p->case_specs) add(s.plant);
-    add(stage.candidate);
-    for (const auto& e : declared_set(spec, stage.from)->entries) add(e.component);
+    add(tune.candidate);
+    for (const auto& e : declared_set(spec, tune.from)->entries) add(e.component);
     const nlohmann::json inputs = input_fingerprints(components);
     const fs::path file = options.out_dir / "journal.sqlite";
     p->journal = std::make_unique<Journal>(
@@ -484,7 +484,7 @@ std::vector<double> StageProblem::initial_point() const {
 }
 std::size_t StageProblem::stage_index() const { return impl_->stage_index; }
 const std::string& StageProblem::joint() const { return impl_->candidate.label; }
-const std::string& StageProblem::controller_set() const { return impl_->stage().output; }
+const std::string& StageProblem::controller_set() const { return impl_->tune().output; }
 nlohmann::json StageProblem::seeded_from() const { return impl_->candidate.seeded; }
 std::int64_t StageProblem::evaluations() const { return impl_->next_trial; }
 

@@ -19,11 +19,11 @@
 #include "spec/spec_reader.hpp"
 #include "store/journal.hpp"
 #include "store/summary.hpp"
-#include "store/trial_record.hpp"
 #include "study/case_table.hpp"
 #include "study/seeds.hpp"
 #include "study/study.hpp"
 #include "trial/set_json.hpp"
+#include "trial/trial_record.hpp"
 
 namespace simtune {
 

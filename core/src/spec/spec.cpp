@@ -9,26 +9,21 @@
 #include "simtune/input.hpp"
 #include "spec/file_names.hpp"
 #include "spec/spec_reader.hpp"
+#include "spec/stage_kind.hpp"
+#include "spec/stage_readers.hpp"
 
 namespace simtune {
 
 namespace fs = std::filesystem;
 
-const char* to_string(StageKind kind) {
-  switch (kind) {
-    case StageKind::kCalibrate:
-      return "calibrate";
-    case StageKind::kTune:
-      return "tune";
-    case StageKind::kTuneSequential:
-      return "tune_sequential";
-    case StageKind::kTuneCoupled:
-      return "tune_coupled";
-    case StageKind::kCompare:
-      return "compare";
-  }
-  return "?";
+const PluginRecord& ComponentSpec::plugin_record() const {
+  if (!record)
+    throw std::logic_error(key_path + " (plugin '" + plugin +
+                           "') is used before validate_spec found its plugin");
+  return *record;
 }
+
+const char* StageSpec::kind_name() const { return kind ? kind->name : "?"; }
 
 const char* to_string(Aggregate a) {
   switch (a) {
@@ -193,7 +188,7 @@ void check_coupled_joints(SpecReader& r, const YAML::Node& s, const std::string&
 
 // A tune stage's `cases:`, `aggregate:`, `alpha:` and `failed_case_cost:`, checked together.
 void read_tune_cases(SpecReader& r, const YAML::Node& s, const std::string& path, const Spec& spec,
-                     StageSpec& st) {
+                     StageSpec& st, TuneStageSpec& t) {
   const YAML::Node cases = s["cases"];
   bool cases_read = true;  // false: the cases had problems, so their count says nothing
   if (cases.IsDefined()) {
@@ -207,11 +202,11 @@ void read_tune_cases(SpecReader& r, const YAML::Node& s, const std::string& path
   const YAML::Node agg = s["aggregate"];
   if (auto a = r.scalar(s, "aggregate", path, false)) {
     if (*a == "mean")
-      st.aggregate = Aggregate::kMean;
+      t.aggregate = Aggregate::kMean;
     else if (*a == "max")
-      st.aggregate = Aggregate::kMax;
+      t.aggregate = Aggregate::kMax;
     else if (*a == "cvar")
-      st.aggregate = Aggregate::kCvar;
+      t.aggregate = Aggregate::kCvar;
     else
       r.error(agg, path + ".aggregate", "unknown value '" + *a + "'; allowed: mean, max, cvar");
     if (!cases.IsDefined())
@@ -227,14 +222,14 @@ void read_tune_cases(SpecReader& r, const YAML::Node& s, const std::string& path
                 " episodes per candidate (cases x seeds) need one of mean, max, cvar");
   }
   if (auto alpha = r.number<double>(s, "alpha", path, false, "a number")) {
-    if (st.aggregate != Aggregate::kCvar)
+    if (t.aggregate != Aggregate::kCvar)
       r.error(s["alpha"], path + ".alpha", "'alpha' is the level of aggregate: cvar only");
     else if (!(*alpha > 0 && *alpha <= 1))
       r.error(s["alpha"], path + ".alpha",
               "value " + render(s["alpha"]) +
                   " is out of range; allowed: 0 < alpha <= 1 (the worst fraction averaged)");
-    st.alpha = *alpha;
-  } else if (st.aggregate == Aggregate::kCvar) {
+    t.alpha = *alpha;
+  } else if (t.aggregate == Aggregate::kCvar) {
     r.error(agg, path + ".alpha",
             "aggregate: cvar needs 'alpha' (0 < alpha <= 1: the mean of the worst alpha fraction "
             "of the episodes)");
@@ -246,7 +241,7 @@ void read_tune_cases(SpecReader& r, const YAML::Node& s, const std::string& path
               "'cases:'");
     else if (!std::isfinite(*p))
       r.error(s["failed_case_cost"], path + ".failed_case_cost", "expected a finite number");
-    st.failed_case_cost = *p;
+    t.failed_case_cost = *p;
   }
 }
 
@@ -438,79 +433,67 @@ void check_named_once(SpecReader& r, const YAML::Node& at, const std::string& pa
     }
 }
 
-// What every stage reader shares: the reader, the spec read so far and the controller sets a
-// stage may name (the spec's, and those that earlier stages make).
-struct StudyReader {
-  SpecReader& r;
-  const Spec& spec;
-  std::set<std::string> known_sets;
+}  // namespace
 
-  void check_set(const YAML::Node& at, const std::string& path, const std::string& name) {
-    if (known_sets.count(name)) return;
-    std::vector<std::string> names(known_sets.begin(), known_sets.end());
-    r.error(at, path, "unknown controller set '" + name + "'; defined so far: " + join(names));
-  }
-};
-
-// A calibrate or compare stage's `controllers:`: names of known sets.
-void read_stage_sets(StudyReader& in, const YAML::Node& s, StageSpec& st) {
-  const std::string& path = st.key_path;
+std::vector<std::string> read_stage_sets(StudyReader& in, const YAML::Node& s,
+                                         const std::string& path) {
   const YAML::Node sets = s["controllers"];
   if (!sets.IsDefined()) {
     in.r.error(s, path + ".controllers", "required key 'controllers' is missing");
-    return;
+    return {};
   }
-  st.sets = in.r.names(sets, path + ".controllers");
-  for (std::size_t k = 0; k < st.sets.size(); ++k)
-    in.check_set(sets.IsSequence() ? sets[k] : sets, path + ".controllers", st.sets[k]);
+  std::vector<std::string> names = in.r.names(sets, path + ".controllers");
+  for (std::size_t k = 0; k < names.size(); ++k)
+    in.check_set(sets.IsSequence() ? sets[k] : sets, path + ".controllers", names[k]);
   // A set's name keys its journal rows, results and trace file within the stage.
-  check_named_once(in.r, sets, path + ".controllers", st.sets, "controller set",
+  check_named_once(in.r, sets, path + ".controllers", names, "controller set",
                    "a stage runs each set once");
+  return names;
 }
 
-// stage: calibrate.
 void read_calibrate_stage(StudyReader& in, const YAML::Node& s, StageSpec& st) {
   in.r.check_keys(s, st.key_path, {"stage", "controllers"});
-  read_stage_sets(in, s, st);
+  st.body = CalibrateStageSpec{read_stage_sets(in, s, st.key_path)};
 }
 
-// stage: compare.
 void read_compare_stage(StudyReader& in, const YAML::Node& s, StageSpec& st) {
   in.r.check_keys(s, st.key_path, {"stage", "controllers", "cases"});
   read_compare_cases(in.r, s, st.key_path, in.spec, st);
-  read_stage_sets(in, s, st);
+  st.body = CompareStageSpec{read_stage_sets(in, s, st.key_path)};
 }
 
+namespace {
+
 // A tune stage's `cost_on:` (tuned_joints, the default, or all_joints).
-void read_cost_on(SpecReader& r, const YAML::Node& s, StageSpec& st) {
-  const auto c = r.scalar(s, "cost_on", st.key_path, false);
+void read_cost_on(SpecReader& r, const YAML::Node& s, const std::string& path, TuneStageSpec& t) {
+  const auto c = r.scalar(s, "cost_on", path, false);
   if (!c) return;
   if (*c == "tuned_joints")
-    st.objective_on_tuned_joints = true;
+    t.objective_on_tuned_joints = true;
   else if (*c == "all_joints")
-    st.objective_on_tuned_joints = false;
+    t.objective_on_tuned_joints = false;
   else
-    r.error(s["cost_on"], st.key_path + ".cost_on",
+    r.error(s["cost_on"], path + ".cost_on",
             "unknown value '" + *c + "'; allowed: tuned_joints, all_joints");
 }
 
 // A tune stage's `from:` (a known set) and `as:` (a new set's name, default "tuned"), which later
 // stages may name.
-void read_from_and_as(StudyReader& in, const YAML::Node& s, StageSpec& st) {
+void read_from_and_as(StudyReader& in, const YAML::Node& s, const std::string& path,
+                      TuneStageSpec& t) {
   SpecReader& r = in.r;
-  const std::string& path = st.key_path;
   if (auto f = r.scalar(s, "from", path, true)) {
-    st.from = *f;
-    in.check_set(s["from"], path + ".from", st.from);
+    t.from = *f;
+    in.check_set(s["from"], path + ".from", t.from);
   }
-  st.output = r.scalar(s, "as", path, false).value_or("tuned");
+  t.output = r.scalar(s, "as", path, false).value_or("tuned");
   const YAML::Node at = s["as"].IsDefined() ? s["as"] : s;
-  if (const std::string why = file_name_problem(st.output); !why.empty())
+  if (const std::string why = file_name_problem(t.output); !why.empty())
     r.error(at, path + ".as", file_name_error("a controller set's name", why));
-  if (in.known_sets.count(st.output) && st.output != st.from)
+  if (in.known_sets.count(t.output) && t.output != t.from)
     r.error(at, path + ".as",
-            "controller set '" + st.output + "' already exists; name the tuned set with 'as:'");
-  in.known_sets.insert(st.output);
+            "controller set '" + t.output + "' already exists; name the tuned set with 'as:'");
+  in.known_sets.insert(t.output);
 }
 
 // One `name: [lower, upper]` or `name: [lower, upper, linear|log]` of a candidate's search; none
@@ -549,7 +532,7 @@ std::optional<SearchParamSpec> read_search_range(SpecReader& r, const std::strin
 }
 
 // A candidate's `search:` block, a map of parameter ranges.
-void read_search(SpecReader& r, const YAML::Node& cand, const std::string& path, StageSpec& st) {
+void read_search(SpecReader& r, const YAML::Node& cand, const std::string& path, TuneStageSpec& t) {
   const YAML::Node search = cand["search"];
   if (!search.IsDefined()) {
     r.error(cand, path, "required key 'search' is missing (parameter: [lower, upper])");
@@ -559,25 +542,26 @@ void read_search(SpecReader& r, const YAML::Node& cand, const std::string& path,
   for (auto it = search.begin(); it != search.end(); ++it) {
     const std::string name = it->first.Scalar();
     if (auto p = read_search_range(r, name, it->second, path + "." + name))
-      st.search.push_back(std::move(*p));
+      t.search.push_back(std::move(*p));
   }
   if (search.size() == 0) r.error(search, path, "the search block is empty");
 }
 
 // A tune stage's `candidate:`: the controller placed on the tuned joints, with `search:` and
 // `seed_from_baseline:` read by the core.
-void read_candidate(SpecReader& r, const YAML::Node& s, StageSpec& st) {
-  const std::string path = st.key_path + ".candidate";
+void read_candidate(SpecReader& r, const YAML::Node& s, const std::string& stage_path,
+                    TuneStageSpec& t) {
+  const std::string path = stage_path + ".candidate";
   const YAML::Node cand = s["candidate"];
   if (!cand.IsDefined()) {
     r.error(s, path, "required key 'candidate' is missing");
     return;
   }
-  st.candidate = r.component(cand, path, {"search", "seed_from_baseline"});
+  t.candidate = r.component(cand, path, {"search", "seed_from_baseline"});
   if (!cand.IsMap()) return;
   if (auto b = r.number<bool>(cand, "seed_from_baseline", path, false, "true or false"))
-    st.seed_from_baseline = *b;
-  read_search(r, cand, path + ".search", st);
+    t.seed_from_baseline = *b;
+  read_search(r, cand, path + ".search", t);
 }
 
 // A positive integer setting of the optimiser block (`evaluations:`, `batch:`).
@@ -593,56 +577,67 @@ void read_optimizer_count(SpecReader& r, const YAML::Node& opt, const std::strin
 
 // A tune stage's `optimizer:`: the optimiser component, with `evaluations:` and `batch:` read
 // by the core.
-void read_optimizer(SpecReader& r, const YAML::Node& s, StageSpec& st) {
-  const std::string path = st.key_path + ".optimizer";
+void read_optimizer(SpecReader& r, const YAML::Node& s, const std::string& stage_path,
+                    TuneStageSpec& t) {
+  const std::string path = stage_path + ".optimizer";
   const YAML::Node opt = s["optimizer"];
   if (!opt.IsDefined()) {
     r.error(s, path, "required key 'optimizer' is missing");
     return;
   }
-  st.optimizer = r.component(opt, path, {"evaluations", "batch"});
+  t.optimizer = r.component(opt, path, {"evaluations", "batch"});
   if (!opt.IsMap()) return;
-  read_optimizer_count(r, opt, path, "evaluations", st.evaluations);
-  read_optimizer_count(r, opt, path, "batch", st.batch);
+  read_optimizer_count(r, opt, path, "evaluations", t.evaluations);
+  read_optimizer_count(r, opt, path, "batch", t.batch);
 }
 
 // stage: tune (one controller on its joints), stage: tune_sequential (joint by joint) and
 // stage: tune_coupled (one candidate per joint, in one search space).
-void read_tune_stage(StudyReader& in, const YAML::Node& s, StageSpec& st) {
+void read_tune_stage(StudyReader& in, const YAML::Node& s, StageSpec& st, TuneMode mode) {
   SpecReader& r = in.r;
   const std::string& path = st.key_path;
   r.check_keys(s, path,
                {"stage", "from", "as", "joints", "candidate", "optimizer", "cost_on", "cases",
                 "aggregate", "alpha", "failed_case_cost"});
-  read_tune_cases(r, s, path, in.spec, st);
-  read_cost_on(r, s, st);
-  read_from_and_as(in, s, st);
+  TuneStageSpec t;
+  t.mode = mode;
+  read_tune_cases(r, s, path, in.spec, st, t);
+  read_cost_on(r, s, path, t);
+  read_from_and_as(in, s, path, t);
   if (!s["joints"].IsDefined())
     r.error(s, path + ".joints", "required key 'joints' is missing");
   else
-    st.joints = r.names(s["joints"], path + ".joints");
-  if (st.kind == StageKind::kTuneCoupled) check_coupled_joints(r, s, path, st.joints);
-  if (st.kind == StageKind::kTuneSequential && s["joints"].IsDefined())
-    check_named_once(r, s["joints"], path + ".joints", st.joints, "joint",
+    t.joints = r.names(s["joints"], path + ".joints");
+  if (mode == TuneMode::kCoupled) check_coupled_joints(r, s, path, t.joints);
+  if (mode == TuneMode::kSequential && s["joints"].IsDefined())
+    check_named_once(r, s["joints"], path + ".joints", t.joints, "joint",
                      "its trials are keyed by the joint within the stage (for a second pass, "
                      "add another tune_sequential stage)");
-  read_candidate(r, s, st);
-  read_optimizer(r, s, st);
+  read_candidate(r, s, path, t);
+  read_optimizer(r, s, path, t);
+  st.body = std::move(t);
 }
 
-// Every stage kind a spec may write (`stage: NAME`) and its reader; a new kind is one more row.
-struct StageKindReader {
-  const char* name;
-  StageKind kind;
-  void (*read)(StudyReader&, const YAML::Node&, StageSpec&);
-};
-constexpr StageKindReader kStageKinds[] = {
-    {"calibrate", StageKind::kCalibrate, read_calibrate_stage},
-    {"tune", StageKind::kTune, read_tune_stage},
-    {"tune_sequential", StageKind::kTuneSequential, read_tune_stage},
-    {"tune_coupled", StageKind::kTuneCoupled, read_tune_stage},
-    {"compare", StageKind::kCompare, read_compare_stage},
-};
+}  // namespace
+
+void read_tune_stage(StudyReader& in, const YAML::Node& s, StageSpec& st) {
+  read_tune_stage(in, s, st, TuneMode::kTogether);
+}
+void read_tune_sequential_stage(StudyReader& in, const YAML::Node& s, StageSpec& st) {
+  read_tune_stage(in, s, st, TuneMode::kSequential);
+}
+void read_tune_coupled_stage(StudyReader& in, const YAML::Node& s, StageSpec& st) {
+  read_tune_stage(in, s, st, TuneMode::kCoupled);
+}
+
+void StudyReader::check_set(const YAML::Node& at, const std::string& path,
+                            const std::string& name) {
+  if (known_sets.count(name)) return;
+  std::vector<std::string> names(known_sets.begin(), known_sets.end());
+  r.error(at, path, "unknown controller set '" + name + "'; defined so far: " + join(names));
+}
+
+namespace {
 
 // One element of `study:`; none when it is not a stage of a known kind.
 std::optional<StageSpec> read_stage(StudyReader& in, const YAML::Node& s, const std::string& path) {
@@ -653,15 +648,13 @@ std::optional<StageSpec> read_stage(StudyReader& in, const YAML::Node& s, const 
   if (!r.expect_map(s, path, "a stage")) return std::nullopt;
   const auto kind = r.scalar(s, "stage", path, true);
   if (!kind) return std::nullopt;
-  for (const auto& k : kStageKinds)
-    if (*kind == k.name) {
-      st.kind = k.kind;
-      k.read(in, s, st);
-      return st;
-    }
-  std::vector<std::string> allowed;
-  for (const auto& k : kStageKinds) allowed.emplace_back(k.name);
-  r.error(s["stage"], path + ".stage", "unknown stage '" + *kind + "'; allowed: " + join(allowed));
+  if (const StageKind* k = find_stage_kind(*kind)) {
+    st.kind = k;
+    k->read(in, s, st);
+    return st;
+  }
+  r.error(s["stage"], path + ".stage",
+          "unknown stage '" + *kind + "'; allowed: " + join(stage_kind_names()));
   return std::nullopt;
 }
 
@@ -877,7 +870,7 @@ void validate_case_plant(const Spec& spec, const StageSpec& st, PlantCase& c,
                          std::vector<Diagnostic>& problems) {
   c.plant = spec.plant;
   c.plant.key_path = st.key_path + ".cases[" + c.name + "].plant";
-  const Schema& schema = spec.plant.record->schema;
+  const Schema& schema = spec.plant.plugin_record().schema;
   for (const auto& [key, node] : c.overrides) {
     const ParamSpec* ps = schema.find(key);
     if (ps && ps->type == ParamType::kPath && node.IsScalar() && !node.Scalar().empty() &&
@@ -907,7 +900,7 @@ void check_held_out_cases(const Spec& spec, std::vector<Diagnostic>& problems) {
   };
   std::vector<Training> training;
   for (const auto& st : spec.study) {
-    const bool tunes = is_tune_stage(st.kind);
+    const bool tunes = st.kind->tunes;
     if (tunes && st.cases.empty())
       training.push_back({to_json(spec.plant.params),
                           "the spec's plant (" + st.key_path + " tunes on it: it has no cases)"});
@@ -946,24 +939,8 @@ void validate_spec(Spec& spec, const Registry& registry) {
       validate_component(e.component, SIMTUNE_KIND_CONTROLLER, registry, spec.dir, problems);
   bool needs_objective = false;
   for (auto& st : spec.study) {
-    if (is_tune_stage(st.kind)) {
-      validate_component(st.candidate, SIMTUNE_KIND_CONTROLLER, registry, spec.dir, problems);
-      validate_component(st.optimizer, SIMTUNE_KIND_OPTIMIZER, registry, spec.dir, problems);
-      if (st.candidate.record) {
-        for (const auto& p : st.search) {
-          const ParamSpec* ps = st.candidate.record->schema.find(p.name);
-          if (!ps)
-            problems.push_back({p.mark, st.key_path + ".candidate.search." + p.name,
-                                "'" + st.candidate.plugin + "' has no parameter '" + p.name + "'"});
-          else if (!ps->tunable)
-            problems.push_back(
-                {p.mark, st.key_path + ".candidate.search." + p.name,
-                 "parameter '" + p.name + "' of '" + st.candidate.plugin + "' is not tunable"});
-        }
-      }
-      needs_objective = true;
-    }
-    if (st.kind == StageKind::kCompare) needs_objective = true;
+    if (st.kind->validate) st.kind->validate(spec, st, registry, problems);
+    needs_objective = needs_objective || st.kind->needs_objective;
   }
   if (spec.objective.plugin.empty() && needs_objective)
     problems.push_back({{spec.file.string(), 0, 0},
@@ -972,6 +949,24 @@ void validate_spec(Spec& spec, const Registry& registry) {
   else
     validate_component(spec.objective, SIMTUNE_KIND_OBJECTIVE, registry, spec.dir, problems);
   if (!problems.empty()) throw InputError(std::move(problems));
+}
+
+void validate_tune_stage(const Spec& spec, StageSpec& st, const Registry& registry,
+                         std::vector<Diagnostic>& problems) {
+  TuneStageSpec& t = st.as<TuneStageSpec>();
+  validate_component(t.candidate, SIMTUNE_KIND_CONTROLLER, registry, spec.dir, problems);
+  validate_component(t.optimizer, SIMTUNE_KIND_OPTIMIZER, registry, spec.dir, problems);
+  if (!t.candidate.record) return;
+  for (const auto& p : t.search) {
+    const ParamSpec* ps = t.candidate.record->schema.find(p.name);
+    if (!ps)
+      problems.push_back({p.mark, st.key_path + ".candidate.search." + p.name,
+                          "'" + t.candidate.plugin + "' has no parameter '" + p.name + "'"});
+    else if (!ps->tunable)
+      problems.push_back(
+          {p.mark, st.key_path + ".candidate.search." + p.name,
+           "parameter '" + p.name + "' of '" + t.candidate.plugin + "' is not tunable"});
+  }
 }
 
 }  // namespace simtune

@@ -4,9 +4,11 @@
 // schema. Both collect every problem and throw one InputError.
 #include <yaml-cpp/yaml.h>
 
+#include <any>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -28,8 +30,12 @@ struct ComponentSpec {
   std::string key_path;  // e.g. "controllers.baseline[0]"
   SourceMark mark;
   std::vector<std::pair<std::string, YAML::Node>> raw;
-  Parameters params;  // filled by validate_spec
-  const PluginRecord* record = nullptr;
+  Parameters params;                     // filled by validate_spec
+  const PluginRecord* record = nullptr;  // filled by validate_spec: read through plugin_record()
+
+  // The plugin validate_spec found; before it (or when it found none) a std::logic_error naming
+  // the component, never a null dereference.
+  [[nodiscard]] SIMTUNE_API const PluginRecord& plugin_record() const;
 };
 
 struct ControllerEntry {
@@ -59,30 +65,28 @@ struct PlantCase : CaseSpec {
   std::int64_t seeds = 1;
 };
 
-// tune: one candidate over the stage's joint; tune_sequential: joint by joint, each from the
-// previous best; tune_coupled: one candidate per joint, all their parameters in one search space.
-enum class StageKind { kCalibrate, kTune, kTuneSequential, kTuneCoupled, kCompare };
-// The stages that tune a candidate (and so need a candidate, an optimizer and an objective).
-constexpr bool is_tune_stage(StageKind k) {
-  return k == StageKind::kTune || k == StageKind::kTuneSequential || k == StageKind::kTuneCoupled;
-}
-
 // How a multi-case tune stage turns a candidate's per-episode costs into the one the optimiser
 // sees: their mean, their maximum, or their CVaR at level alpha (the mean of the worst
 // ceil(alpha * n)).
 enum class Aggregate { kNone, kMean, kMax, kCvar };
 const char* to_string(Aggregate a);
-const char* to_string(StageKind kind);
 
-struct StageSpec {
-  StageKind kind = StageKind::kCompare;
-  std::string key_path;  // "study[1]"
-  SourceMark mark;
-  std::vector<std::string> sets;  // calibrate, compare
-  std::string from;               // tune*: the set to start from
-  std::string output;             // tune*: the name of the resulting set (default "tuned")
+// stage: calibrate.
+struct CalibrateStageSpec {
+  std::vector<std::string> sets;
+};
+
+// tune: one candidate over the stage's joints; tune_sequential: joint by joint, each from the
+// previous best; tune_coupled: one candidate per joint, all their parameters in one search space.
+enum class TuneMode { kTogether, kSequential, kCoupled };
+
+// stage: tune, tune_sequential, tune_coupled.
+struct TuneStageSpec {
+  TuneMode mode = TuneMode::kTogether;
+  std::string from;    // the set to start from
+  std::string output;  // the name of the resulting set (default "tuned")
   std::vector<std::string> joints;
-  ComponentSpec candidate;  // tune*: the controller placed on the joint(s)
+  ComponentSpec candidate;  // the controller placed on the joint(s)
   std::vector<SearchParamSpec> search;
   // Write the replaced controller's linear gains into the candidate's seeded_by parameters.
   bool seed_from_baseline = true;
@@ -91,19 +95,54 @@ struct StageSpec {
   std::int64_t batch = 1;  // points asked at once
   // Score only the tuned joint(s) while tuning (the study's per-joint J); false: all joints.
   bool objective_on_tuned_joints = true;
+  Aggregate aggregate = Aggregate::kNone;
+  double alpha = 0;  // cvar's level
+  // With cases: when set, a failed case counts with this cost; otherwise the candidate fails.
+  std::optional<double> failed_case_cost;
+};
+
+// stage: compare.
+struct CompareStageSpec {
+  std::vector<std::string> sets;
+};
+
+struct StageKind;  // spec/stage_kind.hpp: one row of the table of stage kinds
+
+// One element of `study:`. What every stage has (its kind, place and cases) is here; what only
+// its kind has is its body, of the type its kind's reader put there (CalibrateStageSpec,
+// TuneStageSpec, CompareStageSpec, or a registered kind's own), read with as<T>().
+struct StageSpec {
+  const StageKind* kind = nullptr;  // its row of the table: never null once read
+  std::string key_path;             // "study[1]"
+  SourceMark mark;
   // tune*: the training cases, every candidate on each (empty: the spec's plant alone);
-  // compare: the cases with their roles (train, held_out).
+  // compare: the cases with their roles (train, held_out). Kept outside the body because the
+  // trial factories are numbered over every stage's cases, whatever its kind.
   std::vector<PlantCase> cases;
   SourceMark cases_mark;
   // The suite files the cases were read from, each with the hash of the bytes read (fingerprinted
   // for --resume: a case's seeds, names and overrides come from there).
   std::vector<std::pair<std::string, std::string>> case_files;
-  Aggregate aggregate = Aggregate::kNone;
-  double alpha = 0;  // cvar's level
-  // tune* with cases: when set, a failed case counts with this cost; otherwise the candidate fails.
-  std::optional<double> failed_case_cost;
   // Trial factory of cases[0] (factories: 0 = the spec's plant, then every stage's cases in order).
   std::size_t first_case_factory = 0;
+  std::any body;
+
+  // The kind's name as a spec writes it (`stage: NAME`).
+  [[nodiscard]] SIMTUNE_API const char* kind_name() const;
+  // The body as its type; a body of another type is a programming error (std::logic_error).
+  template <class T>
+  [[nodiscard]] const T& as() const {
+    if (const T* b = std::any_cast<T>(&body)) return *b;
+    throw std::logic_error(key_path + " (stage: " + kind_name() + ") is read as another kind");
+  }
+  template <class T>
+  [[nodiscard]] T& as() {
+    return const_cast<T&>(std::as_const(*this).as<T>());
+  }
+  template <class T>
+  [[nodiscard]] bool is() const {
+    return std::any_cast<T>(&body) != nullptr;
+  }
 };
 
 struct Spec {

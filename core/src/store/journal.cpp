@@ -117,7 +117,13 @@ TrialRecord read_trial(Statement& s, const fs::path& file) {
   r.parameters = parse_column(s, 6, "parameters", file);
   r.ok = sqlite3_column_int64(s.get(), 7) != 0;
   r.cost = sqlite3_column_double(s.get(), 8);
-  r.reason = s.column_text(9);
+  const std::string reason = s.column_text(9);
+  const auto typed = failure_reason_from_string(reason);
+  if (!typed)
+    fail(file, "is corrupted: a recorded trial (stage " + std::to_string(r.stage_index) +
+                   ", trial " + std::to_string(r.trial) + ") has the failure reason '" + reason +
+                   "', which this simtune does not know; refusing to use it (start a new run)");
+  r.reason = *typed;
   r.message = s.column_text(10);
   r.metrics = parse_column(s, 11, "metrics", file);
   r.wall_seconds = sqlite3_column_double(s.get(), 12);
@@ -376,7 +382,7 @@ void Journal::record(const TrialRecord& r) {
     s.text(7, r.parameters.dump());
     s.integer(8, r.ok ? 1 : 0);
     s.real(9, r.cost);
-    s.text(10, r.reason);
+    s.text(10, to_string(r.reason));
     s.text(11, r.message);
     s.text(12, r.metrics.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
     s.real(13, r.wall_seconds);

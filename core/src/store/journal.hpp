@@ -11,11 +11,15 @@
 #include <vector>
 
 #include "simtune/export.hpp"
+#include "simtune/optimizer.hpp"
 
 struct sqlite3;
 
 namespace simtune {
 
+// A trial as the journal keeps it: which trial it was and what it gave. A persistence view: the
+// study keeps TrialResults and tells the optimiser from them; the reason is typed here and
+// written as its name only in the SQLite row.
 struct TrialRecord {
   std::int64_t stage_index = 0;
   std::string stage;       // calibrate, tune, tune_sequential, compare, bench
@@ -26,7 +30,7 @@ struct TrialRecord {
   nlohmann::json parameters = nlohmann::json::object();
   bool ok = false;
   double cost = 0;
-  std::string reason;  // FailureReason name, "none" when ok
+  FailureReason reason = FailureReason::kNone;
   std::string message;
   nlohmann::json metrics = nlohmann::json::object();
   double wall_seconds = 0;

@@ -5,9 +5,11 @@
 #include <cstring>
 #include <fstream>
 #include <initializer_list>
+#include <stdexcept>
 #include <system_error>
 
 #include "simtune/error.hpp"
+#include "spec/stage_kind.hpp"
 
 namespace simtune {
 
@@ -92,7 +94,7 @@ EpisodeSummary EpisodeSummary::of(const TrialRecord& r) {
   EpisodeSummary e;
   e.ok = r.ok;
   if (r.ok) e.cost = r.cost;
-  e.reason = r.reason;
+  e.reason = to_string(r.reason);
   e.message = r.message;
   e.metrics = r.metrics;
   return e;
@@ -123,7 +125,7 @@ CaseEpisodeSummary CaseEpisodeSummary::of(const TrialRecord& r, std::int64_t see
   e.controller_set = r.controller_set;
   e.ok = r.ok;
   if (r.ok) e.cost = r.cost;
-  e.reason = r.reason;
+  e.reason = to_string(r.reason);
   e.message = r.message;
   return e;
 }
@@ -364,15 +366,18 @@ void from_json(const json& j, CompareStageSummary& s) {
 
 // ---- stages and runs ------------------------------------------------------------------------
 
+// A stage's body is written and read by its kind (spec/stage_kind.hpp), so that summary.json's
+// reader knows every kind the table knows, registered ones included.
 void to_json(json& j, const StageResult& s) {
-  std::visit(
-      [&](const auto& body) {
-        if constexpr (std::is_same_v<std::decay_t<decltype(body)>, std::monostate>)
-          j = {{"failed", true}, {"error", s.error.value_or("")}};
-        else
-          j = body;
-      },
-      s.body);
+  if (!s.body.has_value()) {
+    j = {{"failed", true}, {"error", s.error.value_or("")}};
+  } else {
+    const StageKind* kind = find_stage_kind(s.stage);
+    if (!kind)
+      throw std::logic_error("summary: stage " + std::to_string(s.index) + " is of unknown kind '" +
+                             s.stage + "'");
+    j = kind->summary_to_json(s.body);
+  }
   j["index"] = s.index;
   j["stage"] = s.stage;
 }
@@ -381,15 +386,11 @@ void from_json(const json& j, StageResult& s) {
   s.index = j.at("index").get<std::size_t>();
   s.stage = j.at("stage").get<std::string>();
   s.error.reset();
+  s.body.reset();
   if (j.value("failed", false)) {
-    s.body = std::monostate{};
     s.error = j.at("error").get<std::string>();
-  } else if (s.stage == "calibrate") {
-    s.body = j.get<CalibrateStageSummary>();
-  } else if (s.stage == "tune" || s.stage == "tune_sequential" || s.stage == "tune_coupled") {
-    s.body = j.get<TuneStageSummary>();
-  } else if (s.stage == "compare") {
-    s.body = j.get<CompareStageSummary>();
+  } else if (const StageKind* kind = find_stage_kind(s.stage)) {
+    s.body = kind->summary_from_json(j);
   } else {
     throw RuntimeFailure("summary.json: stage " + std::to_string(s.index) +
                          " is of unknown kind '" + s.stage + "'");

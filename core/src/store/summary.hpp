@@ -9,13 +9,13 @@
 // Each type has one to_json and one from_json (found by nlohmann::json through ADL, so that
 // vectors and maps of them convert too); from_json throws nlohmann::json::exception on a missing
 // key or a wrong type.
+#include <any>
 #include <cstdint>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-#include <variant>
 #include <vector>
 
 #include "simtune/export.hpp"
@@ -171,8 +171,9 @@ struct CompareStageSummary {
 struct StageResult {
   std::size_t index = 0;
   std::string stage;  // the spec's stage kind
-  std::variant<std::monostate, CalibrateStageSummary, TuneStageSummary, CompareStageSummary>
-      body;                          // monostate: the stage failed
+  // What it found, of its kind's summary type (CalibrateStageSummary, TuneStageSummary,
+  // CompareStageSummary, a registered kind's own); empty: the stage failed.
+  std::any body;
   std::optional<std::string> error;  // set when it failed
 };
 

@@ -125,9 +125,9 @@ std::uint64_t calibration_seed(const Spec& spec, std::size_t stage_index,
 
 CalibrateStageSummary run_calibrate_stage(const StageContext& ctx, StudyState& state) {
   CalibrateStageSummary out;
-  out.controllers = ctx.stage.sets;
+  out.controllers = ctx.stage.as<CalibrateStageSpec>().sets;
   const PlantInfo& info = ctx.factory.plant_info();
-  for (const auto& name : ctx.stage.sets) {
+  for (const auto& name : ctx.stage.as<CalibrateStageSpec>().sets) {
     ResolvedSet& set = state.sets.at(name);
     std::vector<CalibrationSummary>& set_reports = out.results[name];
     for (std::size_t m = 0; m < set.members.size(); ++m) {

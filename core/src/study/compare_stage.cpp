@@ -4,11 +4,11 @@
 
 #include "exec/parallel.hpp"
 #include "store/trace_csv.hpp"
-#include "store/trial_record.hpp"
 #include "study/case_table.hpp"
 #include "study/stages.hpp"
 #include "study/study.hpp"
 #include "trial/set_json.hpp"
+#include "trial/trial_record.hpp"
 
 namespace simtune {
 
@@ -19,9 +19,10 @@ namespace {
 // (train, held_out, or "cases" when the stage names no roles) against the stage's first set.
 CompareCasesSummary compare_on_cases(const StageContext& ctx, StudyState& state) {
   const StageSpec& stage = ctx.stage;
+  const std::vector<std::string>& sets = stage.as<CompareStageSpec>().sets;
   const std::vector<CaseEpisode> episodes = case_episodes(stage);
   std::vector<TrialTask> tasks;
-  for (const auto& name : stage.sets)
+  for (const auto& name : sets)
     for (const CaseEpisode& e : episodes) {
       TrialTask& task = tasks.emplace_back();
       task.factory = e.factory;
@@ -30,13 +31,13 @@ CompareCasesSummary compare_on_cases(const StageContext& ctx, StudyState& state)
     }
   ctx.executor.evaluate(tasks);
   CompareCasesSummary out;
-  out.baseline = stage.sets.front();
+  out.baseline = sets.front();
   std::map<std::string, std::vector<CaseOutcome>> by_role;
   std::vector<std::string> roles;
   for (std::size_t t = 0; t < tasks.size(); ++t) {
     const CaseEpisode& e = episodes[t % episodes.size()];
     const PlantCase& pc = stage.cases[e.case_index];
-    const std::string& set = stage.sets[t / episodes.size()];
+    const std::string& set = sets[t / episodes.size()];
     TrialRecord r;
     r.stage_index = static_cast<std::int64_t>(ctx.index);
     r.stage = "compare";
@@ -54,14 +55,14 @@ CompareCasesSummary compare_on_cases(const StageContext& ctx, StudyState& state)
   }
   for (const auto& role : roles) {
     std::vector<CaseTableRow>& table = out.tables[role];
-    table = case_table(by_role[role], stage.sets, stage.sets.front());
+    table = case_table(by_role[role], sets, sets.front());
     for (const CaseTableRow& row : table) {
       std::string line = ctx.tag(role) + " " + row.controller_set + ": ";
       line += row.cost_mean ? "mean J = " + short_number(*row.cost_mean)
                             : std::string("every episode failed");
       if (row.wins)
         line += ", " + std::to_string(*row.wins) + " wins / " + std::to_string(*row.losses) +
-                " losses vs " + stage.sets.front();
+                " losses vs " + sets.front();
       ctx.progress(line, true);
     }
   }
@@ -74,10 +75,11 @@ CompareCasesSummary compare_on_cases(const StageContext& ctx, StudyState& state)
 CompareStageSummary run_compare_stage(const StageContext& ctx, StudyState& state) {
   const auto t0 = Clock::now();
   const StageSpec& stage = ctx.stage;
-  std::vector<TrialRecord> records(stage.sets.size());
-  std::vector<Trace> traces(stage.sets.size());
-  parallel_for(stage.sets.size(), ctx.options.jobs, [&](std::size_t i) {
-    const auto& name = stage.sets[i];
+  const std::vector<std::string>& sets = stage.as<CompareStageSpec>().sets;
+  std::vector<TrialRecord> records(sets.size());
+  std::vector<Trace> traces(sets.size());
+  parallel_for(sets.size(), ctx.options.jobs, [&](std::size_t i) {
+    const auto& name = sets[i];
     // Always re-run: the trace files come from the episode itself. A journaled result of an
     // earlier, killed attempt is kept (the episode is deterministic, so they agree).
     const TrialResult res =
@@ -91,8 +93,8 @@ CompareStageSummary run_compare_stage(const StageContext& ctx, StudyState& state
     fill_result(r, res);
   });
   CompareStageSummary out;
-  out.controllers = stage.sets;
-  for (std::size_t i = 0; i < stage.sets.size(); ++i) {
+  out.controllers = sets;
+  for (std::size_t i = 0; i < sets.size(); ++i) {
     const auto& r = records[i];
     ctx.journal.record(r);
     if (ctx.options.write_traces)
@@ -100,10 +102,10 @@ CompareStageSummary run_compare_stage(const StageContext& ctx, StudyState& state
                       ctx.options.out_dir / "traces" / ("compare_" + r.controller_set + ".csv"));
     if (!r.ok) state.had_failures = true;
     out.results[r.controller_set] = state.compare[r.controller_set] = EpisodeSummary::of(r);
-    ctx.progress(
-        ctx.tag() + " " + r.controller_set + ": " +
-            (r.ok ? "J = " + short_number(r.cost) : "failed (" + r.reason + "): " + r.message),
-        true);
+    ctx.progress(ctx.tag() + " " + r.controller_set + ": " +
+                     (r.ok ? "J = " + short_number(r.cost)
+                           : "failed (" + std::string(to_string(r.reason)) + "): " + r.message),
+                 true);
   }
   if (!stage.cases.empty()) out.cases = compare_on_cases(ctx, state);
   out.wall_seconds = seconds_since(t0);

@@ -23,7 +23,7 @@ std::string StageContext::tag(const std::string& detail) const {
   out += '/';
   out += std::to_string(spec.study.size());
   out += ' ';
-  out += to_string(stage.kind);
+  out += stage.kind_name();
   if (!detail.empty()) {
     out += ' ';
     out += detail;

@@ -7,6 +7,7 @@
 #include "exec/parallel.hpp"
 #include "params/params_json.hpp"
 #include "simtune/version.hpp"
+#include "spec/stage_kind.hpp"
 #include "store/summary.hpp"
 #include "trial/set_json.hpp"
 
@@ -28,17 +29,9 @@ Study::Study(const Spec& spec, const Registry& registry, RunOptions options)
       for (const auto& d : e.diagnostics()) problems.push_back(d);
     }
   }
-  for (const auto& st : spec_.study)
-    for (const auto& j : st.joints)
-      if (factory_.channel_index(j) == factory_.plant_info().channels.size()) {
-        std::string known;
-        for (const auto& c : factory_.plant_info().channels)
-          known += (known.empty() ? "" : ", ") + c.name;
-        problems.push_back({st.mark, st.key_path + ".joints",
-                            "unknown joint '" + j + "'; the plant's joints are: " + known});
-      }
   for (std::size_t i = 0; i < spec_.study.size(); ++i)
-    if (is_tune_stage(spec_.study[i].kind)) check_optimizer_fits(registry_, spec_, i, problems);
+    if (const auto check = spec_.study[i].kind->check)
+      check({spec_, registry_, factory_, i}, problems);
   if (!problems.empty()) throw InputError(std::move(problems));
 }
 
@@ -95,10 +88,9 @@ void Study::open_run_directory() {
   for (const Spec& s : case_specs_) add(s.plant);
   for (const auto& set : spec_.controllers)
     for (const auto& e : set.entries) add(e.component);
-  for (const auto& st : spec_.study) {
-    add(st.candidate);
-    add(st.optimizer);
-  }
+  for (const auto& st : spec_.study)
+    if (st.kind->components)
+      for (const ComponentSpec* c : st.kind->components(st)) add(*c);
   nlohmann::json inputs = input_fingerprints(components);
   for (const auto& st : spec_.study)
     for (const auto& [file, hash] : st.case_files)
@@ -152,20 +144,8 @@ StageResult Study::run_stage(std::size_t index) {
                              *executor_, options_,  index,    stage};
   StageResult result;
   result.index = index;
-  result.stage = to_string(stage.kind);
-  switch (stage.kind) {
-    case StageKind::kCalibrate:
-      result.body = run_calibrate_stage(context, state_);
-      break;
-    case StageKind::kTune:
-    case StageKind::kTuneSequential:
-    case StageKind::kTuneCoupled:
-      result.body = run_tune_stage(context, state_);
-      break;
-    case StageKind::kCompare:
-      result.body = run_compare_stage(context, state_);
-      break;
-  }
+  result.stage = stage.kind_name();
+  result.body = stage.kind->run(context, state_);
   return result;
 }
 
@@ -215,7 +195,7 @@ RunSummary Study::run_stages() {
       // The run stops, but its summary says how far it got and why (the journal keeps the rest).
       StageResult& failed = summary.stages.emplace_back();
       failed.index = i;
-      failed.stage = to_string(spec_.study[i].kind);
+      failed.stage = spec_.study[i].kind_name();
       failed.error = e.what();
       summary.failed = true;
       summary.trials = journal_->count();

@@ -76,27 +76,21 @@ struct TuningCandidate {
   SearchSpace space;
   std::vector<TuningCandidate> parts;  // tune_coupled: one per joint; empty otherwise
 };
-SIMTUNE_API TuningCandidate prepare_candidate(const TrialFactory& factory, const StageSpec& stage,
-                                              const ResolvedSet& current,
+SIMTUNE_API TuningCandidate prepare_candidate(const TrialFactory& factory,
+                                              const TuneStageSpec& tune, const ResolvedSet& current,
                                               const std::vector<std::string>& group);
 // The candidate controller at a physical point of its space. With `invalid`, values its schema
 // rejects are listed there ("name: why; ").
 SIMTUNE_API ResolvedController candidate_controller(const TuningCandidate& candidate,
-                                                    const StageSpec& stage,
+                                                    const TuneStageSpec& tune,
                                                     std::span<const double> physical,
                                                     std::string* invalid);
 // The controllers a candidate places at a physical point: the candidate itself, or for a
 // tune_coupled candidate one per joint, each given its own slice of the point.
 SIMTUNE_API std::vector<ResolvedController> candidate_controllers(const TuningCandidate& candidate,
-                                                                  const StageSpec& stage,
+                                                                  const TuneStageSpec& tune,
                                                                   std::span<const double> physical,
                                                                   std::string* invalid);
-// A candidate's record on a multi-case stage, from `head` (which trial it is) and the records of
-// its case episodes: the aggregate of their costs by the stage's rule (metrics "case.<label>"
-// keep each one). A failed episode fails the candidate, naming the case, unless the stage gives
-// failed_case_cost: then that cost stands in for the episode's.
-SIMTUNE_API TrialRecord aggregate_case_records(const StageSpec& stage, TrialRecord head,
-                                               const std::vector<TrialRecord>& per_case);
 // Check time: builds the stage's optimizer and begins it on a space of the stage's dimensions
 // (a tune_coupled stage's: every search parameter once per joint) and budget, so that an
 // optimizer that cannot search that space (a Sobol' design beyond its dimensions, an initial

@@ -10,11 +10,10 @@
 #include <sstream>
 
 #include "params/params_json.hpp"
-#include "store/trial_record.hpp"
-#include "study/aggregate.hpp"
 #include "study/seeds.hpp"
 #include "study/stages.hpp"
 #include "study/study.hpp"
+#include "trial/trial_record.hpp"
 
 namespace simtune {
 
@@ -58,22 +57,24 @@ auto call_optimizer(const std::string& name, const char* call, Call&& f) -> decl
 }
 
 // The joints one optimiser run tunes together.
-std::vector<std::vector<std::string>> tuning_groups(const StageSpec& stage) {
+std::vector<std::vector<std::string>> tuning_groups(const TuneStageSpec& tune) {
   std::vector<std::vector<std::string>> groups;
-  if (stage.kind == StageKind::kTune || stage.kind == StageKind::kTuneCoupled)
-    groups.push_back(stage.joints);
+  if (tune.mode == TuneMode::kSequential)
+    for (const auto& j : tune.joints) groups.push_back({j});
   else
-    for (const auto& j : stage.joints) groups.push_back({j});
+    groups.push_back(tune.joints);
   return groups;
 }
 
-// One proposed point and what became of it: its record (on several cases, the aggregate) and,
-// on a multi-case stage, the record of each case's episode.
+// One proposed point and what became of it: its result (on several cases, their aggregate),
+// which the optimiser is told, and on a multi-case stage each case episode's result.
 struct Evaluated {
   std::vector<double> unit;
   std::vector<double> physical;
-  TrialRecord record;
-  std::vector<TrialRecord> case_records;
+  nlohmann::json params;  // the searched values by name, as the journal keys them
+  TrialResult result;
+  std::vector<CaseResult> cases;
+  bool replayed = false;  // taken from the journal of a resumed run: recorded already
 };
 
 // The running tally of one group's trials.
@@ -84,44 +85,46 @@ struct Tally {
   std::vector<double> best_x;
   std::int64_t failures = 0;
 
-  void add(const TrialRecord& r, const std::vector<double>& physical) {
-    history.push_back(r.ok ? r.cost : std::nan(""));
-    if (r.ok && r.cost < best) {
-      best = r.cost;
-      best_trial = r.trial;
+  void add(std::int64_t trial, const Outcome& o, const std::vector<double>& physical) {
+    history.push_back(o.ok ? o.cost : std::nan(""));
+    if (o.ok && o.cost < best) {
+      best = o.cost;
+      best_trial = trial;
       best_x = physical;
     }
-    if (!r.ok) ++failures;
+    if (!o.ok) ++failures;
   }
 };
 
 // The stage's optimizer, begun on `space` with the stage's budget; its parameter and input errors
 // become diagnostics at the optimizer's line.
 Instance<Optimizer> begin_optimizer(const Registry& registry, const Spec& spec,
-                                    std::size_t stage_index, const StageSpec& stage,
-                                    const SearchSpace& space, const std::string& label) {
-  const std::string& name = stage.optimizer.plugin;
+                                    std::size_t stage_index, const SearchSpace& space,
+                                    const std::string& label) {
+  const StageSpec& stage = spec.study[stage_index];
+  const TuneStageSpec& tune = stage.as<TuneStageSpec>();
+  const std::string& name = tune.optimizer.plugin;
   auto optimizer = call_optimizer(name, "could not be built", [&] {
-    return registry.create<Optimizer>(*stage.optimizer.record, stage.optimizer.params);
+    return registry.create<Optimizer>(tune.optimizer.plugin_record(), tune.optimizer.params);
   });
   // A coupled stage's dimension is the user's search block times the joints: say so.
   std::string coupled;
-  if (stage.kind == StageKind::kTuneCoupled)
-    coupled = " (a tune_coupled stage searches " + std::to_string(stage.search.size()) +
-              " parameters x " + std::to_string(stage.joints.size()) +
+  if (tune.mode == TuneMode::kCoupled)
+    coupled = " (a tune_coupled stage searches " + std::to_string(tune.search.size()) +
+              " parameters x " + std::to_string(tune.joints.size()) +
               " joints = " + std::to_string(space.size()) + " dimensions)";
   try {
     call_optimizer(name, "begin", [&] {
-      optimizer->begin(space, static_cast<std::size_t>(stage.evaluations),
+      optimizer->begin(space, static_cast<std::size_t>(tune.evaluations),
                        derive_seed(spec.seed, {stage_index, hash_name(label), 7}));
     });
   } catch (const ParameterError& e) {
     throw InputError(
-        {{stage.optimizer.mark, stage.optimizer.key_path + "." + e.key(), e.what() + coupled}});
+        {{tune.optimizer.mark, tune.optimizer.key_path + "." + e.key(), e.what() + coupled}});
   } catch (const InputError& e) {
     std::vector<Diagnostic> ds;
     for (auto d : e.diagnostics()) {
-      if (d.mark.line == 0) d.mark = stage.optimizer.mark;
+      if (d.mark.line == 0) d.mark = tune.optimizer.mark;
       d.key_path = stage.key_path + "." + d.key_path;
       d.message += coupled;
       ds.push_back(d);
@@ -133,9 +136,10 @@ Instance<Optimizer> begin_optimizer(const Registry& registry, const Spec& spec,
 
 // The names of a stage's search dimensions: the search block's, or for tune_coupled the search
 // block once per joint, "<joint>.<parameter>".
-std::vector<Dimension> search_dimensions(const StageSpec& stage, const std::string& joint_prefix) {
+std::vector<Dimension> search_dimensions(const TuneStageSpec& tune,
+                                         const std::string& joint_prefix) {
   std::vector<Dimension> dims;
-  for (const auto& p : stage.search)
+  for (const auto& p : tune.search)
     dims.push_back({joint_prefix + p.name, p.lower, p.upper, p.log});
   return dims;
 }
@@ -145,27 +149,28 @@ class TuneStage {
   TuneStage(const StageContext& ctx, ResolvedSet start)
       : ctx_(ctx),
         stage_(ctx.stage),
+        tune_(ctx.stage.as<TuneStageSpec>()),
         info_(ctx.factory.plant_info()),
         current_(std::move(start)),
         episodes_(case_episodes(ctx.stage)) {
-    current_.name = stage_.output;
+    current_.name = tune_.output;
   }
 
   [[nodiscard]] bool failed() const { return failed_; }
 
   TuneStageSummary run(StudyState& state) {
     TuneStageSummary out;
-    out.from = stage_.from;
-    out.as = stage_.output;
-    out.candidate = stage_.candidate.plugin;
-    out.optimizer = stage_.optimizer.plugin;
-    out.evaluations = stage_.evaluations;
+    out.from = tune_.from;
+    out.as = tune_.output;
+    out.candidate = tune_.candidate.plugin;
+    out.optimizer = tune_.optimizer.plugin;
+    out.evaluations = tune_.evaluations;
     if (!episodes_.empty()) out.cases = cases_summary();
-    const auto groups = tuning_groups(stage_);
-    total_trials_ = groups.size() * static_cast<std::size_t>(stage_.evaluations);
+    const auto groups = tuning_groups(tune_);
+    total_trials_ = groups.size() * static_cast<std::size_t>(tune_.evaluations);
     t0_ = Clock::now();
     for (const auto& group : groups)
-      out.joints.push_back(tune(prepare_candidate(ctx_.factory, stage_, current_, group)));
+      out.joints.push_back(tune(prepare_candidate(ctx_.factory, tune_, current_, group)));
     drop_members_that_drive_nothing();
     state.put(current_);
     out.wall_seconds = seconds_since(t0_);
@@ -175,25 +180,25 @@ class TuneStage {
  private:
   TunedGroupSummary tune(const TuningCandidate& target) {
     const SearchSpace& space = target.space;
-    auto optimizer =
-        begin_optimizer(ctx_.registry, ctx_.spec, ctx_.index, stage_, space, target.label);
-    const std::string& optimizer_name = stage_.optimizer.plugin;
+    auto optimizer = begin_optimizer(ctx_.registry, ctx_.spec, ctx_.index, space, target.label);
+    const std::string& optimizer_name = tune_.optimizer.plugin;
     Tally tally;
-    for (std::int64_t t = 0; t < stage_.evaluations;) {
+    for (std::int64_t t = 0; t < tune_.evaluations;) {
       const auto q =
-          static_cast<std::size_t>(std::min<std::int64_t>(stage_.batch, stage_.evaluations - t));
+          static_cast<std::size_t>(std::min<std::int64_t>(tune_.batch, tune_.evaluations - t));
       const std::vector<std::vector<double>> asks = call_optimizer(optimizer_name, "ask", [&] {
         return q == 1 ? std::vector<std::vector<double>>{optimizer->ask()}
                       : optimizer->ask_batch(q);
       });
       std::vector<Evaluated> batch = evaluate(target, space, asks, t);
-      for (const Evaluated& ev : batch) {
-        for (const TrialRecord& r : ev.case_records) ctx_.journal.record(r);
-        ctx_.journal.record(ev.record);
-        const Outcome o = outcome_of(ev.record);
-        call_optimizer(optimizer_name, "tell", [&] { optimizer->tell(ev.unit, o); });
-        tally.add(ev.record, ev.physical);
-        report(target, ev.record, tally);
+      for (std::size_t b = 0; b < batch.size(); ++b) {
+        const Evaluated& ev = batch[b];
+        const std::int64_t trial = t + static_cast<std::int64_t>(b);
+        if (!ev.replayed) record_trial(target, trial, ev);
+        call_optimizer(optimizer_name, "tell",
+                       [&] { optimizer->tell(ev.unit, ev.result.outcome); });
+        tally.add(trial, ev.result.outcome, ev.physical);
+        report(target, trial, ev.result.outcome, tally);
       }
       t += static_cast<std::int64_t>(batch.size());
     }
@@ -209,27 +214,24 @@ class TuneStage {
     std::vector<TrialTask> tasks;
     constexpr std::size_t kNoTask = std::numeric_limits<std::size_t>::max();
     std::vector<std::size_t> task_of(batch.size(), kNoTask);  // first task of each candidate
-    std::vector<nlohmann::json> batch_params(batch.size());
     for (std::size_t b = 0; b < batch.size(); ++b) {
       Evaluated& ev = batch[b];
       ev.unit = asks[b];
       ev.physical = space.to_physical(asks[b]);
       const std::int64_t trial = first_trial + static_cast<std::int64_t>(b);
-      nlohmann::json& params = batch_params[b];
-      params = nlohmann::json::object();
+      ev.params = nlohmann::json::object();
       for (std::size_t d = 0; d < target.dims.size(); ++d)
-        params[target.dims[d].name] = ev.physical[d];
+        ev.params[target.dims[d].name] = ev.physical[d];
       if (auto saved = replayed(target, trial, ev.physical)) {
-        ev.record = *saved;
+        ev.result = result_of(*saved);
+        ev.replayed = true;
         continue;
       }
       std::string invalid;
       const std::vector<ResolvedController> placed =
-          candidate_controllers(target, stage_, ev.physical, &invalid);
+          candidate_controllers(target, tune_, ev.physical, &invalid);
       if (!invalid.empty()) {
-        TrialResult res;
-        res.outcome = Outcome::failure(FailureReason::kInvalidParameters, invalid);
-        ev.record = record_of(target, trial, params, res);
+        ev.result.outcome = Outcome::failure(FailureReason::kInvalidParameters, invalid);
         continue;
       }
       task_of[b] = tasks.size();
@@ -245,7 +247,7 @@ class TuneStage {
           task.factory = ce.factory;
           task.seed = case_episode_seed(ctx_.spec, stage_.cases[ce.case_index].name, ce.seed_index);
         }
-        if (stage_.objective_on_tuned_joints) task.objective_joints = target.joints;
+        if (tune_.objective_on_tuned_joints) task.objective_joints = target.joints;
       }
     }
     // Every episode of every candidate at once: the executor fills results by index, so the
@@ -253,25 +255,26 @@ class TuneStage {
     ctx_.executor.evaluate(tasks);
     for (std::size_t b = 0; b < batch.size(); ++b) {
       if (task_of[b] == kNoTask) continue;
-      const std::int64_t trial = first_trial + static_cast<std::int64_t>(b);
+      Evaluated& ev = batch[b];
       if (episodes_.empty()) {
-        batch[b].record = record_of(target, trial, batch_params[b], tasks[task_of[b]].result);
+        ev.result = std::move(tasks[task_of[b]].result);
         continue;
       }
-      for (std::size_t e = 0; e < episodes_.size(); ++e) {
-        TrialRecord r = record_of(target, trial, batch_params[b], tasks[task_of[b] + e].result);
-        r.case_name = episodes_[e].label;
-        batch[b].case_records.push_back(std::move(r));
-      }
-      batch[b].record = aggregate_record(target, trial, batch_params[b], batch[b].case_records);
+      for (std::size_t e = 0; e < episodes_.size(); ++e)
+        ev.cases.push_back({episodes_[e].label, std::move(tasks[task_of[b] + e].result)});
+      ev.result = aggregate_case_results(aggregation_of(tune_), ev.cases);
     }
     return batch;
   }
 
-  TrialRecord aggregate_record(const TuningCandidate& target, std::int64_t trial,
-                               const nlohmann::json& params,
-                               const std::vector<TrialRecord>& per_case) const {
-    return aggregate_case_records(stage_, record_head(target, trial, params), per_case);
+  // Journals a trial evaluated now: each case episode's record, then the candidate's.
+  void record_trial(const TuningCandidate& target, std::int64_t trial, const Evaluated& ev) const {
+    for (const CaseResult& c : ev.cases) {
+      TrialRecord r = record_of(record_head(target, trial, ev.params), c.result);
+      r.case_name = c.label;
+      ctx_.journal.record(r);
+    }
+    ctx_.journal.record(record_of(record_head(target, trial, ev.params), ev.result));
   }
 
   // What the summary says about a multi-case stage's cases.
@@ -279,9 +282,9 @@ class TuneStage {
     TuneCasesSummary out;
     for (const auto& c : stage_.cases) out.names.push_back(c.name);
     out.episodes_per_candidate = episodes_.size();
-    out.aggregate = to_string(stage_.aggregate);
-    if (stage_.aggregate == Aggregate::kCvar) out.alpha = stage_.alpha;
-    out.failed_case = stage_.failed_case_cost;
+    out.aggregate = to_string(tune_.aggregate);
+    if (tune_.aggregate == Aggregate::kCvar) out.alpha = tune_.alpha;
+    out.failed_case = tune_.failed_case_cost;
     return out;
   }
 
@@ -289,7 +292,7 @@ class TuneStage {
   std::optional<TrialRecord> replayed(const TuningCandidate& target, std::int64_t trial,
                                       const std::vector<double>& physical) const {
     auto saved = ctx_.journal.find(static_cast<std::int64_t>(ctx_.index), target.label, trial, "",
-                                   stage_.output);
+                                   tune_.output);
     if (!saved) return saved;
     const std::vector<Dimension>& dims = target.dims;
     for (std::size_t d = 0; d < dims.size(); ++d) {
@@ -304,47 +307,41 @@ class TuneStage {
     return saved;
   }
 
-  TrialRecord record_of(const TuningCandidate& target, std::int64_t trial,
-                        const nlohmann::json& params, const TrialResult& res) const {
-    TrialRecord r = record_head(target, trial, params);
-    fill_result(r, res);
-    return r;
-  }
-
   // Which trial a record is, before its result.
   TrialRecord record_head(const TuningCandidate& target, std::int64_t trial,
                           const nlohmann::json& params) const {
     TrialRecord r;
     r.stage_index = static_cast<std::int64_t>(ctx_.index);
-    r.stage = to_string(stage_.kind);
+    r.stage = stage_.kind_name();
     r.trial = trial;
     r.joint = target.label;
-    r.controller_set = stage_.output;
+    r.controller_set = tune_.output;
     r.parameters = params;
     return r;
   }
 
-  void report(const TuningCandidate& target, const TrialRecord& r, const Tally& tally) {
+  void report(const TuningCandidate& target, std::int64_t trial, const Outcome& o,
+              const Tally& tally) {
     ++done_trials_;
     const double elapsed = seconds_since(t0_);
     const double eta = elapsed / static_cast<double>(done_trials_) *
                        static_cast<double>(total_trials_ - done_trials_);
     std::ostringstream line;
-    line << ctx_.tag(target.label) << " trial " << r.trial + 1 << '/' << stage_.evaluations;
-    if (r.ok)
-      line << " J=" << short_number(r.cost);
+    line << ctx_.tag(target.label) << " trial " << trial + 1 << '/' << tune_.evaluations;
+    if (o.ok)
+      line << " J=" << short_number(o.cost);
     else
-      line << " failed (" << r.reason << ')';
+      line << " failed (" << to_string(o.reason) << ')';
     line << "  best " << (tally.best_trial >= 0 ? short_number(tally.best) : std::string("-"))
          << "  ETA " << static_cast<long>(eta) << " s";
-    ctx_.progress(line.str(), r.trial + 1 == stage_.evaluations);
+    ctx_.progress(line.str(), trial + 1 == tune_.evaluations);
   }
 
   // The group's summary entry; the best candidate joins the set being tuned.
   TunedGroupSummary group_result(const TuningCandidate& target, const Tally& tally) {
     TunedGroupSummary jr;
     jr.joint = target.label;
-    jr.trials = stage_.evaluations;
+    jr.trials = tune_.evaluations;
     jr.failures = tally.failures;
     jr.seeded_from = target.seeded;
     for (double h : tally.history)
@@ -355,7 +352,7 @@ class TuneStage {
       return jr;
     }
     std::vector<ResolvedController> placed =
-        candidate_controllers(target, stage_, tally.best_x, nullptr);
+        candidate_controllers(target, tune_, tally.best_x, nullptr);
     for (std::size_t d = 0; d < target.dims.size(); ++d)
       jr.best_parameters[target.dims[d].name] = tally.best_x[d];
     jr.best_cost = tally.best;
@@ -389,6 +386,7 @@ class TuneStage {
 
   const StageContext& ctx_;
   const StageSpec& stage_;
+  const TuneStageSpec& tune_;
   const PlantInfo& info_;
   ResolvedSet current_;
   std::vector<CaseEpisode> episodes_;  // empty: the spec's plant alone
@@ -399,7 +397,7 @@ class TuneStage {
 };
 
 // One candidate over `group` (a tune stage's joint, or one joint of the others).
-TuningCandidate prepare_one_candidate(const TrialFactory& factory, const StageSpec& stage,
+TuningCandidate prepare_one_candidate(const TrialFactory& factory, const TuneStageSpec& tune,
                                       const ResolvedSet& current,
                                       const std::vector<std::string>& group) {
   const PlantInfo& info = factory.plant_info();
@@ -411,16 +409,16 @@ TuningCandidate prepare_one_candidate(const TrialFactory& factory, const StageSp
   }
   // Seed the candidate from the linear gains of the controller it replaces (e.g. ZN gains): each
   // candidate parameter that declares `seeded_by` takes that gain.
-  tc.base_params = stage.candidate.params;
+  tc.base_params = tune.candidate.params;
   tc.seeded = nlohmann::json::object();
-  const Schema& schema = stage.candidate.record->schema;
+  const Schema& schema = tune.candidate.plugin_record().schema;
   std::vector<const ParamSpec*> seeded_params;
   for (const auto& p : schema.params())
     if (!p.seeded_by.empty()) seeded_params.push_back(&p);
   // A candidate over several joints (a `tune` stage with a joint list) gets one gain per joint,
   // in its joints' order, when every one of them replaces a controller with linear gains; its
   // seeded_from then lists them per joint, as a coupled stage's does.
-  if (stage.seed_from_baseline && !tc.channels.empty() && !seeded_params.empty()) {
+  if (tune.seed_from_baseline && !tc.channels.empty() && !seeded_params.empty()) {
     std::vector<LinearGains> gains;
     nlohmann::json seeded = nlohmann::json::object();
     for (std::size_t c : tc.channels) {
@@ -457,7 +455,7 @@ TuningCandidate prepare_one_candidate(const TrialFactory& factory, const StageSp
       tc.seeded = gains.size() == 1 ? seeded.begin().value() : seeded;
     }
   }
-  tc.dims = search_dimensions(stage, "");
+  tc.dims = search_dimensions(tune, "");
   tc.space = SearchSpace(tc.dims);
   // First point: the candidate's own values (e.g. the ZN-equivalent point), clamped into the box.
   std::vector<double> guess;
@@ -471,23 +469,22 @@ TuningCandidate prepare_one_candidate(const TrialFactory& factory, const StageSp
 
 }  // namespace
 
-TuningCandidate prepare_candidate(const TrialFactory& factory, const StageSpec& stage,
+TuningCandidate prepare_candidate(const TrialFactory& factory, const TuneStageSpec& tune,
                                   const ResolvedSet& current,
                                   const std::vector<std::string>& group) {
-  if (stage.kind != StageKind::kTuneCoupled)
-    return prepare_one_candidate(factory, stage, current, group);
+  if (tune.mode != TuneMode::kCoupled) return prepare_one_candidate(factory, tune, current, group);
   // One candidate per joint, each seeded from the controller it replaces in `current`; the
   // first point is every joint's own first point (unit coordinates are per dimension).
   TuningCandidate tc;
   tc.joints = group;
-  tc.base_params = stage.candidate.params;
+  tc.base_params = tune.candidate.params;
   tc.seeded = nlohmann::json::object();
   std::vector<double> guess;
   for (const auto& j : group) {
-    TuningCandidate part = prepare_one_candidate(factory, stage, current, {j});
+    TuningCandidate part = prepare_one_candidate(factory, tune, current, {j});
     tc.label += (tc.label.empty() ? "" : "+") + j;
     tc.channels.insert(tc.channels.end(), part.channels.begin(), part.channels.end());
-    for (const Dimension& d : search_dimensions(stage, j + ".")) tc.dims.push_back(d);
+    for (const Dimension& d : search_dimensions(tune, j + ".")) tc.dims.push_back(d);
     const auto& g = part.space.initial_guesses.front();
     guess.insert(guess.end(), g.begin(), g.end());
     tc.seeded[j] = part.seeded;
@@ -498,11 +495,11 @@ TuningCandidate prepare_candidate(const TrialFactory& factory, const StageSpec& 
   return tc;
 }
 
-ResolvedController candidate_controller(const TuningCandidate& tc, const StageSpec& stage,
+ResolvedController candidate_controller(const TuningCandidate& tc, const TuneStageSpec& tune,
                                         std::span<const double> physical, std::string* invalid) {
-  const Schema& schema = stage.candidate.record->schema;
+  const Schema& schema = tune.candidate.plugin_record().schema;
   ResolvedController rc;
-  rc.record = stage.candidate.record;
+  rc.record = &tune.candidate.plugin_record();
   rc.params = tc.base_params;
   rc.channels = tc.channels;
   for (std::size_t d = 0; d < tc.dims.size(); ++d) {
@@ -518,15 +515,15 @@ ResolvedController candidate_controller(const TuningCandidate& tc, const StageSp
 }
 
 std::vector<ResolvedController> candidate_controllers(const TuningCandidate& tc,
-                                                      const StageSpec& stage,
+                                                      const TuneStageSpec& tune,
                                                       std::span<const double> physical,
                                                       std::string* invalid) {
-  if (tc.parts.empty()) return {candidate_controller(tc, stage, physical, invalid)};
+  if (tc.parts.empty()) return {candidate_controller(tc, tune, physical, invalid)};
   std::vector<ResolvedController> out;
   std::size_t first = 0;
   for (const TuningCandidate& part : tc.parts) {
     std::string why;
-    out.push_back(candidate_controller(part, stage, physical.subspan(first, part.dims.size()),
+    out.push_back(candidate_controller(part, tune, physical.subspan(first, part.dims.size()),
                                        invalid ? &why : nullptr));
     if (!why.empty()) *invalid += part.label + ": " + why;
     first += part.dims.size();
@@ -534,63 +531,28 @@ std::vector<ResolvedController> candidate_controllers(const TuningCandidate& tc,
   return out;
 }
 
-TrialRecord aggregate_case_records(const StageSpec& stage, TrialRecord r,
-                                   const std::vector<TrialRecord>& per_case) {
-  std::vector<double> costs;
-  const TrialRecord* first_failure = nullptr;
-  std::int64_t failed = 0;
-  for (const TrialRecord& c : per_case) {
-    r.wall_seconds += c.wall_seconds;
-    if (c.ok) {
-      costs.push_back(c.cost);
-    } else {
-      ++failed;
-      if (!first_failure) first_failure = &c;
-      if (stage.failed_case_cost) costs.push_back(*stage.failed_case_cost);
-    }
-    r.metrics["case." + c.case_name] = c.ok ? nlohmann::json(c.cost) : nlohmann::json(nullptr);
-  }
-  if (first_failure && !stage.failed_case_cost) {
-    r.ok = false;
-    r.cost = std::nan("");
-    r.reason = first_failure->reason;
-    r.message = "case '" + first_failure->case_name + "' failed (" + first_failure->reason +
-                "): " + first_failure->message;
-    if (failed > 1) r.message += " (and " + std::to_string(failed - 1) + " more cases)";
-    return r;
-  }
-  r.ok = true;
-  r.reason = "none";
-  r.cost = aggregate_costs(stage.aggregate == Aggregate::kNone ? Aggregate::kMean : stage.aggregate,
-                           stage.alpha, costs);
-  if (failed > 0)
-    r.message = std::to_string(failed) + " failed case(s) counted at failed_case_cost, first '" +
-                first_failure->case_name + "': " + first_failure->message;
-  return r;
-}
-
 void check_optimizer_fits(const Registry& registry, const Spec& spec, std::size_t stage_index,
                           std::vector<Diagnostic>& problems) {
-  const StageSpec& stage = spec.study[stage_index];
-  if (!stage.optimizer.record) return;
+  const TuneStageSpec& tune = spec.study[stage_index].as<TuneStageSpec>();
+  if (!tune.optimizer.record) return;
   std::vector<Dimension> dims;
-  if (stage.kind == StageKind::kTuneCoupled)
-    for (const auto& j : stage.joints)
-      for (const Dimension& d : search_dimensions(stage, j + ".")) dims.push_back(d);
+  if (tune.mode == TuneMode::kCoupled)
+    for (const auto& j : tune.joints)
+      for (const Dimension& d : search_dimensions(tune, j + ".")) dims.push_back(d);
   else
-    dims = search_dimensions(stage, "");
+    dims = search_dimensions(tune, "");
   SearchSpace space(dims);
   // A first point, as the stage gives one (its value does not matter here).
   space.initial_guesses.emplace_back(dims.size(), 0.5);
   try {
-    (void)begin_optimizer(registry, spec, stage_index, stage, space, "check");
+    (void)begin_optimizer(registry, spec, stage_index, space, "check");
   } catch (const InputError& e) {
     for (const auto& d : e.diagnostics()) problems.push_back(d);
   }
 }
 
 TuneStageSummary run_tune_stage(const StageContext& ctx, StudyState& state) {
-  TuneStage stage(ctx, state.sets.at(ctx.stage.from));
+  TuneStage stage(ctx, state.sets.at(ctx.stage.as<TuneStageSpec>().from));
   TuneStageSummary out = stage.run(state);
   if (stage.failed()) state.had_failures = true;
   return out;

@@ -41,9 +41,10 @@ void TrialFactory::check_episode_records_enough() const {
   if (!spec_.objective.record) return;
   std::size_t needed = 2;
   try {
-    needed = std::max(needed,
-                      registry_.create<Objective>(*spec_.objective.record, spec_.objective.params)
-                          ->samples_needed());
+    needed = std::max(
+        needed,
+        registry_.create<Objective>(spec_.objective.plugin_record(), spec_.objective.params)
+            ->samples_needed());
   } catch (const std::exception&) {
     // An objective that cannot be built is reported where objectives are checked.
   }
@@ -61,7 +62,7 @@ void TrialFactory::check_episode_records_enough() const {
 }
 
 Instance<Plant> TrialFactory::make_plant() const {
-  return registry_.create<Plant>(*spec_.plant.record, spec_.plant.params);
+  return registry_.create<Plant>(spec_.plant.plugin_record(), spec_.plant.params);
 }
 
 std::size_t TrialFactory::channel_index(const std::string& joint) const {
@@ -206,9 +207,10 @@ TrialResult TrialFactory::evaluate(const ResolvedSet& set, std::uint64_t seed, T
   } else {
     try {
       Parameters objective_params = spec_.objective.params;
-      if (!objective_joints.empty() && spec_.objective.record->schema.find("joints"))
+      if (!objective_joints.empty() && spec_.objective.plugin_record().schema.find("joints"))
         objective_params.set("joints", objective_joints);
-      auto objective = registry_.create<Objective>(*spec_.objective.record, objective_params);
+      auto objective =
+          registry_.create<Objective>(spec_.objective.plugin_record(), objective_params);
       Score score = objective->evaluate(trace);
       if (!std::isfinite(score.cost)) {
         r.outcome = Outcome::failure(

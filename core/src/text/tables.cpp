@@ -1,4 +1,4 @@
-#include "tables.hpp"
+#include "text/tables.hpp"
 
 #include <algorithm>
 #include <cmath>
