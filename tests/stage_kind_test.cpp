@@ -20,7 +20,7 @@
 namespace simtune {
 namespace {
 
-// stage: test.first_kp: the `kp` of each named set's first controller when the stage runs.
+// stage: test.first_kp: the (first) `kp` of each named set's first controller when the stage runs.
 struct FirstKpSpec {
   std::vector<std::string> sets;
 };
@@ -40,7 +40,7 @@ void read_first_kp(StudyReader& in, const YAML::Node& node, StageSpec& stage) {
 std::any run_first_kp(const StageContext& ctx, StudyState& state) {
   FirstKpSummary out;
   for (const auto& name : ctx.stage.as<FirstKpSpec>().sets)
-    out.kp[name] = state.sets.at(name).members.front().params.real("kp");
+    out.kp[name] = state.sets.at(name).members.front().params.reals("kp").front();
   return out;
 }
 

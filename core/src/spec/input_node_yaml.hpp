@@ -25,11 +25,12 @@ struct InputNodeAccess {
 };
 
 // `node` at key path `path` of `file`. A missing (undefined) node has no place of its own:
-// `fallback` (the map it is missing from) gives it one.
-InputNode input_node(const YAML::Node& node, const std::string& path, const std::string& file,
-                     const SourceMark& fallback = {});
+// `fallback` (the map it is missing from) gives it one. Exported: SpecReader's inline helpers call
+// it, and a stage kind registered outside libsimtune reads its keys through them.
+SIMTUNE_API InputNode input_node(const YAML::Node& node, const std::string& path,
+                                 const std::string& file, const SourceMark& fallback = {});
 
 // The yaml-cpp node behind an InputNode (an undefined node for a missing one).
-YAML::Node yaml_node(const InputNode& node);
+SIMTUNE_API YAML::Node yaml_node(const InputNode& node);
 
 }  // namespace simtune
