@@ -11,9 +11,9 @@
 #include "expect_throws.hpp"
 #include "spec/spec.hpp"
 #include "store/journal.hpp"
-#include "study/aggregate.hpp"
 #include "study/study.hpp"
 #include "test_support.hpp"
+#include "trial/aggregate.hpp"
 
 namespace simtune {
 namespace {
@@ -87,7 +87,10 @@ Ran run_spec(const std::string& text, const std::filesystem::path& dir, std::siz
     r.case_name = text_at(2);
     r.ok = sqlite3_column_int(q, 3) != 0;
     r.cost = sqlite3_column_double(q, 4);
-    r.reason = text_at(5);
+    // The row holds the reason's name; the record, the typed reason.
+    const auto reason = failure_reason_from_string(text_at(5));
+    EXPECT_TRUE(reason) << "unknown reason '" << text_at(5) << "'";
+    r.reason = reason.value_or(FailureReason::kPlantError);
     r.message = text_at(6);
     ran.trials.push_back(r);
   }
@@ -212,7 +215,7 @@ TEST(StageCases, FailedCaseFailsTheCandidateNamingItOrCostsThePenalty) {
   for (const auto& r : failing.trials)
     if (r.stage == "tune_sequential" && r.case_name.empty()) {
       EXPECT_FALSE(r.ok);
-      EXPECT_EQ(r.reason, "saturation");
+      EXPECT_EQ(r.reason, FailureReason::kSaturation);
       named = named || r.message.find("case 'weak' failed") != std::string::npos;
     }
   EXPECT_TRUE(named);
@@ -313,7 +316,6 @@ TEST(StageCases, CompareOnTrainAndHeldOutCasesTablesPerRole) {
   }
 }
 
-
 // A case's `controller:` block sets a parameter of every controller that declares it (what the
 // controllers believe in that case) and leaves the others as they are: a soft PD that believes
 // the stiff gain scores exactly what the stiff PD scores, and a controller without that
@@ -360,7 +362,8 @@ study:
   Spec bad = load_spec(spec_dir.write("unknown.yaml", unknown));
   SIMTUNE_EXPECT_THROWS_MESSAGE(
       validate_spec(bad, *registry), InputError,
-      "unknown.yaml:19:51: study\\[0\\]\\.cases\\.cases\\[1\\]\\.controller\\.kq: no controller of this run "
+      "unknown.yaml:19:51: study\\[0\\]\\.cases\\.cases\\[1\\]\\.controller\\.kq: no controller of "
+      "this run "
       "has a parameter 'kq' for the case to set; its controllers: test.pd, test.scaled_pd");
   std::string refused = text;
   refused.replace(refused.find("controller: {kp: 8.0}"), 21, "controller: {kp: abc}");

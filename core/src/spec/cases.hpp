@@ -20,10 +20,10 @@ struct ComponentSpec;
 // the parameter believes in that case (a model-based controller's payload, say), whatever the
 // set's own value. Controllers that do not declare it are left as they are.
 struct ParameterOverride {
-  std::string key;       // the parameter's name ("payload.mass")
+  std::string key;  // the parameter's name ("payload.mass")
   YAML::Node value;
   SourceMark mark;
-  std::string key_path;  // where it was written ("cases[3].controller.payload.mass")
+  std::string key_path;       // where it was written ("cases[3].controller.payload.mass")
   std::filesystem::path dir;  // a relative path value is resolved against it
 };
 

@@ -31,9 +31,10 @@ struct InputNodeAccess {
 };
 
 // `node` at key path `path` of `file`. A missing (undefined) node has no place of its own:
-// `fallback` (the map it is missing from) gives it one.
-InputNode input_node(const YAML::Node& node, const std::string& path, const std::string& file,
-                     const SourceMark& fallback = {});
+// `fallback` (the map it is missing from) gives it one. Exported: SpecReader's inline helpers call
+// it, and a stage kind registered outside libsimtune reads its keys through them.
+SIMTUNE_API InputNode input_node(const YAML::Node& node, const std::string& path,
+                                 const std::string& file, const SourceMark& fallback = {});
 
 // Node `index` of `doc` at key path `path` of `file`.
 InputNode input_node(std::shared_ptr<const YamlDocument> doc, YamlDocument::Index index,
