@@ -27,6 +27,9 @@ constexpr ExpectedLayout kLayouts[] = {
     // ABI 4: PlantInfo::truth_names, Observation::qdd_ref, Plant::observe_truth (ground truth
     // kept from controllers).
     {4, 48, 56},
+    // ABI 5: Calibratable is experiments and a conclusion (experiment_count, run_experiment,
+    // conclude) instead of one calibrate(), so that the core can run the experiments at once.
+    {5, 48, 56},
 };
 
 TEST(AbiLayout, ManifestLayoutMatchesTheAbiVersion) {
@@ -48,8 +51,8 @@ struct TypeLayout {
   std::size_t size, align;
 };
 
-// ABI 4 on x86-64 Linux with libstdc++ (GCC 12 and clang 14 agree).
-constexpr unsigned kValueTypesAbi = 4;
+// ABI 5 on x86-64 Linux with libstdc++ (GCC 12 and clang 14 agree); the sizes are ABI 4's.
+constexpr unsigned kValueTypesAbi = 5;
 constexpr TypeLayout kValueTypes[] = {
     {"ChannelInfo", 88, 8},  {"PlantEvent", 40, 8},  {"PlantInfo", 144, 8},
     {"Observation", 152, 8}, {"StepStatus", 16, 8},  {"Trace", 304, 8},

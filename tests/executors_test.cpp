@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -59,6 +60,53 @@ TEST(Executors, ThreadsAndIsolatedChildrenGiveTheSameTuningStudy) {
     EXPECT_NEAR(first, cost_a, 1e-9 * cost_a);
   }
   EXPECT_LT(joint["best_cost"].get<double>(), cost_a);
+}
+
+std::string file_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Issue 24: a calibrate stage's experiments (one per joint) and a compare stage's episodes with
+// their traces go through the executor like tuning trials, so --jobs runs them at once and
+// --isolate runs each in a child; the numbers and the trace file must not change with either.
+TEST(Executors, CalibrationAndCompareTracesAreTheSameOnThreadsAndInIsolatedChildren) {
+  testing::TempDir tmp;
+  const fs::path spec = fs::path(SIMTUNE_SOURCE_ROOT) / "tests/specs/two_lags_zn.yaml";
+  auto run = [&](const std::string& name, const std::string& flags) {
+    std::string output;
+    const fs::path out = tmp.path() / name;
+    const int code = testing::run_command(std::string(SIMTUNE_BINARY) + " run " + spec.string() +
+                                              " --out " + out.string() + " " + flags,
+                                          &output);
+    EXPECT_EQ(code, 0) << output;
+    std::ifstream in(out / "summary.json");
+    nlohmann::json summary = in ? nlohmann::json::parse(in) : nlohmann::json();
+    return std::make_pair(testing::comparable_summary(summary),
+                          file_text(out / "traces" / "compare_zn.csv"));
+  };
+  const auto [serial, serial_trace] = run("serial", "--jobs 1");
+  const auto [threads, threads_trace] = run("threads", "--jobs 2");
+  const auto [isolated, isolated_trace] = run("isolated", "--jobs 2 --isolate");
+  ASSERT_FALSE(serial.is_null());
+  EXPECT_EQ(serial, threads);
+  EXPECT_EQ(serial, isolated);
+  ASSERT_GT(serial_trace.size(), 1000u);
+  EXPECT_EQ(serial_trace, threads_trace);
+  EXPECT_EQ(serial_trace, isolated_trace);
+
+  // The known answers: both loops have Ku = 8; Tu is 2 pi / sqrt(3) for a and half that for b
+  // (the 2 ms sample-and-hold moves them by a fraction of a per cent). A result handed to the
+  // wrong joint swaps the two periods.
+  const auto& joints = serial["stages"][0]["results"]["zn"][0]["report"]["joints"];
+  ASSERT_EQ(joints.size(), 2u);
+  const double tu = 2 * 3.141592653589793 / std::sqrt(3.0);
+  EXPECT_EQ(joints[0]["joint"], "a");
+  EXPECT_NEAR(joints[0]["Ku"].get<double>(), 8.0, 0.1);
+  EXPECT_NEAR(joints[0]["Tu"].get<double>(), tu, 0.02 * tu);
+  EXPECT_EQ(joints[1]["joint"], "b");
+  EXPECT_NEAR(joints[1]["Ku"].get<double>(), 8.0, 0.1);
+  EXPECT_NEAR(joints[1]["Tu"].get<double>(), tu / 2, 0.02 * tu / 2);
 }
 
 }  // namespace

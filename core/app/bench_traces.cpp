@@ -5,10 +5,10 @@
 #include <iostream>
 #include <memory>
 
-#include "exec/parallel.hpp"
 #include "params/params_json.hpp"
 #include "store/trace_csv.hpp"
 #include "trial/trial.hpp"
+#include "trial/trial_factories.hpp"
 
 namespace simtune::cli {
 
@@ -68,36 +68,43 @@ const CaseEpisodeSummary* bench_result(const BenchSummary& summary, const std::s
 
 void record_bench_traces(const Suite& suite, const std::vector<BenchEntry>& entries,
                          const Registry& registry, const std::vector<std::size_t>& cases,
-                         const fs::path& out_dir, const BenchSummary& summary, std::size_t jobs) {
+                         const fs::path& out_dir, const BenchSummary& summary, std::size_t jobs,
+                         const ExecutorFactory& make_executor) {
   if (cases.empty()) return;
-  const std::vector<Spec> specs = suite_case_specs(suite);
-  std::vector<std::unique_ptr<TrialFactory>> factories;  // one per selected case
-  for (std::size_t c : cases)
-    factories.push_back(std::make_unique<TrialFactory>(specs[c], registry));
+  // Every case's factory, numbered as the bench numbers them (factory i = case i), so that the
+  // traced episodes go through the bench's kind of executor: --isolate and MPI ranks cover them
+  // like the bench's own trials.
+  const TrialFactories factories(suite_case_specs(suite), registry);
+  const std::vector<const TrialFactory*> factory_ptrs = factories.pointers();
   const std::size_t n = cases.size() * entries.size();
-  std::vector<Trace> traces(n);
-  std::vector<TrialResult> results(n);
-  parallel_for(n, jobs == 0 ? default_jobs() : jobs, [&](std::size_t i) {
+  std::vector<TrialTask> tasks(n);
+  for (std::size_t i = 0; i < n; ++i) {
     const std::size_t k = i / entries.size(), s = i % entries.size();
-    results[i] =
-        factories[k]->evaluate(entries[s].set, bench_episode_seed(suite, cases[k], 0), &traces[i]);
-  });
+    tasks[i].factory = cases[k];
+    tasks[i].set = entries[s].set;
+    tasks[i].seed = bench_episode_seed(suite, cases[k], 0);
+    tasks[i].keep_trace = true;
+  }
+  auto executor =
+      make_executor ? make_executor(factory_ptrs, jobs) : make_local_executor(factory_ptrs, jobs);
+  executor->evaluate(tasks);
+  static const Trace kNoTrace;  // the plant or the set could not be built
 
   const fs::path dir = out_dir / "traces";
   fs::create_directories(dir);
   nlohmann::json episodes = nlohmann::json::array();
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const SuiteCase& sc = suite.cases[cases[k]];
-    const PlantInfo& info = factories[k]->plant_info();
+    const PlantInfo& info = factories[cases[k]].plant_info();
     nlohmann::json files = nlohmann::json::object(), outcomes = nlohmann::json::object();
     for (std::size_t s = 0; s < entries.size(); ++s) {
       const std::size_t i = k * entries.size() + s;
       const std::string& set = entries[s].set.name;
       const std::string file =
           "bench_case" + std::to_string(cases[k]) + "_" + file_safe(set) + ".csv";
-      write_trace_csv(traces[i], dir / file);
+      write_trace_csv(tasks[i].result.trace ? *tasks[i].result.trace : kNoTrace, dir / file);
       files[set] = file;
-      const Outcome& o = results[i].outcome;
+      const Outcome& o = tasks[i].result.outcome;
       outcomes[set] = {{"ok", o.ok},
                        {"cost", o.ok ? nlohmann::json(o.cost) : nlohmann::json(nullptr)},
                        {"reason", to_string(o.reason)},

@@ -19,9 +19,11 @@ std::vector<std::size_t> select_trace_cases(const Suite& suite,
 // index.json (per case: name, plant parameters, scenario events, trace file and result per set).
 // A re-run whose result differs from the bench's is reported on stderr: the episode is
 // deterministic, so either a plugin is not, or the bench's trial was lost (a crashed MPI worker).
+// The episodes run on `make_executor`'s executor (the bench's: threads, --isolate or MPI; empty:
+// threads).
 void record_bench_traces(const Suite& suite, const std::vector<BenchEntry>& entries,
                          const Registry& registry, const std::vector<std::size_t>& cases,
                          const std::filesystem::path& out_dir, const BenchSummary& summary,
-                         std::size_t jobs);
+                         std::size_t jobs, const ExecutorFactory& make_executor);
 
 }  // namespace simtune::cli

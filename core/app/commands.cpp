@@ -448,7 +448,8 @@ int cmd_bench(const GlobalOptions& g, const std::string& suite_file,
       std::cerr << "simtune: recording the traces of " << traced.size() << " case"
                 << (traced.size() == 1 ? "" : "s") << " into "
                 << (options.out_dir / "traces").string() << '\n';
-    record_bench_traces(suite, entries, registry, traced, options.out_dir, summary, jobs);
+    record_bench_traces(suite, entries, registry, traced, options.out_dir, summary, jobs,
+                        options.make_executor);
   } catch (const InputError& e) {
     print_diagnostics(e);
     return kExitBadInput;
@@ -499,3 +500,33 @@ int cmd_bench(const GlobalOptions& g, const std::string& suite_file,
 }
 
 }  // namespace simtune::cli
+
+#ifdef SIMTUNE_HAVE_MPI
+namespace simtune::cli {
+
+int serve_run_trials(mpi::Session& session, const GlobalOptions& g, const std::string& spec_file) {
+  return session.serve([&] {
+    mpi::WorkerLoad load;
+    load.registry = std::make_unique<Registry>(g.registry);
+    load.registry->discover();
+    Spec spec = load_spec(spec_file);
+    validate_spec(spec, *load.registry);
+    load.factories = std::make_unique<TrialFactories>(spec, *load.registry);
+    return load;
+  });
+}
+
+int serve_bench_trials(mpi::Session& session, const GlobalOptions& g,
+                       const std::string& suite_file) {
+  return session.serve([&] {
+    mpi::WorkerLoad load;
+    load.registry = std::make_unique<Registry>(g.registry);
+    load.registry->discover();
+    const Suite suite = load_suite(suite_file, *load.registry);
+    load.factories = std::make_unique<TrialFactories>(suite_case_specs(suite), *load.registry);
+    return load;
+  });
+}
+
+}  // namespace simtune::cli
+#endif

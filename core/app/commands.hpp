@@ -38,3 +38,17 @@ int cmd_bench(const GlobalOptions& g, const std::string& suite_file,
 int cmd_report(const GlobalOptions& g, const std::string& dir);
 
 }  // namespace simtune::cli
+
+namespace simtune::mpi {
+class Session;
+}
+
+namespace simtune::cli {
+
+// An MPI worker rank of `simtune run SPEC` or `simtune bench SUITE`: loads the registry and the
+// trial factories as rank 0 builds them, then serves trials (mpi_executor.hpp). The exit code.
+int serve_run_trials(mpi::Session& session, const GlobalOptions& g, const std::string& spec_file);
+int serve_bench_trials(mpi::Session& session, const GlobalOptions& g,
+                       const std::string& suite_file);
+
+}  // namespace simtune::cli

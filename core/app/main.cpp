@@ -209,8 +209,8 @@ int main(int argc, char** argv) {
   // runs the command as usual (docs/scaling.md).
   simtune::mpi::Session mpi_session;
   if (mpi_session.is_worker()) {
-    if (*run) return mpi_session.serve_run(g.registry, spec);
-    if (*bench) return mpi_session.serve_bench(g.registry, suite);
+    if (*run) return serve_run_trials(mpi_session, g, spec);
+    if (*bench) return serve_bench_trials(mpi_session, g, suite);
     return kExitOk;
   }
 #endif

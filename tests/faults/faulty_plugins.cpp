@@ -171,14 +171,15 @@ class FaultyController final : public simtune::Controller, public simtune::Calib
   }
   simtune::Calibratable* calibratable() override { return this; }
   bool needs_calibration() const override { return fault_.is("calibrate"); }
-  simtune::Calibration calibrate(simtune::Experiment& experiment) override {
+  nlohmann::json run_experiment(std::size_t, simtune::Experiment& experiment) override {
     // Two experiment episodes first, as a real calibration would run, then the fault.
     auto plant = experiment.make_plant();
     plant->reset(experiment.seed());
     plant->reset(experiment.seed());
     fault_.maybe_throw("calibrate");
-    return {params_, {}};
+    return nlohmann::json::object();
   }
+  simtune::Calibration conclude(std::span<const nlohmann::json>) override { return {params_, {}}; }
 
  private:
   Fault fault_;

@@ -67,14 +67,34 @@ class Controller {
 
 // Capability: the controller sets its own parameters by experiments on fresh plants (e.g.
 // Ziegler-Nichols). A calibrate stage runs it; the calibrated parameters build every later
-// instance. The report may hold a `table` ({"title", "header": [...], "rows": [[...], ...]}) that
-// `simtune run` prints as it stands: the core knows no column of it.
+// instance. A calibration is a number of independent experiments (e.g. one per owned joint) and a
+// conclusion from their results: the core hands the experiments to the run's executor, which may
+// run them at once, on threads, in isolated children or on MPI ranks, each on its own instance
+// (bound like this one) and Experiment handle, so an experiment must depend only on its index,
+// the parameters and its Experiment, and return what the conclusion needs as JSON (which may
+// cross a process boundary: doubles cross exactly). The conclusion's report may hold a `table`
+// ({"title", "header": [...], "rows": [[...], ...]}) that `simtune run` prints as it stands: the
+// core knows no column of it.
 class Calibratable {
  public:
   virtual ~Calibratable() = default;
   // Whether this instance, as configured, wants calibration (called after bind()).
   [[nodiscard]] virtual bool needs_calibration() const = 0;
-  virtual Calibration calibrate(Experiment& experiment) = 0;
+  // How many independent experiments the calibration consists of (called after bind()).
+  [[nodiscard]] virtual std::size_t experiment_count() const { return 1; }
+  // Runs experiment `index` (< experiment_count()) on plants from `experiment`.
+  virtual nlohmann::json run_experiment(std::size_t index, Experiment& experiment) = 0;
+  // The calibration from every experiment's result, in index order.
+  virtual Calibration conclude(std::span<const nlohmann::json> results) = 0;
+
+  // Every experiment in turn on one handle, then the conclusion: what a calibrate stage computes,
+  // without the concurrency (for tests and programs that calibrate one controller).
+  Calibration calibrate(Experiment& experiment) {
+    std::vector<nlohmann::json> results;
+    for (std::size_t i = 0; i < experiment_count(); ++i)
+      results.push_back(run_experiment(i, experiment));
+    return conclude(results);
+  }
 };
 
 // Capability: the equivalent linear gains of an owned channel. A tune stage that replaces this

@@ -262,12 +262,10 @@ EpisodeRecord StudySpec::episode(const std::string& set, std::optional<std::uint
 // StageProblem
 
 struct StageProblem::Impl {
-  std::shared_ptr<StudySpec::Impl> owner;  // keeps the registry loaded
-  Spec spec;                               // the spec, with the problem's seed
-  std::unique_ptr<TrialFactory> factory;
-  // As a run numbers them: 0 the spec's plant, 1 + i stage_case_specs(spec)[i].
-  std::vector<Spec> case_specs;
-  std::vector<std::unique_ptr<TrialFactory>> case_factories;
+  std::shared_ptr<StudySpec::Impl> owner;           // keeps the registry loaded
+  Spec spec;                                        // the spec, with the problem's seed
+  std::unique_ptr<TrialFactories> trial_factories;  // numbered as a run numbers them
+  const TrialFactory* factory = nullptr;            // the spec's own plant
   std::vector<const TrialFactory*> factories;
   std::vector<CaseEpisode> episodes;  // the stage's case episodes; empty: the spec's plant alone
   std::size_t stage_index = 0;
@@ -440,14 +438,10 @@ StageProblem StudySpec::problem(std::optional<std::size_t> stage_index, const st
     group = {j};
   }
   p->stage_index = *found;
-  p->factory = std::make_unique<TrialFactory>(p->spec, impl_->registry());
-  p->factories = {p->factory.get()};
-  p->case_specs = stage_case_specs(p->spec);
-  for (const Spec& s : p->case_specs) {
-    p->case_factories.push_back(std::make_unique<TrialFactory>(s, impl_->registry()));
-    p->factories.push_back(p->case_factories.back().get());
-  }
-  p->episodes = case_episodes(stage);
+  p->trial_factories = std::make_unique<TrialFactories>(p->spec, impl_->registry());
+  p->factory = &p->trial_factories->front();
+  p->factories = p->trial_factories->pointers();
+  p->episodes = case_episodes(stage, p->trial_factories->first_case(*found));
   p->start = calibrated_set(spec, *p->factory, stage.from, *found);
   p->start.name = stage.output;
   p->candidate = prepare_candidate(*p->factory, stage, p->start, group);
@@ -464,7 +458,7 @@ StageProblem StudySpec::problem(std::optional<std::size_t> stage_index, const st
     };
     add(spec.plant);
     add(spec.objective);
-    for (const Spec& s : p->case_specs) add(s.plant);
+    for (std::size_t f = 1; f < p->factories.size(); ++f) add(p->factories[f]->spec().plant);
     add(stage.candidate);
     for (const auto& e : declared_set(spec, stage.from)->entries) add(e.component);
     const nlohmann::json inputs = input_fingerprints(components);

@@ -24,6 +24,7 @@
 #include "study/seeds.hpp"
 #include "study/study.hpp"
 #include "trial/set_json.hpp"
+#include "trial/trial_factories.hpp"
 
 namespace simtune {
 
@@ -347,9 +348,8 @@ BenchSummary run_bench(const Suite& suite, const std::vector<BenchEntry>& entrie
           ? Journal::resume(journal_file, key, suite.seed, "bench", input_fingerprints(components))
           : Journal::create(journal_file, key, suite.seed, "bench", input_fingerprints(components));
 
-  std::vector<std::unique_ptr<TrialFactory>> factories;
-  for (const Spec& s : specs) factories.push_back(std::make_unique<TrialFactory>(s, registry));
-  const PlantInfo& info = factories.front()->plant_info();
+  const TrialFactories factories(specs, registry);  // factory i = case i
+  const PlantInfo& info = factories.front().plant_info();
 
   struct Job {
     std::size_t c, s, k;  // case, set, seed index
@@ -360,8 +360,7 @@ BenchSummary run_bench(const Suite& suite, const std::vector<BenchEntry>& entrie
       for (std::size_t s = 0; s < entries.size(); ++s)
         jobs.push_back({c, s, static_cast<std::size_t>(k)});
   std::vector<TrialRecord> records(jobs.size());
-  std::vector<const TrialFactory*> factory_ptrs;
-  for (const auto& f : factories) factory_ptrs.push_back(f.get());
+  const std::vector<const TrialFactory*> factory_ptrs = factories.pointers();
   auto executor = options.make_executor ? options.make_executor(factory_ptrs, options.jobs)
                                         : make_local_executor(factory_ptrs, options.jobs);
   const std::size_t chunk = std::max<std::size_t>(1, executor->width() * 2);

@@ -26,7 +26,6 @@
 #include <span>
 #include <thread>
 
-#include "bench/bench.hpp"
 #include "exec/executor.hpp"
 #include "params/params_json.hpp"
 #include "simtune/log.hpp"
@@ -530,32 +529,20 @@ class MpiExecutor final : public TrialExecutor {
 };
 
 // ---------------------------------------------------------------------------------------------
-// Worker side: what a rank loaded, and the loop that serves trials.
-struct Loaded {
-  std::unique_ptr<Registry> registry;
-  std::vector<Spec> specs;  // sized before the factories are made: they keep references
-  std::vector<std::unique_ptr<TrialFactory>> factories;
-
-  [[nodiscard]] std::vector<const TrialFactory*> pointers() const {
-    std::vector<const TrialFactory*> out;
-    for (const auto& f : factories) out.push_back(f.get());
-    return out;
-  }
-};
-
+// Worker side: the loop that serves trials.
 // A task as received from rank 0: rebuilt against this rank's registry, then evaluated.
-TrialResult evaluate_wire_task(const Loaded& loaded, int rank, const nlohmann::json& message) {
+TrialResult evaluate_wire_task(const WorkerLoad& loaded, int rank, const nlohmann::json& message) {
   const std::string who = "MPI rank " + std::to_string(rank);
   try {
     const nlohmann::json& wire = message.at("task");
     const auto index = wire.at("factory").get<std::size_t>();
-    if (index >= loaded.factories.size())
+    if (index >= loaded.factories->size())
       return TrialResult::failed(FailureReason::kPlantError,
-                                 who + " has " + std::to_string(loaded.factories.size()) +
+                                 who + " has " + std::to_string(loaded.factories->size()) +
                                      " trial factories, asked for #" + std::to_string(index));
-    const TrialFactory& factory = *loaded.factories[index];
+    const TrialFactory& factory = (*loaded.factories)[index];
     const TrialTask task = task_from_json(wire, *loaded.registry, factory.plant_info());
-    return evaluate_task(loaded.pointers(), task);
+    return evaluate_task(loaded.factories->pointers(), task);
   } catch (const InputError& e) {
     return TrialResult::failed(FailureReason::kControllerError,
                                who + " could not rebuild the controller set: " + describe(e));
@@ -565,7 +552,7 @@ TrialResult evaluate_wire_task(const Loaded& loaded, int rank, const nlohmann::j
 }
 
 // With an empty `load` the worker only takes part in the shutdown (a subcommand without trials).
-int serve(Session::State& state, const std::function<void(Loaded&)>& load) {
+int serve(Session::State& state, const WorkerLoader& load) {
   state.served = true;
   const boost::mpi::communicator& world = *state.world;
   Settings settings;
@@ -574,12 +561,13 @@ int serve(Session::State& state, const std::function<void(Loaded&)>& load) {
   } catch (const InputError&) {
     // Rank 0 reads the same variables and reports the error; the defaults do here.
   }
-  Loaded loaded;
+  WorkerLoad loaded;
   nlohmann::json hello;
   try {
     if (load) {
-      load(loaded);
-      hello = {{"ok", true}, {"fingerprint", fingerprint(loaded.pointers())}};
+      loaded = load();
+      if (!loaded.factories) throw RuntimeFailure("the worker's loader built no trial factories");
+      hello = {{"ok", true}, {"fingerprint", fingerprint(loaded.factories->pointers())}};
     } else {
       hello = {{"ok", false}, {"idle", true}};
     }
@@ -710,7 +698,7 @@ Session::~Session() {
   if (current_session == this) current_session = nullptr;
   State& s = *state_;
   if (!s.active) return;
-  if (s.rank != kRoot && !s.served) serve(s, nullptr);
+  if (s.rank != kRoot && !s.served) mpi::serve(s, nullptr);
   if (s.rank == kRoot) {
     s.shut_down_workers();
     std::string counts = "rank 0: " + std::to_string(s.root_trials);
@@ -748,31 +736,7 @@ bool Session::active() const { return state_->active; }
 int Session::rank() const { return state_->rank; }
 int Session::size() const { return state_->size; }
 
-int Session::serve_run(const RegistryOptions& registry_options, const std::string& spec_file) {
-  return serve(*state_, [&](Loaded& l) {
-    l.registry = std::make_unique<Registry>(registry_options);
-    l.registry->discover();
-    Spec spec = load_spec(spec_file);
-    validate_spec(spec, *l.registry);
-    // The factories of Study, in its order: the spec's plant, then every stage case.
-    std::vector<Spec> cases = stage_case_specs(spec);
-    l.specs.push_back(std::move(spec));
-    for (auto& c : cases) l.specs.push_back(std::move(c));
-    for (const Spec& s : l.specs)
-      l.factories.push_back(std::make_unique<TrialFactory>(s, *l.registry));
-  });
-}
-
-int Session::serve_bench(const RegistryOptions& registry_options, const std::string& suite_file) {
-  return serve(*state_, [&](Loaded& l) {
-    l.registry = std::make_unique<Registry>(registry_options);
-    l.registry->discover();
-    const Suite suite = load_suite(suite_file, *l.registry);
-    l.specs = suite_case_specs(suite);
-    for (const Spec& s : l.specs)
-      l.factories.push_back(std::make_unique<TrialFactory>(s, *l.registry));
-  });
-}
+int Session::serve(const WorkerLoader& load) { return mpi::serve(*state_, load); }
 
 ExecutorFactory Session::executor_factory() {
   if (!state_->active || state_->rank != kRoot || state_->size < 2) return {};

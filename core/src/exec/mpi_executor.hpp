@@ -20,12 +20,14 @@
 //   SIMTUNE_MPI_ROOT_TRIALS       0: rank 0 only dispatches (default 1: it evaluates as well)
 //
 // This file is compiled only with SIMTUNE_HAVE_MPI (cmake/SimtuneMpi.cmake).
+#include <functional>
 #include <memory>
 #include <string>
 
 #include "exec/executor.hpp"
 #include "plugin/registry.hpp"
 #include "simtune/export.hpp"
+#include "trial/trial_factories.hpp"
 
 namespace simtune::mpi {
 
@@ -47,6 +49,14 @@ struct SIMTUNE_API Settings {
 // mpirun (inert otherwise). On rank 0 the destructor shuts the workers down and finalises; if a
 // worker was lost (dead or still busy with a timed-out trial) it ends the job with MPI_Abort
 // instead, because MPI_Finalize would wait for that rank forever.
+// What a worker rank evaluates trials with: a registry and the trial factories built from it.
+struct WorkerLoad {
+  std::unique_ptr<Registry> registry;
+  std::unique_ptr<TrialFactories> factories;
+};
+// Throws InputError or RuntimeFailure when the input cannot be loaded (rank 0 is told why).
+using WorkerLoader = std::function<WorkerLoad()>;
+
 class SIMTUNE_API Session {
  public:
   Session();
@@ -59,10 +69,10 @@ class SIMTUNE_API Session {
   [[nodiscard]] int size() const;
   [[nodiscard]] bool is_worker() const { return active() && rank() > 0; }
 
-  // Worker loops (ranks >= 1): load what rank 0 loads, then evaluate trials until shut down.
-  // Return the process exit code.
-  int serve_run(const RegistryOptions& registry, const std::string& spec_file);
-  int serve_bench(const RegistryOptions& registry, const std::string& suite_file);
+  // Worker loop (ranks >= 1): `load` builds what rank 0 builds (the command's registry and
+  // trial factories, numbered alike: the app layer knows whether that is a run's spec or a
+  // bench's suite), then trials are evaluated until shut down. Returns the process exit code.
+  int serve(const WorkerLoader& load);
 
   // Rank 0: makes MpiExecutors that use this session's workers.
   [[nodiscard]] ExecutorFactory executor_factory();

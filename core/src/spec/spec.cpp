@@ -683,15 +683,6 @@ void read_study(SpecReader& r, const YAML::Node& root, Spec& spec) {
       spec.study.push_back(std::move(*st));
 }
 
-// Numbers the stages' trial factories: 0 is the spec's plant, then every stage's cases in order.
-void number_case_factories(Spec& spec) {
-  std::size_t next_factory = 1;
-  for (auto& st : spec.study) {
-    st.first_case_factory = next_factory;
-    next_factory += st.cases.size();
-  }
-}
-
 }  // namespace
 
 namespace {
@@ -704,7 +695,6 @@ Spec read_spec(const fs::path& file_in, const std::string* text) {
   read_controller_sets(r, root, spec);
   read_study(r, root, spec);
   if (!r.problems.empty()) throw InputError(r.problems);
-  number_case_factories(spec);
   return spec;
 }
 }  // namespace

@@ -102,8 +102,6 @@ struct StageSpec {
   double alpha = 0;  // cvar's level
   // tune* with cases: when set, a failed case counts with this cost; otherwise the candidate fails.
   std::optional<double> failed_case_cost;
-  // Trial factory of cases[0] (factories: 0 = the spec's plant, then every stage's cases in order).
-  std::size_t first_case_factory = 0;
 };
 
 struct Spec {
@@ -120,8 +118,8 @@ struct Spec {
   std::vector<StageSpec> study;
 };
 
-// One spec per stage case, in the order of the stages and their cases: trial factory
-// 1 + i is built from element i on every rank (factory 0 is the spec itself).
+// One spec per stage case, in the order of the stages and their cases (TrialFactories numbers
+// the factories built from them).
 SIMTUNE_API std::vector<Spec> stage_case_specs(const Spec& spec);
 
 // Reads an `episode:` block of a spec or a suite into `out`: a map with record_every (>= 1) and

@@ -1,6 +1,10 @@
 // The calibrate stage: every member of the named sets that needs calibration (e.g. a PID tuned by
 // a Ziegler-Nichols experiment) runs its experiments on fresh plants; the calibrated parameters
-// replace the member's, journaled so that a resumed run does not repeat them.
+// replace the member's, journaled so that a resumed run does not repeat them. The experiments of
+// every member (one per joint for ZN) are independent, so they go to the run's executor in one
+// batch: they run at once under --jobs, in isolated children under --isolate and on other ranks
+// under MPI, and their results come back by index, so the calibration does not depend on where
+// or in which order they ran.
 #include <iostream>
 #include <memory>
 
@@ -13,88 +17,66 @@ namespace simtune {
 
 namespace {
 
-// A Plant that owns a plugin instance: lets a calibrating plugin own plants created by another
-// library while deletion still runs in the library that created them. Counts its episodes
-// (resets), so that a study can say how many episodes a calibration ran.
-class OwnedPlant final : public Plant {
- public:
-  OwnedPlant(Instance<Plant> inner, std::int64_t* episodes)
-      : inner_(std::move(inner)), episodes_(episodes) {}
-  const PlantInfo& info() const override { return inner_->info(); }
-  void reset(std::uint64_t seed) override {
-    ++*episodes_;
-    inner_->reset(seed);
-  }
-  void observe(Observation& out) const override { inner_->observe(out); }
-  StepStatus step(std::span<const double> effort) override { return inner_->step(effort); }
-  nlohmann::json episode_stats() const override { return inner_->episode_stats(); }
-  bool refine_numerics(int factor) override { return inner_->refine_numerics(factor); }
-
- private:
-  Instance<Plant> inner_;
-  std::int64_t* episodes_;
+// A member that wants calibration, and where its experiments are in the stage's batch.
+struct CalibrationJob {
+  std::string set_name;
+  std::size_t member = 0;
+  std::uint64_t seed = 0;
+  std::size_t first_task = 0;
+  std::size_t experiments = 0;
+  bool from_journal = false;
+  nlohmann::json result;  // as journaled: {parameters, report, episodes, wall_seconds} or failed
 };
 
-class StudyExperiment final : public Experiment {
- public:
-  StudyExperiment(const TrialFactory& factory, std::uint64_t seed)
-      : factory_(factory), seed_(seed) {}
-  std::unique_ptr<Plant> make_plant() override {
-    return std::make_unique<OwnedPlant>(factory_.make_plant(), &episodes_);
-  }
-  std::uint64_t seed() const override { return seed_; }
-  [[nodiscard]] std::int64_t episodes() const { return episodes_; }
+std::string member_label(const std::string& set_name, std::size_t m) {
+  return set_name + "[" + std::to_string(m) + "]";
+}
 
- private:
-  const TrialFactory& factory_;
-  std::uint64_t seed_;
-  std::int64_t episodes_ = 0;
-};
-
-// Runs member m's calibration, or takes it from the journal: {parameters, report, episodes,
-// wall_seconds}, or {failed, error, episodes, wall_seconds} when it failed.
-nlohmann::json calibration_of(const StageContext& ctx, StudyState& state,
-                              const std::string& set_name, std::size_t m,
-                              const ResolvedController& member) {
-  const auto index = static_cast<std::int64_t>(ctx.index);
-  const std::string who = set_name + "[" + std::to_string(m) + "]";
-  if (auto saved = ctx.journal.find_calibration(index, set_name, static_cast<std::int64_t>(m))) {
-    // Counted as if run: a resumed run's summary says what an uninterrupted one says.
-    state.calibration_episodes += saved->value("episodes", std::int64_t{0});
-    ctx.progress(ctx.tag() + " " + who + " " + member.record->name + ": from the journal", true);
-    return *saved;
+// The calibration from its experiments' results (in index order); throws the first failure's
+// message.
+Calibration conclude_calibration(const TrialFactory& factory, const ResolvedController& member,
+                                 std::span<const TrialResult> experiments) {
+  std::vector<nlohmann::json> results;
+  for (const TrialResult& r : experiments) {
+    if (!r.outcome.ok) throw RuntimeFailure(r.outcome.message);
+    results.push_back(r.experiment_result);
   }
-  ctx.progress(ctx.tag() + " " + who + " " + member.record->name + " ...", true);
-  const auto t0 = Clock::now();
-  Calibration cal;
-  std::string failure;
+  auto controller = factory.registry().create<Controller>(*member.record, member.params);
+  controller->bind(factory.plant_info(), member.channels);
+  Calibratable* calibration = controller->calibratable();
+  if (!calibration)
+    throw RuntimeFailure("controller '" + member.record->name + "' cannot calibrate itself");
+  return calibration->conclude(results);
+}
+
+// The journal entry of a calibration: {parameters, report, episodes, wall_seconds}, or {failed,
+// error, episodes, wall_seconds} when it failed (journaled as well: the failure and its episode
+// count stay with the run, and a --resume reports the same failure instead of repeating the
+// experiments).
+nlohmann::json calibration_entry(const TrialFactory& factory, const CalibrationJob& job,
+                                 const ResolvedController& member,
+                                 std::span<const TrialResult> experiments, double wall_seconds) {
   std::int64_t episodes = 0;
+  for (const TrialResult& r : experiments) episodes += r.experiment_episodes;
+  std::string failure;
+  Calibration cal;
   try {
-    cal = calibrate_controller(ctx.factory, member,
-                               calibration_seed(ctx.spec, ctx.index, set_name, m), &episodes);
+    cal = conclude_calibration(factory, member, experiments);
   } catch (const std::exception& e) {
     failure = e.what();
   } catch (...) {
     failure = "it threw an exception not derived from std::exception";
   }
-  state.calibration_episodes += episodes;
-  nlohmann::json result;
-  if (!failure.empty()) {
-    // Journaled as well: the failure and its episode count stay with the run, and a --resume
-    // reports the same failure instead of repeating the experiments.
-    result = {
-        {"failed", true},
-        {"error", "calibration of " + who + " (" + member.record->name + ") failed: " + failure},
-        {"episodes", episodes},
-        {"wall_seconds", seconds_since(t0)}};
-  } else {
-    result = {{"parameters", to_json(cal.parameters)},
-              {"report", cal.report},
-              {"episodes", episodes},
-              {"wall_seconds", seconds_since(t0)}};
-  }
-  ctx.journal.record_calibration(index, set_name, static_cast<std::int64_t>(m), result);
-  return result;
+  if (!failure.empty())
+    return {{"failed", true},
+            {"error", "calibration of " + member_label(job.set_name, job.member) + " (" +
+                          member.record->name + ") failed: " + failure},
+            {"episodes", episodes},
+            {"wall_seconds", wall_seconds}};
+  return {{"parameters", to_json(cal.parameters)},
+          {"report", cal.report},
+          {"episodes", episodes},
+          {"wall_seconds", wall_seconds}};
 }
 
 }  // namespace
@@ -103,19 +85,17 @@ Calibration calibrate_controller(const TrialFactory& factory, const ResolvedCont
                                  std::uint64_t seed, std::int64_t* episodes) {
   auto controller = factory.registry().create<Controller>(*member.record, member.params);
   controller->bind(factory.plant_info(), member.channels);
-  StudyExperiment experiment(factory, seed);
-  // Counted also when the calibration throws: a failed one says how many episodes it ran.
-  struct Count {
-    const StudyExperiment& experiment;
-    std::int64_t* out;
-    ~Count() {
-      if (out) *out = experiment.episodes();
-    }
-  } count{experiment, episodes};
   Calibratable* calibration = controller->calibratable();
   if (!calibration)
     throw RuntimeFailure("controller '" + member.record->name + "' cannot calibrate itself");
-  return calibration->calibrate(experiment);
+  std::vector<TrialResult> experiments;
+  if (episodes) *episodes = 0;
+  for (std::size_t i = 0; i < calibration->experiment_count(); ++i) {
+    experiments.push_back(factory.run_calibration_experiment(member, i, seed));
+    if (episodes) *episodes += experiments.back().experiment_episodes;
+    if (!experiments.back().outcome.ok) break;
+  }
+  return conclude_calibration(factory, member, experiments);
 }
 
 std::uint64_t calibration_seed(const Spec& spec, std::size_t stage_index,
@@ -127,31 +107,81 @@ CalibrateStageSummary run_calibrate_stage(const StageContext& ctx, StudyState& s
   CalibrateStageSummary out;
   out.controllers = ctx.stage.sets;
   const PlantInfo& info = ctx.factory.plant_info();
+  const auto index = static_cast<std::int64_t>(ctx.index);
+  // Which members want calibration, from the journal or as experiments of one batch.
+  std::vector<CalibrationJob> jobs;
+  std::vector<TrialTask> tasks;
   for (const auto& name : ctx.stage.sets) {
-    ResolvedSet& set = state.sets.at(name);
-    std::vector<CalibrationSummary>& set_reports = out.results[name];
+    const ResolvedSet& set = state.sets.at(name);
+    out.results[name];  // a set with nothing to calibrate is listed too
     for (std::size_t m = 0; m < set.members.size(); ++m) {
-      auto& member = set.members[m];
+      const ResolvedController& member = set.members[m];
       auto controller = ctx.registry.create<Controller>(*member.record, member.params);
       controller->bind(info, member.channels);
       if (!wants_calibration(*controller)) continue;
-      const nlohmann::json result = calibration_of(ctx, state, name, m, member);
-      if (result.value("failed", false))
-        throw RuntimeFailure(result.value("error", std::string("calibration failed")) + " (after " +
-                             std::to_string(result.value("episodes", std::int64_t{0})) +
-                             " calibration episodes)");
-      if (result.at("report").is_object() && result.at("report").contains("warnings"))
-        for (const auto& w : result.at("report").at("warnings"))
-          std::cerr << "warning: " << (w.is_string() ? w.get<std::string>() : w.dump()) << '\n';
-      member.params = parameters_from_json(result.at("parameters"), member.record->schema,
-                                           "calibration of " + name);
-      member.calibration = result.at("report");
-      if (result.at("report").is_object() && result.at("report").contains("summary"))
-        ctx.progress("  " + result.at("report").at("summary").dump(), true);
-      set_reports.push_back({m, member.record->name, result.at("report"), result.at("parameters"),
-                             result.value("episodes", std::int64_t{0}),
-                             result.value("wall_seconds", 0.0)});
+      CalibrationJob& job = jobs.emplace_back();
+      job.set_name = name;
+      job.member = m;
+      job.seed = calibration_seed(ctx.spec, ctx.index, name, m);
+      const std::string who = member_label(name, m) + " " + member.record->name;
+      if (auto saved = ctx.journal.find_calibration(index, name, static_cast<std::int64_t>(m))) {
+        job.from_journal = true;
+        job.result = *saved;
+        ctx.progress(ctx.tag() + " " + who + ": from the journal", true);
+        continue;
+      }
+      job.first_task = tasks.size();
+      job.experiments = controller->calibratable()->experiment_count();
+      for (std::size_t e = 0; e < job.experiments; ++e) {
+        TrialTask& task = tasks.emplace_back();
+        task.set.name = name;
+        task.set.members = {member};
+        task.seed = job.seed;
+        task.experiment = e;
+      }
+      ctx.progress(
+          ctx.tag() + " " + who + ": " + std::to_string(job.experiments) + " experiment(s) ...",
+          true);
     }
+  }
+  const auto t0 = Clock::now();
+  if (!tasks.empty()) ctx.executor.evaluate(tasks);
+  const double wall_seconds = seconds_since(t0);
+  std::vector<TrialResult> results;
+  for (TrialTask& t : tasks) results.push_back(std::move(t.result));
+  for (CalibrationJob& job : jobs) {
+    if (job.from_journal) continue;
+    const ResolvedController& member = state.sets.at(job.set_name).members[job.member];
+    job.result = calibration_entry(
+        ctx.factory, job, member,
+        std::span<const TrialResult>(results).subspan(job.first_task, job.experiments),
+        wall_seconds);
+    ctx.journal.record_calibration(index, job.set_name, static_cast<std::int64_t>(job.member),
+                                   job.result);
+  }
+  // Counted as if run, also from the journal: a resumed run's summary says what an
+  // uninterrupted one says.
+  for (const CalibrationJob& job : jobs)
+    state.calibration_episodes += job.result.value("episodes", std::int64_t{0});
+  for (const CalibrationJob& job : jobs) {
+    const std::string& name = job.set_name;
+    const nlohmann::json& result = job.result;
+    ResolvedController& member = state.sets.at(name).members[job.member];
+    if (result.value("failed", false))
+      throw RuntimeFailure(result.value("error", std::string("calibration failed")) + " (after " +
+                           std::to_string(result.value("episodes", std::int64_t{0})) +
+                           " calibration episodes)");
+    if (result.at("report").is_object() && result.at("report").contains("warnings"))
+      for (const auto& w : result.at("report").at("warnings"))
+        std::cerr << "warning: " << (w.is_string() ? w.get<std::string>() : w.dump()) << '\n';
+    member.params = parameters_from_json(result.at("parameters"), member.record->schema,
+                                         "calibration of " + name);
+    member.calibration = result.at("report");
+    if (result.at("report").is_object() && result.at("report").contains("summary"))
+      ctx.progress("  " + result.at("report").at("summary").dump(), true);
+    out.results[name].push_back({job.member, member.record->name, result.at("report"),
+                                 result.at("parameters"), result.value("episodes", std::int64_t{0}),
+                                 result.value("wall_seconds", 0.0)});
   }
   return out;
 }

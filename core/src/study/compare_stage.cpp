@@ -2,7 +2,6 @@
 // to DIR/traces/compare_<set>.csv.
 #include <map>
 
-#include "exec/parallel.hpp"
 #include "store/trace_csv.hpp"
 #include "store/trial_record.hpp"
 #include "study/case_table.hpp"
@@ -19,7 +18,8 @@ namespace {
 // (train, held_out, or "cases" when the stage names no roles) against the stage's first set.
 CompareCasesSummary compare_on_cases(const StageContext& ctx, StudyState& state) {
   const StageSpec& stage = ctx.stage;
-  const std::vector<CaseEpisode> episodes = case_episodes(stage);
+  const std::vector<CaseEpisode> episodes =
+      case_episodes(stage, ctx.factories.first_case(ctx.index));
   std::vector<TrialTask> tasks;
   for (const auto& name : stage.sets)
     for (const CaseEpisode& e : episodes) {
@@ -74,29 +74,36 @@ CompareCasesSummary compare_on_cases(const StageContext& ctx, StudyState& state)
 CompareStageSummary run_compare_stage(const StageContext& ctx, StudyState& state) {
   const auto t0 = Clock::now();
   const StageSpec& stage = ctx.stage;
+  // Every set's episode through the executor, keeping its trace: the trace files come from the
+  // episode itself, so it always runs again (a journaled result of an earlier, killed attempt
+  // is kept: the episode is deterministic, so they agree), and --isolate and MPI cover it like
+  // any trial.
+  std::vector<TrialTask> tasks(stage.sets.size());
+  for (std::size_t i = 0; i < stage.sets.size(); ++i) {
+    tasks[i].set = state.sets.at(stage.sets[i]);
+    tasks[i].seed = episode_seed(ctx.spec);
+    tasks[i].keep_trace = ctx.options.write_traces;
+  }
+  ctx.executor.evaluate(tasks);
   std::vector<TrialRecord> records(stage.sets.size());
-  std::vector<Trace> traces(stage.sets.size());
-  parallel_for(stage.sets.size(), ctx.options.jobs, [&](std::size_t i) {
+  for (std::size_t i = 0; i < stage.sets.size(); ++i) {
     const auto& name = stage.sets[i];
-    // Always re-run: the trace files come from the episode itself. A journaled result of an
-    // earlier, killed attempt is kept (the episode is deterministic, so they agree).
-    const TrialResult res =
-        ctx.factory.evaluate(state.sets.at(name), episode_seed(ctx.spec), &traces[i]);
     TrialRecord& r = records[i];
     r.stage_index = static_cast<std::int64_t>(ctx.index);
     r.stage = "compare";
     r.trial = 0;
     r.controller_set = name;
     r.parameters = describe_set(state.sets.at(name), ctx.factory.plant_info());
-    fill_result(r, res);
-  });
+    fill_result(r, tasks[i].result);
+  }
   CompareStageSummary out;
   out.controllers = stage.sets;
   for (std::size_t i = 0; i < stage.sets.size(); ++i) {
     const auto& r = records[i];
     ctx.journal.record(r);
+    static const Trace kNoTrace;  // the plant or the set could not be built
     if (ctx.options.write_traces)
-      write_trace_csv(traces[i],
+      write_trace_csv(tasks[i].result.trace ? *tasks[i].result.trace : kNoTrace,
                       ctx.options.out_dir / "traces" / ("compare_" + r.controller_set + ".csv"));
     if (!r.ok) state.had_failures = true;
     out.results[r.controller_set] = state.compare[r.controller_set] = EpisodeSummary::of(r);

@@ -65,13 +65,13 @@ std::uint64_t case_episode_seed(const Spec& spec, const std::string& case_name,
       spec.seed, {hash_name("case"), hash_name(case_name), static_cast<std::uint64_t>(seed_index)});
 }
 
-std::vector<CaseEpisode> case_episodes(const StageSpec& stage) {
+std::vector<CaseEpisode> case_episodes(const StageSpec& stage, std::size_t first_factory) {
   std::vector<CaseEpisode> out;
   for (std::size_t c = 0; c < stage.cases.size(); ++c)
     for (std::int64_t k = 0; k < stage.cases[c].seeds; ++k) {
       const PlantCase& pc = stage.cases[c];
-      out.push_back({c, stage.first_case_factory + c, k,
-                     pc.seeds == 1 ? pc.name : pc.name + "#" + std::to_string(k)});
+      out.push_back(
+          {c, first_factory + c, k, pc.seeds == 1 ? pc.name : pc.name + "#" + std::to_string(k)});
     }
   return out;
 }

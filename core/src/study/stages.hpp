@@ -16,6 +16,7 @@
 #include "store/journal.hpp"
 #include "store/summary.hpp"
 #include "trial/trial.hpp"
+#include "trial/trial_factories.hpp"
 
 namespace simtune {
 
@@ -47,7 +48,8 @@ struct StudyState {
 struct StageContext {
   const Spec& spec;
   const Registry& registry;
-  const TrialFactory& factory;
+  const TrialFactory& factory;  // the spec's own plant: factories.front()
+  const TrialFactories& factories;
   Journal& journal;
   TrialExecutor& executor;
   const RunOptions& options;
@@ -72,7 +74,8 @@ struct CaseEpisode {
   std::int64_t seed_index;
   std::string label;
 };
-std::vector<CaseEpisode> case_episodes(const StageSpec& stage);
+// `first_factory`: the factory of the stage's first case (TrialFactories::first_case).
+std::vector<CaseEpisode> case_episodes(const StageSpec& stage, std::size_t first_factory);
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0);

@@ -15,11 +15,12 @@ namespace simtune {
 namespace fs = std::filesystem;
 
 Study::Study(const Spec& spec, const Registry& registry, RunOptions options)
-    : spec_(spec), registry_(registry), options_(std::move(options)), factory_(spec, registry) {
+    : spec_(spec),
+      registry_(registry),
+      options_(std::move(options)),
+      factories_(spec, registry),
+      factory_(factories_.front()) {
   if (options_.jobs == 0) options_.jobs = default_jobs();
-  case_specs_ = stage_case_specs(spec_);
-  for (const Spec& s : case_specs_)
-    case_factories_.push_back(std::make_unique<TrialFactory>(s, registry_));
   std::vector<Diagnostic> problems;
   for (const auto& s : spec_.controllers) {
     try {
@@ -92,7 +93,7 @@ void Study::open_run_directory() {
   };
   add(spec_.plant);
   add(spec_.objective);
-  for (const Spec& s : case_specs_) add(s.plant);
+  for (std::size_t f = 1; f < factories_.size(); ++f) add(factories_[f].spec().plant);
   for (const auto& set : spec_.controllers)
     for (const auto& e : set.entries) add(e.component);
   for (const auto& st : spec_.study) {
@@ -108,8 +109,7 @@ void Study::open_run_directory() {
                       : Journal::create(journal_file, spec_.hash, spec_.seed, "run", inputs));
   if (options_.resume) summary_stages_on_disk_ = stages_in_summary(options_.out_dir);
   if (options_.write_traces) fs::create_directories(options_.out_dir / "traces", ec);
-  std::vector<const TrialFactory*> factories = {&factory_};
-  for (const auto& f : case_factories_) factories.push_back(f.get());
+  const std::vector<const TrialFactory*> factories = factories_.pointers();
   executor_ = options_.make_executor ? options_.make_executor(factories, options_.jobs)
                                      : make_local_executor(factories, options_.jobs);
 }
@@ -148,7 +148,7 @@ SetsSummary Study::sets_summary() const {
 
 StageResult Study::run_stage(std::size_t index) {
   const StageSpec& stage = spec_.study[index];
-  const StageContext context{spec_,      registry_, factory_, *journal_,
+  const StageContext context{spec_,      registry_, factory_, factories_, *journal_,
                              *executor_, options_,  index,    stage};
   StageResult result;
   result.index = index;

@@ -54,9 +54,10 @@ SIMTUNE_API std::uint64_t case_episode_seed(const Spec& spec, const std::string&
 // The seed of member `member` of set `set_name` calibrated by stage `stage_index`.
 SIMTUNE_API std::uint64_t calibration_seed(const Spec& spec, std::size_t stage_index,
                                            const std::string& set_name, std::size_t member);
-// Calibrates one controller on fresh plants of the factory (what a calibrate stage does per
-// member); throws what the controller throws. `episodes`, if given, receives the number of
-// experiment episodes run (also when it throws).
+// Calibrates one controller on fresh plants of the factory, its experiments one after another
+// (a calibrate stage runs them through its executor, with the same results); throws the first
+// failed experiment's message or what the conclusion throws. `episodes`, if given, receives the
+// number of experiment episodes run (also when it throws).
 SIMTUNE_API Calibration calibrate_controller(const TrialFactory& factory,
                                              const ResolvedController& member, std::uint64_t seed,
                                              std::int64_t* episodes = nullptr);
@@ -126,9 +127,8 @@ class SIMTUNE_API Study {
   const Spec& spec_;
   const Registry& registry_;
   RunOptions options_;
-  TrialFactory factory_;
-  std::vector<Spec> case_specs_;  // stage_case_specs(spec): factory 1 + i is built from case i
-  std::vector<std::unique_ptr<TrialFactory>> case_factories_;
+  TrialFactories factories_;
+  const TrialFactory& factory_;             // factories_.front(): the spec's own plant
   bool created_out_dir_ = false;            // this run made DIR (so it may remove it again)
   std::size_t summary_stages_on_disk_ = 0;  // --resume: stages of the summary.json found
   std::unique_ptr<RunFolderLock> lock_;     // held while the run writes; released after the journal

@@ -147,7 +147,7 @@ class TuneStage {
         stage_(ctx.stage),
         info_(ctx.factory.plant_info()),
         current_(std::move(start)),
-        episodes_(case_episodes(ctx.stage)) {
+        episodes_(case_episodes(ctx.stage, ctx.factories.first_case(ctx.index))) {
     current_.name = stage_.output;
   }
 

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -32,6 +33,12 @@ struct TrialResult {
   Outcome outcome;
   std::map<std::string, double> metrics;
   EpisodeResult episode;
+  // The episode's trace, when the task asked for it (TrialTask::keep_trace).
+  std::optional<Trace> trace;
+  // Of a calibration experiment (TrialTask::experiment): what Calibratable::run_experiment
+  // returned, and how many episodes (plant resets) it ran, also when it failed.
+  nlohmann::json experiment_result;
+  std::int64_t experiment_episodes = 0;
   // A trial that ended before or outside its episode (a crashed child, a lost rank, a throw).
   static TrialResult failed(FailureReason why, std::string message) {
     TrialResult r;
@@ -51,6 +58,12 @@ struct TrialTask {
   // When not empty, the objective scores only these joints (a tune stage's tuned joints);
   // applies to objectives whose schema has a `joints` parameter.
   std::vector<std::string> objective_joints;
+  // The result keeps the episode's trace (compare stages, bench traces).
+  bool keep_trace = false;
+  // When set, the task is not an episode but experiment `*experiment` of the calibration of
+  // set.members[0] (its only member), with `seed` as the Experiment's seed: a calibrate stage
+  // hands a controller's independent experiments to the executor like trials.
+  std::optional<std::size_t> experiment;
   TrialResult result;  // filled by the executor
 };
 
@@ -67,6 +80,12 @@ class SIMTUNE_API TrialFactory {
   // `objective_joints` (if not empty) restricts an objective with a `joints` parameter.
   [[nodiscard]] TrialResult evaluate(const ResolvedSet& set, std::uint64_t seed, Trace* keep_trace,
                                      const std::vector<std::string>& objective_joints = {}) const;
+  // Experiment `index` of `member`'s calibration on fresh plants of this factory, with
+  // `experiment_seed` as the Experiment's seed; never throws (a failure is a failed outcome with
+  // the message, and the episodes run so far are counted).
+  [[nodiscard]] TrialResult run_calibration_experiment(const ResolvedController& member,
+                                                       std::size_t index,
+                                                       std::uint64_t experiment_seed) const;
   [[nodiscard]] const Spec& spec() const { return spec_; }
   [[nodiscard]] const Registry& registry() const { return registry_; }
   [[nodiscard]] EpisodeOptions episode_options() const;

@@ -238,7 +238,22 @@ TrialResult evaluate_task(std::span<const TrialFactory* const> factories,
       return TrialResult::failed(FailureReason::kPlantError,
                                  "no trial factory #" + std::to_string(task.factory) +
                                      " (there are " + std::to_string(factories.size()) + ")");
-    return factories[task.factory]->evaluate(task.set, task.seed, nullptr, task.objective_joints);
+    const TrialFactory& factory = *factories[task.factory];
+    if (task.experiment) {
+      if (task.set.members.size() != 1)
+        return TrialResult::failed(FailureReason::kControllerError,
+                                   "a calibration experiment's task names " +
+                                       std::to_string(task.set.members.size()) +
+                                       " controllers, not one");
+      return factory.run_calibration_experiment(task.set.members.front(), *task.experiment,
+                                                task.seed);
+    }
+    if (!task.keep_trace)
+      return factory.evaluate(task.set, task.seed, nullptr, task.objective_joints);
+    Trace trace;
+    TrialResult r = factory.evaluate(task.set, task.seed, &trace, task.objective_joints);
+    r.trace = std::move(trace);
+    return r;
   } catch (const std::exception& e) {
     return TrialResult::failed(FailureReason::kPlantError, std::string("trial threw: ") + e.what());
   } catch (...) {

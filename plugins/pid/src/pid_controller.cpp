@@ -99,10 +99,14 @@ bool PidController::needs_calibration() const {
   return params_.string("tuning.method") == "ziegler_nichols";
 }
 
-Calibration PidController::calibrate(Experiment& experiment) {
-  if (!bound_) throw RuntimeFailure("pid: calibrate() called before bind()");
-  ZieglerNicholsTuner tuner(params_, info_, channels_);
-  return tuner.run(experiment);
+nlohmann::json PidController::run_experiment(std::size_t index, Experiment& experiment) {
+  if (!bound_) throw RuntimeFailure("pid: run_experiment() called before bind()");
+  return ZieglerNicholsTuner(params_, info_, channels_).run_joint(index, experiment);
+}
+
+Calibration PidController::conclude(std::span<const nlohmann::json> results) {
+  if (!bound_) throw RuntimeFailure("pid: conclude() called before bind()");
+  return ZieglerNicholsTuner(params_, info_, channels_).conclude(results);
 }
 
 std::optional<LinearGains> PidController::linear_gains(const std::string& channel) const {

@@ -1,6 +1,7 @@
 #pragma once
 // `pid`: one PID per owned joint, u = kp e + ki int e + kd de/dt (law: ../law/pid_law.hpp), with
-// optional Ziegler-Nichols tuning (tuning.method: ziegler_nichols) run by calibrate().
+// optional Ziegler-Nichols tuning (tuning.method: ziegler_nichols) run by the calibrate stage
+// (run_experiment per joint, then conclude).
 #include <string>
 #include <vector>
 
@@ -26,7 +27,10 @@ class PidController final : public Controller, public Calibratable, public Expos
   [[nodiscard]] const ExposesLinearGains* linear_gains_source() const override { return this; }
 
   [[nodiscard]] bool needs_calibration() const override;
-  Calibration calibrate(Experiment& experiment) override;
+  // One Ziegler-Nichols experiment per owned joint (ZieglerNicholsTuner).
+  [[nodiscard]] std::size_t experiment_count() const override { return channels_.size(); }
+  nlohmann::json run_experiment(std::size_t index, Experiment& experiment) override;
+  Calibration conclude(std::span<const nlohmann::json> results) override;
 
   [[nodiscard]] std::optional<LinearGains> linear_gains(const std::string& channel) const override;
   [[nodiscard]] const Parameters& parameters() const { return params_; }

@@ -222,109 +222,120 @@ ZieglerNicholsTuner::NumericsCheck ZieglerNicholsTuner::check_numerics(
   return out;
 }
 
-Calibration ZieglerNicholsTuner::run(Experiment& experiment) {
-  const std::size_t n = channels_.size();
+nlohmann::json ZieglerNicholsTuner::run_joint(std::size_t j, Experiment& experiment) const {
   const auto& experiment_kind = params_.string("tuning.experiment");
   const auto& rule_name = params_.string("tuning.rule");
   const auto& rule = ultimate_rule(rule_name);
   const double settle_time = params_.real("tuning.settle_time");
-  const auto given_bias = pid_law::optional_reals_for(params_, "tuning.bias", n,
+  const auto given_bias = pid_law::optional_reals_for(params_, "tuning.bias", channels_.size(),
                                                       std::numeric_limits<double>::quiet_NaN());
+  std::vector<std::string> warnings;
+  auto plant = experiment.make_plant();
+  const PlantInfo& info = plant->info();
+  const std::size_t c = channels_.at(j);
+  if (c >= info.channels.size() || info.channels[c].name != info_.channels[c].name)
+    throw RuntimeFailure(
+        "Ziegler-Nichols: the experiment's plant has other channels than the "
+        "one the controller was bound to");
+  ExperimentConfig cfg = config_for(j, info);
+  JointExperiment run(*plant, experiment.seed(), cfg);
+  std::string bias_source = "tuning.bias";
+  std::vector<double> loads(info.channels.size(), 0.0);
+  if (settle_time > 0) {
+    // Every channel's static load, so that the held joints start in equilibrium too.
+    loads = run.measure_biases(settle_time);
+    cfg.hold_bias = loads;
+    cfg.hold_bias[c] = 0;
+  }
+  if (std::isnan(given_bias[j])) {
+    cfg.bias = loads[c];
+    bias_source = settle_time > 0 ? "settle phase" : "none";
+  } else {
+    cfg.bias = given_bias[j];
+  }
+  // Re-create the experiment with the bias in its configuration.
+  JointExperiment experiment_run(*plant, experiment.seed(), cfg);
+  nlohmann::json entry{{"joint", info.channels[c].name},
+                       {"experiment", experiment_kind},
+                       {"rule", rule_name},
+                       {"bias", cfg.bias},
+                       {"bias_source", bias_source},
+                       {"floor", cfg.floor},
+                       {"floor_source", cfg.floor_source},
+                       {"min_kick", cfg.min_kick},
+                       {"friction_floor", cfg.friction_floor}};
+  double ku = 0, tu = 0;
+  if (experiment_kind == "relay") {
+    const auto r = experiment_run.relay();
+    ku = r.ku;
+    tu = r.tu;
+    entry["relay"] = {{"amplitude_d", r.relay_amplitude},
+                      {"hysteresis", cfg.relay_hysteresis},
+                      {"output_amplitude_a", r.amplitude},
+                      {"final_bias", r.bias},
+                      {"periods", r.periods},
+                      {"converged", r.converged}};
+    if (!r.converged)
+      warnings.push_back("Ziegler-Nichols on joint '" + info.channels[c].name +
+                         "': the relay limit cycle had not settled (its last periods and "
+                         "amplitudes differ by more than 1 %) when tuning.max_duration = " +
+                         std::to_string(cfg.max_duration) +
+                         " s ran out; Ku and Tu are from an unsettled cycle: lengthen "
+                         "tuning.max_duration");
+    entry["trace"] = r.trace.decimated(cfg.trace_points);
+  } else {
+    const auto r = experiment_run.ultimate_gain();
+    ku = r.ku;
+    tu = r.tu;
+    nlohmann::json trials = nlohmann::json::array();
+    for (const auto& t : r.trials) {
+      trials.push_back({{"kp", t.kp},
+                        {"growth_per_period", std::isfinite(t.growth_per_period)
+                                                  ? nlohmann::json(t.growth_per_period)
+                                                  : nlohmann::json(t.outcome)},
+                        {"period", t.period},
+                        {"outcome", t.outcome},
+                        {"step", t.step},
+                        {"swing_min", t.swing_min},
+                        {"swing_max", t.swing_max},
+                        {"floor", t.floor},
+                        {"below_floor", t.below_floor}});
+    }
+    entry["trials"] = std::move(trials);
+    entry["trace"] = r.trace.decimated(cfg.trace_points);
+    if (params_.boolean("tuning.numerics_check")) {
+      auto check = check_numerics(experiment, cfg, r);
+      if (!check.warning.empty()) warnings.push_back(check.warning);
+      entry["numerics_check"] = std::move(check.report);
+    }
+  }
+  const LinearGains g = gains_from_ultimate(rule, ku, tu);
+  entry["Ku"] = ku;
+  entry["Tu"] = tu;
+  entry["kp"] = g.kp;
+  entry["ki"] = g.ki;
+  entry["kd"] = g.kd;
+  return {{"entry", std::move(entry)}, {"warnings", std::move(warnings)}};
+}
 
+Calibration ZieglerNicholsTuner::conclude(std::span<const nlohmann::json> results) const {
+  const std::size_t n = channels_.size();
+  if (results.size() != n)
+    throw RuntimeFailure("Ziegler-Nichols: " + std::to_string(results.size()) +
+                         " experiment results for " + std::to_string(n) + " joints");
+  const auto& experiment_kind = params_.string("tuning.experiment");
+  const auto& rule_name = params_.string("tuning.rule");
+  const auto& rule = ultimate_rule(rule_name);
   std::vector<double> kp(n), ki(n), kd(n);
   nlohmann::json joints = nlohmann::json::array();
   std::vector<std::string> warnings;
   for (std::size_t j = 0; j < n; ++j) {
-    auto plant = experiment.make_plant();
-    const PlantInfo& info = plant->info();
-    const std::size_t c = channels_[j];
-    if (c >= info.channels.size() || info.channels[c].name != info_.channels[c].name)
-      throw RuntimeFailure(
-          "Ziegler-Nichols: the experiment's plant has other channels than the "
-          "one the controller was bound to");
-    ExperimentConfig cfg = config_for(j, info);
-    JointExperiment run(*plant, experiment.seed(), cfg);
-    std::string bias_source = "tuning.bias";
-    std::vector<double> loads(info.channels.size(), 0.0);
-    if (settle_time > 0) {
-      // Every channel's static load, so that the held joints start in equilibrium too.
-      loads = run.measure_biases(settle_time);
-      cfg.hold_bias = loads;
-      cfg.hold_bias[c] = 0;
-    }
-    if (std::isnan(given_bias[j])) {
-      cfg.bias = loads[c];
-      bias_source = settle_time > 0 ? "settle phase" : "none";
-    } else {
-      cfg.bias = given_bias[j];
-    }
-    // Re-create the experiment with the bias in its configuration.
-    JointExperiment experiment_run(*plant, experiment.seed(), cfg);
-
-    nlohmann::json entry{{"joint", info.channels[c].name},
-                         {"experiment", experiment_kind},
-                         {"rule", rule_name},
-                         {"bias", cfg.bias},
-                         {"bias_source", bias_source},
-                         {"floor", cfg.floor},
-                         {"floor_source", cfg.floor_source},
-                         {"min_kick", cfg.min_kick},
-                         {"friction_floor", cfg.friction_floor}};
-    double ku = 0, tu = 0;
-    if (experiment_kind == "relay") {
-      const auto r = experiment_run.relay();
-      ku = r.ku;
-      tu = r.tu;
-      entry["relay"] = {{"amplitude_d", r.relay_amplitude},
-                        {"hysteresis", cfg.relay_hysteresis},
-                        {"output_amplitude_a", r.amplitude},
-                        {"final_bias", r.bias},
-                        {"periods", r.periods},
-                        {"converged", r.converged}};
-      if (!r.converged)
-        warnings.push_back("Ziegler-Nichols on joint '" + info.channels[c].name +
-                           "': the relay limit cycle had not settled (its last periods and "
-                           "amplitudes differ by more than 1 %) when tuning.max_duration = " +
-                           std::to_string(cfg.max_duration) +
-                           " s ran out; Ku and Tu are from an unsettled cycle: lengthen "
-                           "tuning.max_duration");
-      entry["trace"] = r.trace.decimated(cfg.trace_points);
-    } else {
-      const auto r = experiment_run.ultimate_gain();
-      ku = r.ku;
-      tu = r.tu;
-      nlohmann::json trials = nlohmann::json::array();
-      for (const auto& t : r.trials) {
-        trials.push_back({{"kp", t.kp},
-                          {"growth_per_period", std::isfinite(t.growth_per_period)
-                                                    ? nlohmann::json(t.growth_per_period)
-                                                    : nlohmann::json(t.outcome)},
-                          {"period", t.period},
-                          {"outcome", t.outcome},
-                          {"step", t.step},
-                          {"swing_min", t.swing_min},
-                          {"swing_max", t.swing_max},
-                          {"floor", t.floor},
-                          {"below_floor", t.below_floor}});
-      }
-      entry["trials"] = std::move(trials);
-      entry["trace"] = r.trace.decimated(cfg.trace_points);
-      if (params_.boolean("tuning.numerics_check")) {
-        auto check = check_numerics(experiment, cfg, r);
-        if (!check.warning.empty()) warnings.push_back(check.warning);
-        entry["numerics_check"] = std::move(check.report);
-      }
-    }
-    const LinearGains g = gains_from_ultimate(rule, ku, tu);
-    kp[j] = g.kp;
-    ki[j] = g.ki;
-    kd[j] = g.kd;
-    entry["Ku"] = ku;
-    entry["Tu"] = tu;
-    entry["kp"] = g.kp;
-    entry["ki"] = g.ki;
-    entry["kd"] = g.kd;
-    joints.push_back(std::move(entry));
+    const nlohmann::json& entry = results[j].at("entry");
+    kp[j] = entry.at("kp").get<double>();
+    ki[j] = entry.at("ki").get<double>();
+    kd[j] = entry.at("kd").get<double>();
+    for (const auto& w : results[j].at("warnings")) warnings.push_back(w.get<std::string>());
+    joints.push_back(entry);
   }
 
   Calibration out;

@@ -1,6 +1,6 @@
 #pragma once
 // Ziegler-Nichols tuning of the `pid` controller: the tuning.* parameters, and the tuner that runs
-// one experiment per owned joint on fresh plants and turns Ku, Tu into gains.
+// one independent experiment per owned joint on fresh plants and turns Ku, Tu into gains.
 #include <cstddef>
 #include <span>
 #include <string>
@@ -19,8 +19,13 @@ class ZieglerNicholsTuner {
  public:
   ZieglerNicholsTuner(const Parameters& params, const PlantInfo& info,
                       std::span<const std::size_t> channels);
-  // Returns the parameters with kp, ki, kd filled and tuning.method = none, and the report.
-  Calibration run(Experiment& experiment);
+  // The experiment on owned joint j, on its own plants of `experiment` (independent of every
+  // other joint's, so that the core may run them at once): {"entry": the joint's report with its
+  // Ku, Tu and gains, "warnings": [...]}.
+  [[nodiscard]] nlohmann::json run_joint(std::size_t j, Experiment& experiment) const;
+  // From every joint's run_joint result, in joint order: the parameters with kp, ki, kd filled
+  // and tuning.method = none, and the report.
+  [[nodiscard]] Calibration conclude(std::span<const nlohmann::json> results) const;
 
   // The experiment settings of owned joint j on a plant with `info` (exposed for tests).
   [[nodiscard]] ExperimentConfig config_for(std::size_t j, const PlantInfo& info) const;
