@@ -137,7 +137,8 @@ TEST_F(MpiTest, StudyOnTwoRanksEqualsOneProcess) {
   const Outcome one = run(simtune() + " run " + spec.string() + " --jobs 1 --no-traces --out " +
                           (dir.path() / "one").string());
   ASSERT_EQ(one.code, 0) << one.output;
-  // Rank 0 only dispatches, so every tuning trial must have crossed to rank 1 and back.
+  // Rank 0 only dispatches, so every tuning trial and both compare episodes must have crossed to
+  // rank 1 and back.
   const Outcome two =
       run(mpirun(2, {"SIMTUNE_MPI_ROOT_TRIALS=0"}) + simtune() + " run " + spec.string() +
           " --jobs 1 --no-traces --out " + (dir.path() / "two").string());
@@ -147,7 +148,7 @@ TEST_F(MpiTest, StudyOnTwoRanksEqualsOneProcess) {
   ASSERT_FALSE(a.is_null());
   ASSERT_FALSE(b.is_null());
   EXPECT_EQ(comparable(a), comparable(b));
-  EXPECT_EQ(trials_per_rank(two.output), (std::vector<int>{0, 12})) << two.output;
+  EXPECT_EQ(trials_per_rank(two.output), (std::vector<int>{0, 12 + 2})) << two.output;
   ASSERT_TRUE(a["stages"][0]["joints"][0]["best_cost"].is_number());
 }
 
@@ -177,8 +178,9 @@ TEST_F(MpiTest, MultiCaseStudyOnTwoRanksEqualsOneProcess) {
   const auto b = summary(dir.path() / "two");
   ASSERT_FALSE(a.is_null());
   EXPECT_EQ(comparable(a), comparable(b));
-  // 12 candidates x 4 cases and 2 sets x 1 held-out case crossed to rank 1.
-  EXPECT_EQ(trials_per_rank(two.output), (std::vector<int>{0, 12 * 4 + 2})) << two.output;
+  // 12 candidates x 4 cases, and the compare stage's 2 sets on the spec's plant and on 1
+  // held-out case crossed to rank 1.
+  EXPECT_EQ(trials_per_rank(two.output), (std::vector<int>{0, 12 * 4 + 2 + 2})) << two.output;
   ASSERT_TRUE(a["stages"][1]["cases"]["tables"]["held_out"][1]["cost_mean"].is_number());
 }
 
@@ -199,7 +201,8 @@ TEST_F(MpiTest, GpEiTuningOnTwoRanksEqualsThreadsAndIsolatedChildren) {
   ASSERT_TRUE(a["stages"][0]["joints"][0]["best_cost"].is_number());
   EXPECT_EQ(a, comparable(summary(dir.path() / "isolated")));
   EXPECT_EQ(a, comparable(summary(dir.path() / "ranks")));
-  EXPECT_EQ(trials_per_rank(ranks.output), (std::vector<int>{0, 10})) << ranks.output;
+  // 10 tuning trials and the compare stage's 2 episodes.
+  EXPECT_EQ(trials_per_rank(ranks.output), (std::vector<int>{0, 10 + 2})) << ranks.output;
 }
 
 const char* kSuite = R"(suite_version: 1
@@ -246,7 +249,9 @@ TEST_F(MpiTest, BenchOnTwoRanksEqualsOneProcess) {
   ASSERT_EQ(a["results"].size(), 8u);  // 2 cases x 2 seeds x 2 sets
   const auto counts = trials_per_rank(two.output);
   ASSERT_EQ(counts.size(), 2u) << two.output;
-  EXPECT_EQ(counts[0] + counts[1], 8) << two.output;
+  // The bench's 8 trials and the traced episodes of its first case (2 sets, `--traces`' default)
+  // all went through the MPI executor.
+  EXPECT_EQ(counts[0] + counts[1], 8 + 2) << two.output;
 }
 
 // The first trial of the fragile set goes to the only worker, which dies (SIGKILL) or hangs in

@@ -144,6 +144,7 @@ CalibrateStageSummary run_calibrate_stage(const StageContext& ctx, StudyState& s
           true);
     }
   }
+  // Every member's wall_seconds is the batch's: their experiments ran together.
   const auto t0 = Clock::now();
   if (!tasks.empty()) ctx.executor.evaluate(tasks);
   const double wall_seconds = seconds_since(t0);
