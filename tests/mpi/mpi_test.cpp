@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <string>
@@ -214,6 +215,31 @@ objective: {plugin: test.iae, effort_weight: 0.01}
 grid:
   x0: [0.5, 1.5]
 )";
+
+// Issue 24: a calibrate stage's experiments (one per joint) and the compare stage's episode with
+// its trace cross to the ranks like tuning trials; the summary and the trace file equal one
+// process's.
+TEST_F(MpiTest, CalibrationAndCompareTraceOnTwoRanksEqualOneProcess) {
+  const fs::path spec = fs::path(SIMTUNE_SOURCE_ROOT) / "tests/specs/two_lags_zn.yaml";
+  const std::string args = " run " + spec.string() + " --out ";
+  const Outcome one = run(simtune() + args + (dir.path() / "one").string() + " --jobs 1");
+  ASSERT_EQ(one.code, 0) << one.output;
+  const Outcome two = run(mpirun(2, {"SIMTUNE_MPI_ROOT_TRIALS=0"}) + simtune() + args +
+                          (dir.path() / "two").string() + " --jobs 1");
+  ASSERT_EQ(two.code, 0) << two.output;
+  const auto a = comparable(summary(dir.path() / "one"));
+  ASSERT_TRUE(a["stages"][0]["results"]["zn"][0]["report"]["joints"][1]["Ku"].is_number());
+  EXPECT_EQ(a, comparable(summary(dir.path() / "two")));
+  // The two joints' experiments and the compare episode, all on rank 1.
+  EXPECT_EQ(trials_per_rank(two.output), (std::vector<int>{0, 2 + 1})) << two.output;
+  auto text = [](const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  const std::string trace = text(dir.path() / "one" / "traces" / "compare_zn.csv");
+  ASSERT_GT(trace.size(), 1000u);
+  EXPECT_EQ(trace, text(dir.path() / "two" / "traces" / "compare_zn.csv"));
+}
 
 std::string sets_spec(const std::string& fault) {
   return R"(spec_version: 1
