@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <string>
@@ -137,7 +138,8 @@ TEST_F(MpiTest, StudyOnTwoRanksEqualsOneProcess) {
   const Outcome one = run(simtune() + " run " + spec.string() + " --jobs 1 --no-traces --out " +
                           (dir.path() / "one").string());
   ASSERT_EQ(one.code, 0) << one.output;
-  // Rank 0 only dispatches, so every tuning trial must have crossed to rank 1 and back.
+  // Rank 0 only dispatches, so every tuning trial and both compare episodes must have crossed to
+  // rank 1 and back.
   const Outcome two =
       run(mpirun(2, {"SIMTUNE_MPI_ROOT_TRIALS=0"}) + simtune() + " run " + spec.string() +
           " --jobs 1 --no-traces --out " + (dir.path() / "two").string());
@@ -147,7 +149,7 @@ TEST_F(MpiTest, StudyOnTwoRanksEqualsOneProcess) {
   ASSERT_FALSE(a.is_null());
   ASSERT_FALSE(b.is_null());
   EXPECT_EQ(comparable(a), comparable(b));
-  EXPECT_EQ(trials_per_rank(two.output), (std::vector<int>{0, 12})) << two.output;
+  EXPECT_EQ(trials_per_rank(two.output), (std::vector<int>{0, 12 + 2})) << two.output;
   ASSERT_TRUE(a["stages"][0]["joints"][0]["best_cost"].is_number());
 }
 
@@ -177,8 +179,9 @@ TEST_F(MpiTest, MultiCaseStudyOnTwoRanksEqualsOneProcess) {
   const auto b = summary(dir.path() / "two");
   ASSERT_FALSE(a.is_null());
   EXPECT_EQ(comparable(a), comparable(b));
-  // 12 candidates x 4 cases and 2 sets x 1 held-out case crossed to rank 1.
-  EXPECT_EQ(trials_per_rank(two.output), (std::vector<int>{0, 12 * 4 + 2})) << two.output;
+  // 12 candidates x 4 cases, and the compare stage's 2 sets on the spec's plant and on 1
+  // held-out case crossed to rank 1.
+  EXPECT_EQ(trials_per_rank(two.output), (std::vector<int>{0, 12 * 4 + 2 + 2})) << two.output;
   ASSERT_TRUE(a["stages"][1]["cases"]["tables"]["held_out"][1]["cost_mean"].is_number());
 }
 
@@ -199,7 +202,8 @@ TEST_F(MpiTest, GpEiTuningOnTwoRanksEqualsThreadsAndIsolatedChildren) {
   ASSERT_TRUE(a["stages"][0]["joints"][0]["best_cost"].is_number());
   EXPECT_EQ(a, comparable(summary(dir.path() / "isolated")));
   EXPECT_EQ(a, comparable(summary(dir.path() / "ranks")));
-  EXPECT_EQ(trials_per_rank(ranks.output), (std::vector<int>{0, 10})) << ranks.output;
+  // 10 tuning trials and the compare stage's 2 episodes.
+  EXPECT_EQ(trials_per_rank(ranks.output), (std::vector<int>{0, 10 + 2})) << ranks.output;
 }
 
 const char* kSuite = R"(suite_version: 1
@@ -211,6 +215,31 @@ objective: {plugin: test.iae, effort_weight: 0.01}
 grid:
   x0: [0.5, 1.5]
 )";
+
+// Issue 24: a calibrate stage's experiments (one per joint) and the compare stage's episode with
+// its trace cross to the ranks like tuning trials; the summary and the trace file equal one
+// process's.
+TEST_F(MpiTest, CalibrationAndCompareTraceOnTwoRanksEqualOneProcess) {
+  const fs::path spec = fs::path(SIMTUNE_SOURCE_ROOT) / "tests/specs/two_lags_zn.yaml";
+  const std::string args = " run " + spec.string() + " --out ";
+  const Outcome one = run(simtune() + args + (dir.path() / "one").string() + " --jobs 1");
+  ASSERT_EQ(one.code, 0) << one.output;
+  const Outcome two = run(mpirun(2, {"SIMTUNE_MPI_ROOT_TRIALS=0"}) + simtune() + args +
+                          (dir.path() / "two").string() + " --jobs 1");
+  ASSERT_EQ(two.code, 0) << two.output;
+  const auto a = comparable(summary(dir.path() / "one"));
+  ASSERT_TRUE(a["stages"][0]["results"]["zn"][0]["report"]["joints"][1]["Ku"].is_number());
+  EXPECT_EQ(a, comparable(summary(dir.path() / "two")));
+  // The two joints' experiments and the compare episode, all on rank 1.
+  EXPECT_EQ(trials_per_rank(two.output), (std::vector<int>{0, 2 + 1})) << two.output;
+  auto text = [](const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  const std::string trace = text(dir.path() / "one" / "traces" / "compare_zn.csv");
+  ASSERT_GT(trace.size(), 1000u);
+  EXPECT_EQ(trace, text(dir.path() / "two" / "traces" / "compare_zn.csv"));
+}
 
 std::string sets_spec(const std::string& fault) {
   return R"(spec_version: 1
@@ -246,7 +275,9 @@ TEST_F(MpiTest, BenchOnTwoRanksEqualsOneProcess) {
   ASSERT_EQ(a["results"].size(), 8u);  // 2 cases x 2 seeds x 2 sets
   const auto counts = trials_per_rank(two.output);
   ASSERT_EQ(counts.size(), 2u) << two.output;
-  EXPECT_EQ(counts[0] + counts[1], 8) << two.output;
+  // The bench's 8 trials and the traced episodes of its first case (2 sets, `--traces`' default)
+  // all went through the MPI executor.
+  EXPECT_EQ(counts[0] + counts[1], 8 + 2) << two.output;
 }
 
 // The first trial of the fragile set goes to the only worker, which dies (SIGKILL) or hangs in

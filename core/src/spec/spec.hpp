@@ -123,8 +123,6 @@ struct StageSpec {
   // The suite files the cases were read from, each with the hash of the bytes read (fingerprinted
   // for --resume: a case's seeds, names and overrides come from there).
   std::vector<std::pair<std::string, std::string>> case_files;
-  // Trial factory of cases[0] (factories: 0 = the spec's plant, then every stage's cases in order).
-  std::size_t first_case_factory = 0;
   std::any body;
 
   // The kind's name as a spec writes it (`stage: NAME`).
@@ -161,8 +159,8 @@ struct Spec {
   std::vector<ParameterOverride> controller_overrides;
 };
 
-// One spec per stage case, in the order of the stages and their cases: trial factory
-// 1 + i is built from element i on every rank (factory 0 is the spec itself).
+// One spec per stage case, in the order of the stages and their cases (TrialFactories numbers
+// the factories built from them).
 SIMTUNE_API std::vector<Spec> stage_case_specs(const Spec& spec);
 
 // Reads an `episode:` block of a spec or a suite into `out`: a map with record_every (>= 1) and

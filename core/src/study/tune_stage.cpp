@@ -152,7 +152,7 @@ class TuneStage {
         tune_(ctx.stage.as<TuneStageSpec>()),
         info_(ctx.factory.plant_info()),
         current_(std::move(start)),
-        episodes_(case_episodes(ctx.stage)) {
+        episodes_(case_episodes(ctx.stage, ctx.factories.first_case(ctx.index))) {
     current_.name = tune_.output;
   }
 
