@@ -7,6 +7,12 @@
 //
 //   bench_plant [--json] [--repeats N] [--integrators rk4:1,rk4:2,dopri5:1e-8,...]
 //               [--quantisation RAD] [--no-collision] [--model URDF] [--scenario YAML]
+//   bench_plant --mujoco [--substeps N] [--json] [--repeats N] [--quantisation RAD] ...
+// --mujoco (built when MuJoCo is found, cmake/SimtuneMujoco.cmake) runs the same episode on the
+// Simbody plant and on its MuJoCo peer (bench/plant/mujoco_peer.hpp: the same drives, sensors,
+// clearance monitor and RK4, MuJoCo's dynamics), alternating the two engines' runs, and reports
+// each one's median and least thread CPU time, their ratio and the largest difference between
+// the two trajectories' joint angles.
 // --quantisation 0 turns the encoder's rounding off: with it on, runs that differ by less than
 // one encoder step can measure different angles, which puts a floor of a few 1e-6 rad under
 // every integrator's error.
@@ -24,6 +30,10 @@
 #include <vector>
 
 #include "mobile_manipulator_plant.hpp"
+#include "pd_controller.hpp"
+#ifdef SIMTUNE_HAVE_MUJOCO
+#include "mujoco_peer.hpp"
+#endif
 
 namespace mm = simtune::mobile_manipulator;
 
@@ -31,6 +41,8 @@ namespace {
 
 struct Options {
   bool json = false;
+  bool mujoco = false;
+  int substeps = 1;  // --mujoco: RK4 steps per tick on both engines
   int repeats = 5;
   bool collision = true;
   double quantisation = -1;  // < 0: the plant's default encoder resolution
@@ -39,17 +51,6 @@ struct Options {
                                           "dopri5:1e-8", "rkf78:1e-8"};
   std::string model = std::string(SIMTUNE_SOURCE_ROOT) + "/models/robots/mir100_ur5_bh282.urdf";
   std::string scenario = std::string(SIMTUNE_SOURCE_ROOT) + "/models/scenarios/grab_and_go.yaml";
-};
-
-// A fixed joint PD on the measured state, no gravity compensation: u = kp*e + kd*de/dt.
-struct PdController {
-  std::vector<double> kp = {1500, 1500, 800, 150, 150, 50};
-  std::vector<double> kd = {100, 100, 50, 8, 8, 3};
-  void update(const simtune::Observation& obs, std::vector<double>& effort) const {
-    for (std::size_t j = 0; j < effort.size(); ++j) {
-      effort[j] = kp[j] * (obs.q_ref[j] - obs.q[j]) + kd[j] * (obs.qd_ref[j] - obs.qd[j]);
-    }
-  }
 };
 
 double thread_cpu_seconds() {
@@ -104,8 +105,10 @@ simtune::Parameters plant_parameters(const Options& o, const IntegratorChoice& c
   return simtune::complete(mm::MobileManipulatorPlant::schema(), given);
 }
 
-Run run_episode(mm::MobileManipulatorPlant& plant, bool record) {
-  const PdController pd;
+// The Simbody plant or the MuJoCo peer (the same loop for both).
+template <typename PlantT>
+Run run_episode(PlantT& plant, bool record) {
+  const mm::PdController pd;
   const auto& info = plant.info();
   const auto ticks = static_cast<std::size_t>(std::llround(info.duration / info.control_period));
   simtune::Observation obs;
@@ -164,6 +167,10 @@ Options parse(int argc, char** argv) {
     };
     if (arg == "--json") {
       o.json = true;
+    } else if (arg == "--mujoco") {
+      o.mujoco = true;
+    } else if (arg == "--substeps") {
+      o.substeps = std::max(1, std::stoi(value()));
     } else if (arg == "--repeats") {
       o.repeats = std::max(1, std::stoi(value()));
     } else if (arg == "--quantisation") {
@@ -182,18 +189,106 @@ Options parse(int argc, char** argv) {
       std::fprintf(
           stderr,
           "usage: bench_plant [--json] [--repeats N] [--integrators rk4:1,dopri5:1e-8,...] "
-          "[--quantisation RAD] [--no-collision] [--model URDF] [--scenario YAML]\n");
+          "[--quantisation RAD] [--no-collision] [--model URDF] [--scenario YAML]\n"
+          "       bench_plant --mujoco [--substeps N] [--json] [--repeats N] [--quantisation RAD] "
+          "[--no-collision] [--model URDF] [--scenario YAML]\n");
       std::exit(arg == "--help" || arg == "-h" ? 0 : 2);
     }
   }
   return o;
 }
 
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+#ifdef SIMTUNE_HAVE_MUJOCO
+int compare_with_mujoco(const Options& o) {
+  const simtune::Parameters params = plant_parameters(o, {"rk4", o.substeps, 1e-6});
+  mm::MobileManipulatorPlant simbody(params);
+  mm::MujocoPeerPlant mujoco(simbody, params);
+  const Run simbody_first = run_episode(simbody, true);
+  const Run mujoco_first = run_episode(mujoco, true);
+  if (!simbody_first.ok || !mujoco_first.ok) {
+    std::fprintf(stderr, "bench_plant: an episode failed: simbody '%s', mujoco '%s'\n",
+                 simbody_first.failure.c_str(), mujoco_first.failure.c_str());
+    return 1;
+  }
+  // Alternated, so that a change of the machine's load hits both engines alike.
+  std::vector<double> cpu[2], wall[2];
+  for (int r = 0; r < o.repeats; ++r) {
+    const Run a = run_episode(simbody, false);
+    const Run b = run_episode(mujoco, false);
+    cpu[0].push_back(a.cpu_s);
+    wall[0].push_back(a.wall_s);
+    cpu[1].push_back(b.cpu_s);
+    wall[1].push_back(b.wall_s);
+  }
+  const double deviation = max_deviation(simbody_first, mujoco_first);
+  const Run* first[2] = {&simbody_first, &mujoco_first};
+  const char* engine[2] = {"simbody", "mujoco"};
+  nlohmann::json rows = nlohmann::json::array();
+  for (int e = 0; e < 2; ++e) {
+    rows.push_back({{"engine", engine[e]},
+                    {"integrator", "rk4"},
+                    {"substeps", o.substeps},
+                    {"cpu_s", median(cpu[e])},
+                    {"cpu_min_s", *std::min_element(cpu[e].begin(), cpu[e].end())},
+                    {"wall_s", median(wall[e])},
+                    {"steps", first[e]->steps},
+                    {"rhs_evaluations", first[e]->evaluations},
+                    {"min_clearance_m", first[e]->min_clearance}});
+  }
+  const double ratio = median(cpu[0]) / median(cpu[1]);
+  const double ratio_min = rows[0]["cpu_min_s"].get<double>() / rows[1]["cpu_min_s"].get<double>();
+  if (o.json) {
+    const nlohmann::json out = {{"engines", rows},
+                                {"cpu_ratio", ratio},
+                                {"cpu_min_ratio", ratio_min},
+                                {"max_deviation_rad", deviation},
+                                {"repeats", o.repeats},
+                                {"mujoco_bodies", mujoco.arm().body_count()}};
+    std::printf("%s\n", out.dump(2).c_str());
+    return 0;
+  }
+  std::printf(
+      "grab_and_go, %.0f s, 1 kHz ZOH, PD controller, rk4 with %d step(s) per tick%s, %d "
+      "alternated runs per engine\n",
+      simbody.info().duration, o.substeps, o.collision ? ", clearance monitor at 100 Hz" : "",
+      o.repeats);
+  std::printf("| %-8s | %12s | %12s | %9s | %9s |\n", "engine", "CPU median", "CPU least",
+              "wall [s]", "EoM evals");
+  std::printf("|----------|--------------|--------------|-----------|-----------|\n");
+  for (const auto& row : rows) {
+    std::printf("| %-8s | %10.3f s | %10.3f s | %9.3f | %9ld |\n",
+                row["engine"].get<std::string>().c_str(), row["cpu_s"].get<double>(),
+                row["cpu_min_s"].get<double>(), row["wall_s"].get<double>(),
+                row["rhs_evaluations"].get<long>());
+  }
+  std::printf(
+      "Simbody / MuJoCo CPU: %.2f (medians), %.2f (least); largest joint-angle difference "
+      "between the two trajectories: %.2e rad\n",
+      ratio, ratio_min, deviation);
+  return 0;
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const Options o = parse(argc, argv);
   try {
+    if (o.mujoco) {
+#ifdef SIMTUNE_HAVE_MUJOCO
+      return compare_with_mujoco(o);
+#else
+      std::fprintf(stderr,
+                   "bench_plant: built without MuJoCo; install libmujoco-dev (scripts/setup.sh "
+                   "does) and configure again\n");
+      return 2;
+#endif
+    }
     const IntegratorChoice reference_choice{"rkf78", 1, 1e-10};
     mm::MobileManipulatorPlant reference_plant(plant_parameters(o, reference_choice));
     std::fprintf(stderr, "bench_plant: reference run (rkf78, accuracy 1e-10) ...\n");

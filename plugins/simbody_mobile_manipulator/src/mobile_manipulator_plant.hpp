@@ -42,6 +42,10 @@ class MobileManipulatorPlant final : public Plant {
   [[nodiscard]] const RobotDescription& robot() const { return robot_; }
   [[nodiscard]] const Scenario& scenario() const { return scenario_; }
   [[nodiscard]] const SimbodySimulation& simulation() const { return *simulation_; }
+  // The drive, encoder and IMU models as configured (a peer engine in bench/plant copies them).
+  [[nodiscard]] const ActuatorModel& actuators() const { return actuators_; }
+  [[nodiscard]] const SensorModel& sensor() const { return sensor_; }
+  [[nodiscard]] const ImuModel& imu() const { return imu_; }
   [[nodiscard]] double time() const { return simulation_->time(); }
   [[nodiscard]] double total_energy() const { return simulation_->total_energy(); }
   [[nodiscard]] const std::vector<double>& true_positions() const { return q_true_; }
