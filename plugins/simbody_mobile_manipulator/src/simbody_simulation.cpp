@@ -90,12 +90,8 @@ struct SimbodySimulation::Impl {
     model.system().realize(state, SimTK::Stage::Instance);
     const int nu = state.getNU();
     mass.resize(nu, nu);
-    mobility_forces.resize(nu);
-    mobility_forces = 0;
-    known_udot.resize(nu);
-    known_udot = 0;
-    residual.resize(nu);
-    drive_matrix.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+    // Zero: the entries of two joints on different branches are never written.
+    drive_matrix.setZero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
     drive_rhs.resize(static_cast<Eigen::Index>(n));
     drive_solution.resize(static_cast<Eigen::Index>(n));
     // Sized once here by a factorisation (of the identity), so that the per-step compute() reuses
@@ -106,6 +102,20 @@ struct SimbodySimulation::Impl {
     x.assign(2 * n, 0.0);
     hinge.resize(n);
     origin.resize(n);
+    const int bodies = model.matter().getNumBodies();
+    body_origin.resize(bodies);
+    subtree_force.resize(bodies);
+    parent_body.assign(bodies, -1);
+    for (int b = 1; b < bodies; ++b) {
+      parent_body[b] = model.matter()
+                           .getMobilizedBody(SimTK::MobilizedBodyIndex(b))
+                           .getParentMobilizedBody()
+                           .getMobilizedBodyIndex();
+    }
+    for (std::size_t j = 0; j < n; ++j) {
+      joint_body_index.push_back(model.joint_body(j).getMobilizedBodyIndex());
+    }
+    gravity = s.gravity;
     ancestor_or_self.assign(n * n, 0);
     for (std::size_t j = 0; j < n; ++j) {
       for (SimTK::MobilizedBodyIndex b = model.joint_body(j).getMobilizedBodyIndex();
@@ -120,15 +130,17 @@ struct SimbodySimulation::Impl {
     }
   }
 
-  // Loads (t, q_a, q'_a) and the base's prescribed motion at t into the working state.
+  // Loads (t, q_a, q'_a) and the base's prescribed motion at t into the working state. Writes
+  // through the vectors' contiguous storage: SimTK's element access goes through a virtual
+  // helper per element, which cost 5 % of an evaluation.
   void load(double t, const double* q, const double* u, const BaseKinematics& k) {
-    SimTK::Vector& Q = state.updQ();
+    double* Q = state.updQ().updContiguousScalarData();
     const int bq = model.base_q_index();
     Q[bq] = k.pose.yaw;
     Q[bq + 1] = k.pose.x;
     Q[bq + 2] = k.pose.y;
     for (std::size_t c = 0; c < n; ++c) Q[model.q_index(c)] = q[c];
-    SimTK::Vector& U = state.updU();
+    double* U = state.updU().updContiguousScalarData();
     const int bu = model.base_u_index();
     U[bu] = k.yaw_rate;
     U[bu + 1] = k.vx;
@@ -140,7 +152,7 @@ struct SimbodySimulation::Impl {
   // Fills drive_matrix = M_aa + diag(I_r) for the loaded state (realised to Position) by the
   // composite-rigid-body method on Simbody's operators: with R_j the composite spatial inertia of
   // joint j's body and its subtree (about that body's origin, in Ground) and H_i the hinge column
-  // of joint i (the spatial velocity of its body's origin per unit speed), M_ij = H_j' R_j H_i@j
+  // of joint i (the spatial velocity of its body's origin per unit speed), M_ij = H_i@j' R_j H_j
   // for i an ancestor of (or equal to) j, where H_i@j is H_i shifted to j's body origin; M_ij = 0
   // when neither joint is the other's ancestor. This is the arm block of Simbody's calcM() (a
   // test compares the two) at a fraction of its cost: calcM() takes one multiplyByM() pass per
@@ -153,14 +165,14 @@ struct SimbodySimulation::Impl {
       origin[c] = b.getBodyOriginLocation(state);
     }
     for (std::size_t j = 0; j < n; ++j) {
-      const SimTK::SpatialInertia& r = composite[model.joint_body(j).getMobilizedBodyIndex()];
+      // The subtree's momentum per unit speed of joint j, about j's origin, taken to each
+      // ancestor's origin (H_i@j' R_j H_j = H_i' (R_j H_j)@i): one spatial-inertia product per
+      // joint instead of one per pair.
+      const SimTK::SpatialVec momentum = composite[joint_body_index[j]] * hinge[j];
       for (std::size_t i = 0; i < n; ++i) {
         if (!ancestor_or_self[i * n + j]) continue;
-        SimTK::SpatialVec shifted = hinge[i];
-        shifted[1] += hinge[i][0] % (origin[j] - origin[i]);
-        const SimTK::SpatialVec momentum = r * shifted;
-        const double m =
-            SimTK::dot(hinge[j][0], momentum[0]) + SimTK::dot(hinge[j][1], momentum[1]);
+        const SimTK::Vec3 moment = momentum[0] + (origin[j] - origin[i]) % momentum[1];
+        const double m = SimTK::dot(hinge[i][0], moment) + SimTK::dot(hinge[i][1], momentum[1]);
         const auto ei = static_cast<Eigen::Index>(i), ej = static_cast<Eigen::Index>(j);
         drive_matrix(ei, ej) = m;
         drive_matrix(ej, ei) = m;
@@ -183,6 +195,49 @@ struct SimbodySimulation::Impl {
     }
   }
 
+  // The arm's bias bias_a = M_ab q''_b + C(q, q') - g(q) (the inverse-dynamics residual with the
+  // arm's accelerations zero and the base's prescribed, less the drive torques) for the loaded
+  // state realised to Velocity, after fill_drive_matrix() (its composite inertias, hinges and
+  // origins). On joint j's hinge H_j:
+  //   bias_j = H_j' (R_j (A_b@j - [0; g]) + Z_j)
+  // With the arm's q'' zero every body moves in the base's rigid acceleration field A_b (angular
+  // q''_yaw about z, linear (a_x, a_y) at the base origin; Planar's H is constant, so no H'
+  // term), and gravity is a uniform field, so the subtree's inertial and gravity forces are its
+  // composite inertia R_j times the field at j's origin; Z_j is the subtree's velocity-dependent
+  // force, the sum of Simbody's per-body centrifugal forces (M a_coriolis + gyroscopic, Velocity
+  // stage) shifted to j's origin. This is calcResidualForceIgnoringConstraints' result from the
+  // quantities the Velocity stage and the mass matrix already hold, without its second
+  // acceleration pass and the temporary it allocates per call (28 % of an evaluation).
+  void fill_bias(const BaseKinematics& k) {
+    const SimTK::SimbodyMatterSubsystem& matter = model.matter();
+    const int bodies = matter.getNumBodies();
+    for (int b = bodies - 1; b > 0; --b) {
+      const SimTK::MobilizedBodyIndex mb(b);
+      body_origin[b] = matter.getMobilizedBody(mb).getBodyOriginLocation(state);
+    }
+    for (int b = 1; b < bodies; ++b)
+      subtree_force[b] = matter.getTotalCentrifugalForces(state, SimTK::MobilizedBodyIndex(b));
+    // Children have higher indices than their parents: one inward sweep accumulates subtrees.
+    for (int b = bodies - 1; b > 1; --b) {
+      const int p = parent_body[b];
+      if (p <= 0) continue;
+      subtree_force[p][0] +=
+          subtree_force[b][0] + (body_origin[b] - body_origin[p]) % subtree_force[b][1];
+      subtree_force[p][1] += subtree_force[b][1];
+    }
+    const SimTK::Vec3 base_origin = body_origin[model.base_body().getMobilizedBodyIndex()];
+    const SimTK::Vec3 alpha(0, 0, k.yaw_acceleration);
+    const SimTK::Vec3 field_linear(k.ax, k.ay, gravity);  // base acceleration less g = (0, 0, -g)
+    for (std::size_t j = 0; j < n; ++j) {
+      const int b = joint_body_index[j];
+      const SimTK::SpatialVec field(alpha, field_linear + alpha % (body_origin[b] - base_origin));
+      const SimTK::SpatialVec force =
+          composite[SimTK::MobilizedBodyIndex(b)] * field + subtree_force[b];
+      drive_rhs(static_cast<Eigen::Index>(j)) =
+          -(SimTK::dot(hinge[j][0], force[0]) + SimTK::dot(hinge[j][1], force[1]));
+    }
+  }
+
   // The equations of motion: dx/dt at (x, t).
   void derivative(const OdeState& xs, OdeState& dxdt, double t) {
     ++evaluations;
@@ -192,17 +247,10 @@ struct SimbodySimulation::Impl {
     load(t, q, u, k);
     model.system().realize(state, SimTK::Stage::Velocity);
     fill_drive_matrix(true);
-    const int bu = model.base_u_index();
-    known_udot[bu] = k.yaw_acceleration;
-    known_udot[bu + 1] = k.ax;
-    known_udot[bu + 2] = k.ay;
+    fill_bias(k);
     for (std::size_t c = 0; c < n; ++c) {
-      mobility_forces[model.u_index(c)] = actuators->torque(c, t) - actuators->friction(c, u[c]);
-    }
-    model.matter().calcResidualForceIgnoringConstraints(
-        state, mobility_forces, model.gravity().getBodyForces(state), known_udot, residual);
-    for (std::size_t c = 0; c < n; ++c) {
-      drive_rhs(static_cast<Eigen::Index>(c)) = -residual[model.u_index(c)];
+      drive_rhs(static_cast<Eigen::Index>(c)) +=
+          actuators->torque(c, t) - actuators->friction(c, u[c]);
     }
     cholesky.compute(drive_matrix);
     if (cholesky.info() != Eigen::Success) {
@@ -259,7 +307,11 @@ struct SimbodySimulation::Impl {
   std::vector<SimTK::SpatialVec> hinge;
   std::vector<SimTK::Vec3> origin;
   std::vector<char> ancestor_or_self;  // [i * n + j]: joint i's body is on joint j's path
-  SimTK::Vector mobility_forces, known_udot, residual;
+  std::vector<SimTK::MobilizedBodyIndex> joint_body_index;  // per channel
+  std::vector<int> parent_body;                  // per MobilizedBodyIndex (-1 for Ground)
+  std::vector<SimTK::Vec3> body_origin;          // per MobilizedBodyIndex, in Ground
+  std::vector<SimTK::SpatialVec> subtree_force;  // per MobilizedBodyIndex: Z of fill_bias()
+  double gravity = 9.80665;                      // [m/s^2] along -z
   Eigen::MatrixXd drive_matrix;
   Eigen::VectorXd drive_rhs, drive_solution;
   Eigen::LLT<Eigen::MatrixXd> cholesky;
@@ -430,6 +482,33 @@ std::vector<double> SimbodySimulation::drive_mass_matrix(const std::vector<doubl
 }
 std::vector<double> SimbodySimulation::rigid_mass_matrix(const std::vector<double>& q) const {
   return impl_->mass_matrix_at(q, false);
+}
+
+std::vector<double> SimbodySimulation::arm_bias(const std::vector<double>& q,
+                                                const std::vector<double>& qd, double t,
+                                                bool inverse_dynamics) const {
+  Impl& m = *impl_;
+  const BaseKinematics k = m.base->at(t);
+  m.load(t, q.data(), qd.data(), k);
+  m.model.system().realize(m.state, SimTK::Stage::Velocity);
+  std::vector<double> out(m.n);
+  if (!inverse_dynamics) {
+    m.fill_drive_matrix(true);
+    m.fill_bias(k);
+    for (std::size_t c = 0; c < m.n; ++c) out[c] = -m.drive_rhs(static_cast<Eigen::Index>(c));
+    return out;
+  }
+  const int nu = m.state.getNU();
+  SimTK::Vector known_udot(nu, 0.0), residual;
+  const int bu = m.model.base_u_index();
+  known_udot[bu] = k.yaw_acceleration;
+  known_udot[bu + 1] = k.ax;
+  known_udot[bu + 2] = k.ay;
+  m.model.matter().calcResidualForceIgnoringConstraints(m.state, SimTK::Vector(nu, 0.0),
+                                                        m.model.gravity().getBodyForces(m.state),
+                                                        known_udot, residual);
+  for (std::size_t c = 0; c < m.n; ++c) out[c] = residual[m.model.u_index(c)];
+  return out;
 }
 
 std::vector<double> SimbodySimulation::holding_torques(const std::vector<double>& q) const {

@@ -10,10 +10,15 @@
 //   (M_aa(q) + diag(I_r)) q''_a = tau(t) - friction(q'_a) - bias_a(t, q, q')
 // where M_aa is the arm block of the rigid multibody mass matrix, I_r the drives' reflected rotor
 // inertia (the armature: n^2 J of a rotor J behind a gear n, which loads only its own joint), and
-// bias_a = M_ab q''_b + C(q, q') - g(q) the residual of Simbody's inverse dynamics with the arm's
-// accelerations zero and the base's prescribed. Simbody supplies M (calcM), the residual
-// (calcResidualForceIgnoringConstraints) and gravity; the rotor's own inertia J on the parent body
-// (I_r / n^2, about 1e-5 kg*m^2 for n = 100) is neglected. The state (q_a, q'_a) is integrated by
+// bias_a = M_ab q''_b + C(q, q') - g(q) the residual of inverse dynamics with the arm's
+// accelerations zero and the base's prescribed. Both come from Simbody's Position and Velocity
+// stages and its composite-body-inertia operator: M_aa by the composite-rigid-body method, the
+// bias from the same composite inertias (the base's acceleration and gravity act on the arm as
+// rigid fields) and the per-body centrifugal forces of the Velocity stage (simbody_simulation.cpp
+// says how). Tests hold M against Simbody's calcM, the bias against its inverse dynamics
+// (calcResidualForceIgnoringConstraints), and the trajectory against MuJoCo's
+// (bench/plant/test_mujoco_peer.cpp). The rotor's own inertia J on the parent body (I_r / n^2,
+// about 1e-5 kg*m^2 for n = 100) is neglected. The state (q_a, q'_a) is integrated by
 // Boost.Odeint, fixed-step (aligned with the control ticks, where the input is discontinuous) or
 // error-controlled.
 #include <Eigen/Geometry>
@@ -73,6 +78,12 @@ class SimbodySimulation {
   // M_aa(q) + diag(I_r), and the rigid block M_aa(q) alone. Row-major, channels x channels.
   [[nodiscard]] std::vector<double> drive_mass_matrix(const std::vector<double>& q) const;
   [[nodiscard]] std::vector<double> rigid_mass_matrix(const std::vector<double>& q) const;
+  // The arm's bias M_ab q''_b + C(q, q') - g(q) [N*m] at (q, q') with the base's motion at time
+  // t: as the equations of motion compute it or, with `inverse_dynamics`, from Simbody's
+  // calcResidualForceIgnoringConstraints. For tests.
+  [[nodiscard]] std::vector<double> arm_bias(const std::vector<double>& q,
+                                             const std::vector<double>& qd, double t,
+                                             bool inverse_dynamics) const;
   // Torques [N*m] that hold the arm still at q with the base at rest at its start pose (gravity
   // only), from Simbody's inverse dynamics. For validation.
   [[nodiscard]] std::vector<double> holding_torques(const std::vector<double>& q) const;
