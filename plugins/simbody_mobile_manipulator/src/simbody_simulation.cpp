@@ -196,18 +196,18 @@ struct SimbodySimulation::Impl {
   }
 
   // The arm's bias bias_a = M_ab q''_b + C(q, q') - g(q) (the inverse-dynamics residual with the
-  // arm's accelerations zero and the base's prescribed, less the drive torques) for the loaded
+  // arm's accelerations zero, the base's prescribed and no drive torques) for the loaded
   // state realised to Velocity, after fill_drive_matrix() (its composite inertias, hinges and
   // origins). On joint j's hinge H_j:
   //   bias_j = H_j' (R_j (A_b@j - [0; g]) + Z_j)
   // With the arm's q'' zero every body moves in the base's rigid acceleration field A_b (angular
-  // q''_yaw about z, linear (a_x, a_y) at the base origin; Planar's H is constant, so no H'
+  // q''_yaw about z, linear (a_x, a_y) at the base origin; Planar's H is constant, so no H-dot
   // term), and gravity is a uniform field, so the subtree's inertial and gravity forces are its
   // composite inertia R_j times the field at j's origin; Z_j is the subtree's velocity-dependent
   // force, the sum of Simbody's per-body centrifugal forces (M a_coriolis + gyroscopic, Velocity
   // stage) shifted to j's origin. This is calcResidualForceIgnoringConstraints' result from the
   // quantities the Velocity stage and the mass matrix already hold, without its second
-  // acceleration pass and the temporary it allocates per call (28 % of an evaluation).
+  // acceleration pass and the temporary it allocates per call (about 21 % of an evaluation).
   void fill_bias(const BaseKinematics& k) {
     const SimTK::SimbodyMatterSubsystem& matter = model.matter();
     const int bodies = matter.getNumBodies();
