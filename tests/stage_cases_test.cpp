@@ -371,6 +371,13 @@ study:
   SIMTUNE_EXPECT_THROWS_MESSAGE(validate_spec(bad_value, *registry), InputError,
                                 "^[^\\n]*refused.yaml:19:51: [^\\n]*controller\\.kp: expected real "
                                 "list, found 'abc' \\(for controller 'test.pd'\\)$");
+
+  // The same plant under another belief is another case: held out against the nominal one.
+  std::string roles = text;
+  roles.replace(roles.find("      cases:\n        - {name: nominal}"), 38,
+                "      train: {cases: [{name: nominal}]}\n      held_out:\n        cases:");
+  Spec held_out = load_spec(spec_dir.write("roles.yaml", roles));
+  EXPECT_NO_THROW(validate_spec(held_out, *registry)) << roles;
 }
 
 }  // namespace

@@ -939,6 +939,13 @@ void check_held_out_cases(const Spec& spec, std::vector<Diagnostic>& problems) {
     nlohmann::json plant;
     std::string where;
   };
+  // A case is its plant and what its controllers believe: the same plant under another belief
+  // (a `controller:` block) is another case.
+  const auto identity = [](const PlantCase& c) {
+    nlohmann::json j = to_json(c.plant.params);
+    for (const auto& o : c.controller_overrides) j["controller." + o.key] = flow_text(o.value);
+    return j;
+  };
   std::vector<Training> training;
   for (const auto& st : spec.study) {
     const bool tunes = st.kind->tunes;
@@ -947,14 +954,13 @@ void check_held_out_cases(const Spec& spec, std::vector<Diagnostic>& problems) {
                           "the spec's plant (" + st.key_path + " tunes on it: it has no cases)"});
     for (const auto& c : st.cases)
       if (tunes || c.role == "train")
-        training.push_back({to_json(c.plant.params), "training case '" + c.name + "' of " +
-                                                         st.key_path + " (line " +
-                                                         std::to_string(c.mark.line) + ")"});
+        training.push_back({identity(c), "training case '" + c.name + "' of " + st.key_path +
+                                             " (line " + std::to_string(c.mark.line) + ")"});
   }
   for (const auto& st : spec.study)
     for (const auto& c : st.cases) {
       if (c.role != "held_out") continue;
-      const nlohmann::json plant = to_json(c.plant.params);
+      const nlohmann::json plant = identity(c);
       for (const auto& t : training)
         if (t.plant == plant) {
           problems.push_back({c.mark, st.key_path + ".cases.held_out",
