@@ -11,6 +11,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <thread>
 #include <vector>
@@ -123,6 +124,56 @@ TEST(Cli, CheckSuiteWithABadCaseExitsTwoNamingTheCase) {
             2);
   EXPECT_NE(out.find("preset.order"), std::string::npos) << out;
   EXPECT_NE(out.find("broken"), std::string::npos) << out;
+}
+
+// `simtune bench` on a case with a `controller:` block: the belief reaches the sets' controllers
+// (a soft PD believing the stiff gain scores the stiff PD's nominal cost), is listed in the
+// summary's cases, and a parameter no set's controller has is refused before anything is written.
+TEST(Cli, BenchCasesSetTheControllersBeliefsAndRefuseOnesNoControllerHas) {
+  testing::TempDir tmp;
+  const std::string head = R"(suite_version: 1
+name: beliefs
+seed: 5
+plant: {plugin: test.oscillator, duration: 2.0}
+objective: {plugin: test.iae, effort_weight: 0.01}
+cases:
+  - {name: nominal}
+)";
+  const auto suite = tmp.write("suite.yaml", head + "  - {name: stiff, controller: {kp: 3.0}}\n");
+  const auto bad = tmp.write("bad.yaml", head + "  - {name: typo, controller: {kq: 3.0}}\n");
+  const auto sets = tmp.write("sets.yaml", R"(spec_version: 1
+plant: {plugin: test.oscillator, duration: 2.0}
+controllers:
+  stiff: [{plugin: test.pd, joints: all, kp: 3.0, kd: 0.8}]
+  soft: [{plugin: test.pd, joints: all, kp: 1.0, kd: 0.8}]
+objective: {plugin: test.iae}
+study:
+  - {stage: compare, controllers: [stiff, soft]}
+)");
+  const auto bench = [&](const std::filesystem::path& file) {
+    return simtune_cmd() + " bench " + file.string() + " --controllers " + sets.string() +
+           " --traces none --out ";
+  };
+  std::string out;
+  EXPECT_EQ(testing::run_command(bench(bad) + (tmp.path() / "bad").string(), &out), 2);
+  EXPECT_NE(out.find("bad.yaml:8:"), std::string::npos) << out;
+  EXPECT_NE(out.find("cases[1].controller.kq: no controller of this run has a parameter 'kq'"),
+            std::string::npos)
+      << out;
+  EXPECT_FALSE(std::filesystem::exists(tmp.path() / "bad"));
+
+  const auto dir = tmp.path() / "good";
+  ASSERT_EQ(testing::run_command(bench(suite) + dir.string(), &out), 0) << out;
+  std::ifstream summary_file(dir / "summary.json");
+  const auto summary = nlohmann::json::parse(summary_file);
+  EXPECT_EQ(summary["cases"][1]["overrides"]["controller.kp"], "3.0");
+  std::map<std::string, double> cost;
+  for (const auto& r : summary["results"])
+    cost[r["controller_set"].get<std::string>() + "@" + r["case"].get<std::string>()] =
+        r["cost"].get<double>();
+  EXPECT_NE(cost.at("soft@nominal"), cost.at("stiff@nominal"));
+  EXPECT_EQ(cost.at("soft@stiff"), cost.at("stiff@nominal"));
+  EXPECT_EQ(cost.at("stiff@stiff"), cost.at("stiff@nominal"));
 }
 
 // `simtune bench --traces`: the named case's episodes are re-run with the bench's seed, so the

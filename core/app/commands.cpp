@@ -399,13 +399,6 @@ int cmd_bench(const GlobalOptions& g, const std::string& suite_file,
     const std::vector<Spec> case_specs = suite_case_specs(suite);
     TrialFactory factory(case_specs.front(), registry);
     entries = load_bench_controllers(controllers, registry, factory.plant_info());
-    std::vector<const PluginRecord*> records;
-    for (const auto& e : entries)
-      for (const auto& m : e.set.members) records.push_back(m.record);
-    std::vector<Diagnostic> problems;
-    for (const auto& c : suite.cases)
-      check_controller_overrides(c.controller_overrides, records, problems);
-    if (!problems.empty()) throw InputError(std::move(problems));
   } catch (const InputError& e) {
     print_diagnostics(e);
     return kExitBadInput;

@@ -325,6 +325,14 @@ BenchSummary run_bench(const Suite& suite, const std::vector<BenchEntry>& entrie
     throw InputError(
         {{{"", 0, 0}, "--baseline", "no controller set named '" + baseline + "'; sets: " + list}});
   }
+  // The cases' controller beliefs against the controllers of the sets compared.
+  std::vector<const PluginRecord*> controllers;
+  for (const auto& e : entries)
+    for (const auto& m : e.set.members) controllers.push_back(m.record);
+  std::vector<Diagnostic> problems;
+  for (const auto& c : suite.cases)
+    check_controller_overrides(c.controller_overrides, controllers, problems);
+  if (!problems.empty()) throw InputError(std::move(problems));
   if (!options.resume) check_new_run_folder(options.out_dir, options.force, "bench");
   std::error_code ec;
   fs::create_directories(options.out_dir, ec);
