@@ -30,6 +30,9 @@ constexpr ExpectedLayout kLayouts[] = {
     // ABI 5: Calibratable is experiments and a conclusion (experiment_count, run_experiment,
     // conclude) instead of one calibrate(), so that the core can run the experiments at once.
     {5, 48, 56},
+    // ABI 6: Optimizer::independent_asks (how many next asks need no tell), so that a study can
+    // evaluate an optimiser's space-filling design at once.
+    {6, 48, 56},
 };
 
 TEST(AbiLayout, ManifestLayoutMatchesTheAbiVersion) {
@@ -51,8 +54,8 @@ struct TypeLayout {
   std::size_t size, align;
 };
 
-// ABI 5 on x86-64 Linux with libstdc++ (GCC 12 and clang 14 agree); the sizes are ABI 4's.
-constexpr unsigned kValueTypesAbi = 5;
+// ABI 6 on x86-64 Linux with libstdc++ (GCC 12 and clang 14 agree); the sizes are ABI 4's.
+constexpr unsigned kValueTypesAbi = 6;
 constexpr TypeLayout kValueTypes[] = {
     {"ChannelInfo", 88, 8},  {"PlantEvent", 40, 8},  {"PlantInfo", 144, 8},
     {"Observation", 152, 8}, {"StepStatus", 16, 8},  {"Trace", 304, 8},

@@ -80,6 +80,12 @@ class Optimizer {
     return out;
   }
   virtual void tell(std::span<const double> unit_x, const Outcome& outcome) = 0;
+  // How many of the next asks are already fixed: asking that many one after another, and only
+  // then telling their outcomes in the order asked, must give the same points (and the same asks
+  // after them) as alternating ask and tell. A space-filling design or a random search knows
+  // its points before any cost; a sequential method knows one. Callers with several workers ask
+  // that many together and evaluate them at once, which changes no number. Never below 1.
+  [[nodiscard]] virtual std::size_t independent_asks() const { return 1; }
 };
 
 // A black-box problem: a space and an evaluate function on physical coordinates.

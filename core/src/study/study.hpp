@@ -27,6 +27,10 @@ struct RunOptions {
   std::size_t jobs = 0;  // 0: all cores
   bool progress = true;  // progress line on stderr
   bool write_traces = true;
+  // A tune stage with `batch: 1` evaluates at once the asks its optimiser says need no tell
+  // (Optimizer::independent_asks: the initial guesses and a space-filling design), which
+  // changes no number; false evaluates them one at a time (the tests compare the two).
+  bool independent_asks_together = true;
   // A new run into an existing folder that holds anything (results without a journal, files
   // simtune did not write) is refused unless this is set.
   bool force = false;

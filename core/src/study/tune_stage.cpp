@@ -184,11 +184,16 @@ class TuneStage {
     const std::string& optimizer_name = tune_.optimizer.plugin;
     Tally tally;
     for (std::int64_t t = 0; t < tune_.evaluations;) {
-      const auto q =
-          static_cast<std::size_t>(std::min<std::int64_t>(tune_.batch, tune_.evaluations - t));
+      const auto remaining = static_cast<std::size_t>(tune_.evaluations - t);
       const std::vector<std::vector<double>> asks = call_optimizer(optimizer_name, "ask", [&] {
-        return q == 1 ? std::vector<std::vector<double>>{optimizer->ask()}
-                      : optimizer->ask_batch(q);
+        if (tune_.batch > 1)
+          return optimizer->ask_batch(std::min(static_cast<std::size_t>(tune_.batch), remaining));
+        // Sequential BO: one point per tell, except the points the optimiser has fixed before
+        // any tell (its design), which are asked in a row and evaluated at once.
+        std::vector<std::vector<double>> sequence;
+        for (std::size_t k = 0, n = asks_together(*optimizer, remaining); k < n; ++k)
+          sequence.push_back(optimizer->ask());
+        return sequence;
       });
       std::vector<Evaluated> batch = evaluate(target, space, asks, t);
       for (std::size_t b = 0; b < batch.size(); ++b) {
@@ -203,6 +208,17 @@ class TuneStage {
       t += static_cast<std::int64_t>(batch.size());
     }
     return group_result(target, tally);
+  }
+
+  // How many tell-independent asks of a `batch: 1` stage go to the executor together: all the
+  // optimiser has, up to four rounds of the executor's width, so that a long design (a random
+  // search's every point) still reaches the journal in pieces. The numbers do not depend on it
+  // (Optimizer::independent_asks' contract), only the wall time.
+  [[nodiscard]] std::size_t asks_together(const Optimizer& optimizer, std::size_t remaining) const {
+    if (!ctx_.options.independent_asks_together) return 1;
+    constexpr std::size_t kRoundsPerBatch = 4;
+    const std::size_t most = kRoundsPerBatch * std::max<std::size_t>(1, ctx_.executor.width());
+    return std::clamp<std::size_t>(optimizer.independent_asks(), 1, std::min(remaining, most));
   }
 
   // Trials already in the journal are taken from it (after checking that the optimiser proposes

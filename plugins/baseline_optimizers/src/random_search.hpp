@@ -1,6 +1,7 @@
 #pragma once
 // random_search: the initial guesses, then independent uniform points in the unit cube.
 #include <cstdint>
+#include <limits>
 #include <random>
 
 #include "simtune/optimizer.hpp"
@@ -15,6 +16,10 @@ class RandomSearch : public Optimizer {
 
   void begin(const SearchSpace& space, std::size_t budget, std::uint64_t seed) override;
   [[nodiscard]] std::vector<double> ask() override;
+  // Every point is fixed by the seed alone.
+  [[nodiscard]] std::size_t independent_asks() const override {
+    return std::numeric_limits<std::size_t>::max();
+  }
   void tell(std::span<const double> unit_x, const Outcome& outcome) override;
 
  private:

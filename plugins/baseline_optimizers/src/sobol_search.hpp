@@ -1,6 +1,7 @@
 #pragma once
 // sobol: the initial guesses, then the points of a (digitally shifted) Sobol' sequence.
 #include <cstdint>
+#include <limits>
 #include <memory>
 
 #include "simtune/optimizer.hpp"
@@ -16,6 +17,10 @@ class SobolSearch : public Optimizer {
 
   void begin(const SearchSpace& space, std::size_t budget, std::uint64_t seed) override;
   [[nodiscard]] std::vector<double> ask() override;
+  // Every point is fixed by the seed alone.
+  [[nodiscard]] std::size_t independent_asks() const override {
+    return std::numeric_limits<std::size_t>::max();
+  }
   void tell(std::span<const double> unit_x, const Outcome& outcome) override;
 
  private:

@@ -158,6 +158,12 @@ void GpEiOptimizer::begin(const SearchSpace& space, std::size_t budget, std::uin
 
 std::vector<double> GpEiOptimizer::ask() { return ask_batch(1).front(); }
 
+std::size_t GpEiOptimizer::independent_asks() const {
+  // After the design, whether the next point is a fallback point or a GP proposal, and which,
+  // depends on every outcome told.
+  return next_design_ < design_.size() ? design_.size() - next_design_ : 1;
+}
+
 std::vector<std::vector<double>> GpEiOptimizer::ask_batch(std::size_t q) {
   if (dims_ == 0) throw RuntimeFailure("gp_ei: ask() before begin()");
   std::vector<std::vector<double>> batch;

@@ -40,6 +40,8 @@ class GpEiOptimizer : public Optimizer {
   void begin(const SearchSpace& space, std::size_t budget, std::uint64_t seed) override;
   [[nodiscard]] std::vector<double> ask() override;
   [[nodiscard]] std::vector<std::vector<double>> ask_batch(std::size_t q) override;
+  // The initial guesses and the space-filling design left to ask: no cost decides them.
+  [[nodiscard]] std::size_t independent_asks() const override;
   void tell(std::span<const double> unit_x, const Outcome& outcome) override;
 
   // Introspection (tests, reports).

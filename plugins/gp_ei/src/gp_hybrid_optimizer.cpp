@@ -89,6 +89,10 @@ void GpHybridOptimizer::begin(const SearchSpace& space, std::size_t budget, std:
 
 std::vector<double> GpHybridOptimizer::ask() { return ask_batch(1).front(); }
 
+std::size_t GpHybridOptimizer::independent_asks() const {
+  return local_ ? 1 : global_.independent_asks();
+}
+
 std::vector<std::vector<double>> GpHybridOptimizer::ask_batch(std::size_t q) {
   if (dims_ == 0) throw RuntimeFailure("gp_hybrid: ask() before begin()");
   maybe_enter_local();

@@ -37,6 +37,8 @@ class GpHybridOptimizer : public Optimizer {
   void begin(const SearchSpace& space, std::size_t budget, std::uint64_t seed) override;
   [[nodiscard]] std::vector<double> ask() override;
   [[nodiscard]] std::vector<std::vector<double>> ask_batch(std::size_t q) override;
+  // The global phase's design left to ask (the local phase starts only after all of it is told).
+  [[nodiscard]] std::size_t independent_asks() const override;
   void tell(std::span<const double> unit_x, const Outcome& outcome) override;
 
   // Introspection (tests, reports).
