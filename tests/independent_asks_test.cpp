@@ -134,17 +134,19 @@ class CountingExecutor final : public TrialExecutor {
   std::vector<std::size_t>* sizes_;
 };
 
-// tests/specs/two_loops_gp_ei.yaml at `batch: 1`: loop a's PID tuned by gp_ei in 10 evaluations
-// over two dimensions (one initial guess, a design of 4), then a compare stage.
-nlohmann::json run_two_loops(const fs::path& out, bool together, std::size_t jobs,
-                             std::vector<std::size_t>* sizes) {
+// tests/specs/two_loops_gp_ei.yaml at `batch: 1` with its optimizer block replaced by `optimizer`
+// (the shipped one: gp_ei in 10 evaluations over two dimensions, one initial guess and a design
+// of 4), on `jobs` threads, with the fixed asks together or one at a time.
+nlohmann::json run_two_loops(const fs::path& out, const std::string& optimizer, bool together,
+                             std::size_t jobs, std::vector<std::size_t>* sizes) {
   TempDir spec_dir;
   std::ifstream in(fs::path(SIMTUNE_SOURCE_ROOT) / "tests/specs/two_loops_gp_ei.yaml");
   std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  const std::string batch = "batch: 2, ";
-  const auto at = text.find(batch);
+  const std::string shipped =
+      "optimizer: {plugin: gp_ei, evaluations: 10, batch: 2, initial_design: 4}";
+  const auto at = text.find(shipped);
   EXPECT_NE(at, std::string::npos);
-  text.replace(at, batch.size(), "batch: 1, ");
+  if (at != std::string::npos) text.replace(at, shipped.size(), "optimizer: " + optimizer);
   const fs::path file = spec_dir.write("two_loops_batch1.yaml", text);
   auto registry = test_and_first_party_registry();
   Spec spec = load_spec(file);
@@ -162,26 +164,38 @@ nlohmann::json run_two_loops(const fs::path& out, bool together, std::size_t job
   return comparable_summary(study.run());
 }
 
+// The first `n` batch sizes the executor saw.
+std::vector<std::size_t> first(const std::vector<std::size_t>& sizes, std::size_t n) {
+  EXPECT_GE(sizes.size(), n);
+  return {sizes.begin(), sizes.begin() + static_cast<std::ptrdiff_t>(std::min(n, sizes.size()))};
+}
+
 TEST(IndependentAsks, ATuneStageEvaluatesTheDesignAtOnceAndGetsTheSameStudy) {
   TempDir tmp;
-  std::vector<std::size_t> one_at_a_time, together, together_wide;
-  const auto expected = run_two_loops(tmp.path() / "a", false, 2, &one_at_a_time);
-  const auto actual = run_two_loops(tmp.path() / "b", true, 2, &together);
-  const auto wide = run_two_loops(tmp.path() / "c", true, 1, &together_wide);
+  const std::string gp_ei = "{plugin: gp_ei, evaluations: 10, batch: 1, initial_design: 4}";
+  std::vector<std::size_t> one_at_a_time, together, together_one_thread;
+  const auto expected = run_two_loops(tmp.path() / "a", gp_ei, false, 2, &one_at_a_time);
+  const auto actual = run_two_loops(tmp.path() / "b", gp_ei, true, 2, &together);
+  const auto one_thread = run_two_loops(tmp.path() / "c", gp_ei, true, 1, &together_one_thread);
   EXPECT_EQ(actual, expected);
-  EXPECT_EQ(wide, expected);
-  // One batch per trial, then the compare stage's; together: the guess and the 4 design points
-  // in one batch, the 5 GP-EI trials one by one; with one thread at most 4 per batch.
-  const std::vector<std::size_t> tune_alone(10, 1);
-  ASSERT_GE(one_at_a_time.size(), 10u);
-  EXPECT_EQ(std::vector<std::size_t>(one_at_a_time.begin(), one_at_a_time.begin() + 10),
-            tune_alone);
-  ASSERT_GE(together.size(), 6u);
-  EXPECT_EQ(std::vector<std::size_t>(together.begin(), together.begin() + 6),
-            (std::vector<std::size_t>{5, 1, 1, 1, 1, 1}));
-  ASSERT_GE(together_wide.size(), 7u);
-  EXPECT_EQ(std::vector<std::size_t>(together_wide.begin(), together_wide.begin() + 7),
-            (std::vector<std::size_t>{4, 1, 1, 1, 1, 1, 1}));
+  EXPECT_EQ(one_thread, expected);
+  // One batch per trial (then the compare stage's); together: the guess and the 4 design points
+  // in one batch, then the 5 GP-EI trials one by one, whatever the thread count.
+  EXPECT_EQ(first(one_at_a_time, 10), std::vector<std::size_t>(10, 1));
+  const std::vector<std::size_t> design_first{5, 1, 1, 1, 1, 1};
+  EXPECT_EQ(first(together, 6), design_first);
+  EXPECT_EQ(first(together_one_thread, 6), design_first);
+}
+
+TEST(IndependentAsks, AFullyFixedSearchGoesToTheExecutorInBatchesOfSixteen) {
+  TempDir tmp;
+  // random_search knows all its points: 20 evaluations are 16 together, then 4.
+  const std::string random = "{plugin: random_search, evaluations: 20}";
+  std::vector<std::size_t> one_at_a_time, together;
+  const auto expected = run_two_loops(tmp.path() / "a", random, false, 2, &one_at_a_time);
+  const auto actual = run_two_loops(tmp.path() / "b", random, true, 2, &together);
+  EXPECT_EQ(actual, expected);
+  EXPECT_EQ(first(together, 2), (std::vector<std::size_t>{16, 4}));
 }
 
 }  // namespace

@@ -211,14 +211,15 @@ class TuneStage {
   }
 
   // How many tell-independent asks of a `batch: 1` stage go to the executor together: all the
-  // optimiser has, up to four rounds of the executor's width, so that a long design (a random
-  // search's every point) still reaches the journal in pieces. The numbers do not depend on it
-  // (Optimizer::independent_asks' contract), only the wall time.
+  // optimiser has, up to kMostAsksTogether, so that a long design (a random search's every
+  // point) still reaches the journal in pieces. The numbers do not depend on it if the optimiser
+  // keeps Optimizer::independent_asks' promise; the limit is a constant, not the executor's
+  // width, so that even an optimiser that breaks it gives the same numbers on any thread count.
   [[nodiscard]] std::size_t asks_together(const Optimizer& optimizer, std::size_t remaining) const {
     if (!ctx_.options.independent_asks_together) return 1;
-    constexpr std::size_t kRoundsPerBatch = 4;
-    const std::size_t most = kRoundsPerBatch * std::max<std::size_t>(1, ctx_.executor.width());
-    return std::clamp<std::size_t>(optimizer.independent_asks(), 1, std::min(remaining, most));
+    constexpr std::size_t kMostAsksTogether = 16;
+    return std::clamp<std::size_t>(optimizer.independent_asks(), 1,
+                                   std::min(remaining, kMostAsksTogether));
   }
 
   // Trials already in the journal are taken from it (after checking that the optimiser proposes
