@@ -1,10 +1,10 @@
 #!/usr/bin/python3
 """How much a study's result depends on its seed: runs one spec on several seeds
-(`simtune run SPEC --seed S`) and tabulates its last compare stage on each, the first set of that
-stage being the baseline, as everywhere in simtune.
+(`simtune run SPEC --seed S`) and tabulates its last compare stage on each (or its K-th with
+`--compare K`), the first set of that stage being the baseline, as everywhere in simtune.
 
   bench/seeds/seed_sweep.py SPEC --seeds 1-10 --out DIR [--metric NAME ...] [--role ROLE]
-                            [--simtune BIN] [--jobs N]
+                            [--compare K] [--simtune BIN] [--jobs N]
 
 Each seed runs into DIR/seed_<S>/ (a folder that already holds a run of that seed which went
 through to its last stage, a compare stage, is read, not rerun; an unfinished one is resumed). Writes DIR/seed_sweep.json and DIR/seed_sweep.md:
@@ -82,19 +82,23 @@ class SweepError(Exception):
     """A run that cannot be tabulated as asked (no compare stage, no such role)."""
 
 
-def last_compare(summary, metrics=(), role=None):
+def compare_table(summary, metrics=(), role=None, which=None):
     """(set names with the baseline first, {set: J or None}, {metric: {set: value or None}}) of
-    the run's last compare stage: of its own episode, or with `role` of its case table for that
-    role (J = the set's mean cost over those cases; metrics = the table's columns)."""
+    the run's compare stage number `which` (1 = its first compare stage; None = its last): of its
+    own episode, or with `role` of its case table for that role (J = the set's mean cost over
+    those cases; metrics = the table's columns)."""
     compares = [s for s in summary.get("stages", []) if s.get("stage") == "compare"]
     if not compares:
         raise SweepError(f"run '{summary.get('name')}' has no compare stage to tabulate")
-    stage = compares[-1]
+    if which is not None and not 1 <= which <= len(compares):
+        raise SweepError(f"--compare {which}: run '{summary.get('name')}' has "
+                         f"{len(compares)} compare stage(s); allowed: 1 to {len(compares)}")
+    stage = compares[-1] if which is None else compares[which - 1]
     costs, values = {}, {m: {} for m in metrics}
     if role is not None:
         tables = stage.get("cases", {}).get("tables", {})
         if role not in tables:
-            raise SweepError(f"--role {role}: the last compare stage has no case table of that "
+            raise SweepError(f"--role {role}: the compare stage has no case table of that "
                              f"role; its roles: {', '.join(tables) or 'none (no cases:)'}")
         rows = {row["controller_set"]: row for row in tables[role]}
         for name in stage["controllers"]:
@@ -195,13 +199,14 @@ def spread_table(stats, names, baseline, n_seeds, what):
     return lines
 
 
-def markdown(sweep, spec, role=None):
+def markdown(sweep, spec, role=None, which=None):
     names, baseline = sweep["sets_in_order"], sweep["baseline"]
+    stage = "the last compare stage" if which is None else f"compare stage {which}"
     n_seeds = len(sweep["seeds"])
     what = (f"J is each set's mean cost over the stage's `{role}` cases" if role else
             "J is each set's cost on the stage's episode")
     lines = [f"# Seed sweep of `{spec}`", "",
-             f"{n_seeds} seeds; baseline `{baseline}` (the last compare stage's first set); {what}. "
+             f"{n_seeds} seeds; baseline `{baseline}` ({stage}'s first set); {what}. "
              "J per seed, and each set's change against the baseline:", "",
              "| seed | " + " | ".join(f"J {n}" for n in names) + " | " +
              " | ".join(f"{n} vs {baseline}" for n in names[1:]) + " |",
@@ -234,6 +239,9 @@ def main(argv):
     parser.add_argument("--role", default=None,
                         help="tabulate the compare stage's case table of this role (train, "
                              "held_out, cases): J is each set's mean cost over those cases")
+    parser.add_argument("--compare", type=int, default=None, metavar="K",
+                        help="tabulate the run's K-th compare stage (1 = the first) instead of "
+                             "its last")
     try:
         args = parser.parse_args(argv)
     except SystemExit as e:
@@ -266,7 +274,7 @@ def main(argv):
                 return 2 if done.returncode == 2 else 1
             print(f"seed {seed}: {timing[seed]:.1f} s", file=sys.stderr)
         try:
-            names, costs, values = last_compare(summary, args.metric, args.role)
+            names, costs, values = compare_table(summary, args.metric, args.role, args.compare)
         except SweepError as e:
             print(f"error: seed {seed}: {e}", file=sys.stderr)
             return 2
@@ -274,10 +282,11 @@ def main(argv):
     sweep = tabulate(per_seed, args.metric)
     sweep["spec"] = args.spec
     sweep["role"] = args.role
+    sweep["compare"] = args.compare
     sweep["run_wall_seconds"] = {str(k): v for k, v in timing.items()}
     with open(os.path.join(args.out, "seed_sweep.json"), "w", encoding="utf-8") as f:
         json.dump(sweep, f, indent=2)
-    text = markdown(sweep, args.spec, args.role)
+    text = markdown(sweep, args.spec, args.role, args.compare)
     with open(os.path.join(args.out, "seed_sweep.md"), "w", encoding="utf-8") as f:
         f.write(text)
     sys.stdout.write(text)

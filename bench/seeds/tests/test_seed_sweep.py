@@ -169,6 +169,53 @@ class RoleTest(SweepFixture):
         self.assertIn("its roles: held_out, train", done.stderr)
 
 
+class CompareStageTest(unittest.TestCase):
+    """--compare K: the K-th compare stage of a run with two (the second lists the sets the other
+    way round, so its baseline is the tuned set); a K the run does not have exits 2."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory(prefix="simtune-seed-sweep-compare-")
+        with open(os.path.join(ROOT, "tests", "specs", "two_loops_gp_ei.yaml"),
+                  encoding="utf-8") as f:
+            text = f.read()
+        marker = "  - {stage: compare, controllers: [baseline, tuned]}\n"
+        assert marker in text
+        cls.spec = os.path.join(cls.tmp.name, "two_compares.yaml")
+        with open(cls.spec, "w", encoding="utf-8") as f:
+            f.write(text + "  - {stage: compare, controllers: [tuned, baseline]}\n")
+        cls.out = os.path.join(cls.tmp.name, "sweep")
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def table(self, *arguments):
+        done = sweep(self.spec, "--seeds", "2", "--out", self.out, *arguments)
+        self.assertEqual(done.returncode, 0, done.stdout + done.stderr)
+        with open(os.path.join(self.out, "seed_sweep.json"), encoding="utf-8") as f:
+            return json.load(f), done.stdout
+
+    def test_the_first_or_the_last_compare_stage(self):
+        first, text = self.table("--compare", "1")
+        self.assertEqual(first["baseline"], "baseline")
+        self.assertIn("compare stage 1's first set", text)
+        last, text = self.table()
+        self.assertEqual(last["baseline"], "tuned")
+        self.assertIn("the last compare stage's first set", text)
+        # The same two episodes: each set's J is the same in both tables.
+        for name in ("baseline", "tuned"):
+            self.assertEqual(first["rows"][0]["cost"]["value"][name],
+                             last["rows"][0]["cost"]["value"][name])
+
+    def test_a_compare_stage_the_run_does_not_have_exits_two(self):
+        self.table()  # the run exists
+        done = sweep(self.spec, "--seeds", "2", "--out", self.out, "--compare", "3")
+        self.assertEqual(done.returncode, 2)
+        self.assertIn("--compare 3: run 'two-loops-gp-ei' has 2 compare stage(s); allowed: 1 to 2",
+                      done.stderr)
+
+
 if __name__ == "__main__":
     SIMTUNE, ROOT, TEST_PLUGINS = sys.argv[1], sys.argv[2], sys.argv[3]
     unittest.main(argv=sys.argv[:1], verbosity=2)
