@@ -1,8 +1,8 @@
 # paper_normalised.yaml with one change: while a joint is tuned, J is scored on all six joints
 # (`cost_on: all_joints`), so the optimiser sees what a joint's controller does to the others
-# through the arm's dynamics (docs/reproduction.md, section 4). Scoring only the tuned joint,
-# joint-by-joint tuning made the final set worse than ZN under this cost (+23 %); scored on all
-# joints it is 42 % better. About 10 minutes on an idle machine.
+# through the arm's dynamics. docs/reproduction.md, section 4, compares the two on this cost
+# (on the current plant and seed 7 both end far below ZN) and section 8 over ten seeds. About 30 s
+# of CPU.
 spec_version: 1
 name: paper-grab-and-go-normalised-all-joints
 description: The study with a normalised cost, each joint tuned on the cost of all six joints
