@@ -49,10 +49,8 @@ std::string coupled_stage(const std::string& search, const std::string& optimize
          optimizer + "\n";
 }
 
-Spec load(const std::string& text, testing::TempDir& dir, const Registry& registry) {
-  Spec spec = load_spec(dir.write("study.yaml", text));
-  validate_spec(spec, registry);
-  return spec;
+ValidatedSpec load(const std::string& text, testing::TempDir& dir, const Registry& registry) {
+  return validate_spec(load_spec(dir.write("study.yaml", text)), registry);
 }
 
 nlohmann::json run_study(const std::string& text, const std::filesystem::path& out,
@@ -248,7 +246,7 @@ Diagnostic first_error(const std::string& text) {
   testing::TempDir dir;
   auto registry = testing::test_and_first_party_registry();
   try {
-    const Spec spec = load(text, dir, *registry);
+    const ValidatedSpec spec = load(text, dir, *registry);
     Study study(spec, *registry, RunOptions{});
   } catch (const InputError& e) {
     return e.diagnostics().front();

@@ -147,8 +147,7 @@ nlohmann::json run_two_loops(const fs::path& out, bool together, std::size_t job
   text.replace(at, batch.size(), "batch: 1, ");
   const fs::path file = spec_dir.write("two_loops_batch1.yaml", text);
   auto registry = test_and_first_party_registry();
-  Spec spec = load_spec(file);
-  validate_spec(spec, *registry);
+  const ValidatedSpec spec = validate_spec(load_spec(file), *registry);
   RunOptions o;
   o.out_dir = out;
   o.jobs = jobs;

@@ -2,11 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <set>
+#include <type_traits>
 
 #include "expect_throws.hpp"
 #include "spec/spec.hpp"
 #include "study/study.hpp"
 #include "test_support.hpp"
+#include "trial/trial_factories.hpp"
 
 namespace simtune {
 namespace {
@@ -56,8 +58,7 @@ TEST_P(SpecErrors, NamesLineKeyAndProblem) {
   auto registry = testing::test_registry();
   const auto e = testing::thrown<InputError>(
       [&] {
-        Spec spec = load_spec(file);
-        validate_spec(spec, *registry);
+        const ValidatedSpec spec = validate_spec(load_spec(file), *registry);
         Study study(spec, *registry, RunOptions{});
       },
       "", bad.name);
@@ -237,20 +238,45 @@ INSTANTIATE_TEST_SUITE_P(
                 "controllers.baseline[0].kd", "kd must have as many values as kp"}),
     [](const ::testing::TestParamInfo<BadSpec>& info) { return info.param.name; });
 
+// Only validation makes a ValidatedSpec, and what builds plugins from a spec takes nothing else:
+// a plain Spec does not compile into a trial factory or a study.
+static_assert(!std::is_constructible_v<ValidatedSpec, Spec>);
+static_assert(!std::is_default_constructible_v<ValidatedSpec>);
+static_assert(!std::is_constructible_v<TrialFactory, const Spec&, const Registry&>);
+static_assert(!std::is_constructible_v<TrialFactories, const Spec&, const Registry&>);
+static_assert(!std::is_constructible_v<Study, const Spec&, const Registry&, RunOptions>);
+static_assert(std::is_constructible_v<Study, const ValidatedSpec&, const Registry&, RunOptions>);
+
+// What validate_spec gives back has every plugin record its consumers read, the tune stage's
+// candidate and optimizer included, and keeps them when reseeded.
+TEST(Spec, AValidatedSpecHasTheRecordsItsConsumersRead) {
+  testing::TempDir tmp;
+  const auto file = tmp.write("spec.yaml", kGoodSpec);
+  auto registry = testing::test_registry();
+  ValidatedSpec spec = validate_spec(load_spec(file), *registry);
+  spec.reseed(11);
+  EXPECT_EQ(spec->seed, 11u);
+  EXPECT_EQ(spec->plant.plugin_record().name, "test.oscillator");
+  EXPECT_EQ(spec->objective.plugin_record().name, "test.iae");
+  EXPECT_EQ(spec->controllers.at(0).entries.at(0).component.plugin_record().name, "test.pd");
+  const TuneStageSpec& tune = spec->study.at(0).as<TuneStageSpec>();
+  EXPECT_EQ(tune.candidate.plugin_record().name, "test.pd");
+  EXPECT_EQ(tune.optimizer.plugin_record().name, "test.random");
+}
+
 TEST(Spec, GoodSpecValidatesAndResolvesPathsRelativeToTheSpec) {
   testing::TempDir tmp;
   const auto file = tmp.write("spec.yaml", kGoodSpec);
   auto registry = testing::test_registry();
-  Spec spec = load_spec(file);
-  validate_spec(spec, *registry);
-  EXPECT_EQ(spec.name, "good");
-  EXPECT_EQ(spec.seed, 3u);
-  EXPECT_DOUBLE_EQ(spec.plant.params.real("stiffness"), 4.0);
-  EXPECT_DOUBLE_EQ(spec.plant.params.real("mass"), 1.0);  // default filled
-  EXPECT_TRUE(spec.plant.params.entry("mass").defaulted);
-  ASSERT_EQ(spec.study.size(), 2u);
-  EXPECT_EQ(spec.study[0].as<TuneStageSpec>().search[1].log, true);
-  EXPECT_EQ(spec.study[0].as<TuneStageSpec>().output, "tuned");
+  const ValidatedSpec spec = validate_spec(load_spec(file), *registry);
+  EXPECT_EQ(spec->name, "good");
+  EXPECT_EQ(spec->seed, 3u);
+  EXPECT_DOUBLE_EQ(spec->plant.params.real("stiffness"), 4.0);
+  EXPECT_DOUBLE_EQ(spec->plant.params.real("mass"), 1.0);  // default filled
+  EXPECT_TRUE(spec->plant.params.entry("mass").defaulted);
+  ASSERT_EQ(spec->study.size(), 2u);
+  EXPECT_EQ(spec->study[0].as<TuneStageSpec>().search[1].log, true);
+  EXPECT_EQ(spec->study[0].as<TuneStageSpec>().output, "tuned");
 }
 
 // Errors come in phases (docs/spec.md): the structure first, then every component's parameters.
@@ -263,10 +289,7 @@ TEST(Spec, ReportsEveryErrorOfAPhaseTogether) {
   text = replace(text, "name: good", "name: [good]");
   const auto file = tmp.write("spec.yaml", text);
   auto registry = testing::test_registry();
-  auto check = [&] {
-    Spec spec = load_spec(file);
-    validate_spec(spec, *registry);
-  };
+  auto check = [&] { (void)validate_spec(load_spec(file), *registry); };
   // Structure: the listed name and the unknown stage, both; the parameters are not looked at yet.
   const auto structure = testing::thrown<InputError>(check, "unknown stage 'comparee'");
   ASSERT_TRUE(structure);

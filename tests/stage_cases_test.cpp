@@ -56,8 +56,7 @@ Ran run_spec(const std::string& text, const std::filesystem::path& dir, std::siz
   testing::TempDir spec_dir;
   const auto file = spec_dir.write("study.yaml", text);
   auto registry = testing::test_and_first_party_registry();
-  Spec spec = load_spec(file);
-  validate_spec(spec, *registry);
+  const ValidatedSpec spec = validate_spec(load_spec(file), *registry);
   RunOptions o;
   o.out_dir = dir;
   o.jobs = jobs;
@@ -116,10 +115,9 @@ study:
   - {stage: compare, controllers: [baseline]}
 )");
   auto registry = testing::test_and_first_party_registry();
-  Spec spec = load_spec(file);
-  validate_spec(spec, *registry);
+  const ValidatedSpec spec = validate_spec(load_spec(file), *registry);
   TrialFactory factory(spec, *registry);
-  const ResolvedSet set = factory.resolve(spec.controllers.front());
+  const ResolvedSet set = factory.resolve(spec->controllers.front());
   const TrialResult r =
       factory.evaluate(set, case_episode_seed(spec, case_name, 0), nullptr, {"x"});
   EXPECT_TRUE(r.outcome.ok) << r.outcome.message;
@@ -244,11 +242,10 @@ cases:
   text.replace(text.find(grid), grid.size(), "    cases: {suite: train.yaml, only: [light, far]}");
   const auto file = dir.write("spec.yaml", text);
   auto registry = testing::test_registry();
-  Spec spec = load_spec(file);
-  validate_spec(spec, *registry);
-  ASSERT_EQ(spec.study[0].cases.size(), 2u);
-  EXPECT_EQ(spec.study[0].cases[1].name, "far");
-  EXPECT_EQ(spec.study[0].cases[1].plant.params.real("x0"), 3.0);
+  const ValidatedSpec spec = validate_spec(load_spec(file), *registry);
+  ASSERT_EQ(spec->study[0].cases.size(), 2u);
+  EXPECT_EQ(spec->study[0].cases[1].name, "far");
+  EXPECT_EQ(spec->study[0].cases[1].plant.params.real("x0"), 3.0);
 
   text.replace(text.find("[light, far]"), 12, "[light, feather]");
   const auto bad = dir.write("bad.yaml", text);
@@ -361,14 +358,14 @@ study:
   unknown.replace(unknown.find("controller: {kp: 8.0}"), 21, "controller: {kq: 8.0}");
   Spec bad = load_spec(spec_dir.write("unknown.yaml", unknown));
   SIMTUNE_EXPECT_THROWS_MESSAGE(
-      validate_spec(bad, *registry), InputError,
+      (void)validate_spec(bad, *registry), InputError,
       "unknown.yaml:19:51: study\\[0\\]\\.cases\\.cases\\[1\\]\\.controller\\.kq: no controller of "
       "this run "
       "has a parameter 'kq' for the case to set; its controllers: test.pd, test.scaled_pd");
   std::string refused = text;
   refused.replace(refused.find("controller: {kp: 8.0}"), 21, "controller: {kp: abc}");
   Spec bad_value = load_spec(spec_dir.write("refused.yaml", refused));
-  SIMTUNE_EXPECT_THROWS_MESSAGE(validate_spec(bad_value, *registry), InputError,
+  SIMTUNE_EXPECT_THROWS_MESSAGE((void)validate_spec(bad_value, *registry), InputError,
                                 "^[^\\n]*refused.yaml:19:51: [^\\n]*controller\\.kp: expected real "
                                 "list, found 'abc' \\(for controller 'test.pd'\\)$");
 
@@ -377,7 +374,7 @@ study:
   roles.replace(roles.find("      cases:\n        - {name: nominal}"), 38,
                 "      train: {cases: [{name: nominal}]}\n      held_out:\n        cases:");
   Spec held_out = load_spec(spec_dir.write("roles.yaml", roles));
-  EXPECT_NO_THROW(validate_spec(held_out, *registry)) << roles;
+  EXPECT_NO_THROW((void)validate_spec(held_out, *registry)) << roles;
 }
 
 }  // namespace

@@ -90,11 +90,12 @@ TEST(StageKind, ARegisteredKindIsReadRunWrittenReadBackAndPrinted) {
   register_once();
   testing::TempDir dir;
   auto registry = testing::test_registry();
-  Spec spec = load_spec_text(spec_text("{stage: test.first_kp, controllers: [soft, baseline]}"),
-                             dir.path() / "s.yaml");
-  validate_spec(spec, *registry);
-  ASSERT_EQ(spec.study[0].kind, find_stage_kind("test.first_kp"));
-  EXPECT_EQ(spec.study[0].as<FirstKpSpec>().sets, (std::vector<std::string>{"soft", "baseline"}));
+  const ValidatedSpec spec = validate_spec(
+      load_spec_text(spec_text("{stage: test.first_kp, controllers: [soft, baseline]}"),
+                     dir.path() / "s.yaml"),
+      *registry);
+  ASSERT_EQ(spec->study[0].kind, find_stage_kind("test.first_kp"));
+  EXPECT_EQ(spec->study[0].as<FirstKpSpec>().sets, (std::vector<std::string>{"soft", "baseline"}));
   RunOptions options;
   options.out_dir = dir.path() / "run";
   options.progress = false;

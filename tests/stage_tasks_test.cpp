@@ -43,8 +43,8 @@ class RecordingExecutor final : public TrialExecutor {
 TEST(StageTasks, CalibrationExperimentsAndCompareTracesGoThroughTheExecutor) {
   testing::TempDir out;
   auto registry = testing::test_and_first_party_registry();
-  Spec spec = load_spec(fs::path(SIMTUNE_SOURCE_ROOT) / "tests/specs/two_lags_zn.yaml");
-  validate_spec(spec, *registry);
+  const ValidatedSpec spec = validate_spec(
+      load_spec(fs::path(SIMTUNE_SOURCE_ROOT) / "tests/specs/two_lags_zn.yaml"), *registry);
   std::vector<std::vector<std::string>> batches;
   RunOptions o;
   o.out_dir = out.path() / "run";
@@ -67,7 +67,7 @@ TEST(StageTasks, CalibrationExperimentsAndCompareTracesGoThroughTheExecutor) {
   const auto* cal = std::any_cast<CalibrateStageSummary>(&summary.stages.at(0).body);
   ASSERT_NE(cal, nullptr);
   const TrialFactory factory(spec, *registry);
-  ResolvedSet set = factory.resolve(spec.controllers.at(0));
+  ResolvedSet set = factory.resolve(spec->controllers.at(0));
   std::int64_t episodes = -1;
   const Calibration serial = calibrate_controller(factory, set.members.at(0),
                                                   calibration_seed(spec, 0, "zn", 0), &episodes);

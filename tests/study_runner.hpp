@@ -17,8 +17,7 @@ inline nlohmann::json run_study_text(const std::string& text, const std::filesys
   TempDir spec_dir;
   const auto file = spec_dir.write("study.yaml", text);
   auto registry = test_and_first_party_registry();
-  Spec spec = load_spec(file);
-  validate_spec(spec, *registry);
+  const ValidatedSpec spec = validate_spec(load_spec(file), *registry);
   RunOptions o;
   o.out_dir = out;
   o.jobs = jobs;

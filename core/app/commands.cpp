@@ -160,22 +160,21 @@ int cmd_describe(const GlobalOptions& g, const std::string& name) {
 }
 
 namespace {
-// Loads, validates and resolves a spec; prints every error and returns false on bad input.
-bool prepare(const GlobalOptions& g, const std::string& spec_file, Registry& registry, Spec& spec) {
+// Loads and validates a spec; prints every error and returns nullopt on bad input.
+std::optional<ValidatedSpec> prepare(const std::string& spec_file, const Registry& registry) {
+  Spec spec;
   try {
     spec = load_spec(spec_file);
   } catch (const InputError& e) {
     print_diagnostics(e);
-    return false;
+    return std::nullopt;
   }
-  (void)g;
   try {
-    validate_spec(spec, registry);
+    return validate_spec(std::move(spec), registry);
   } catch (const InputError& e) {
     print_diagnostics(e);
-    return false;
+    return std::nullopt;
   }
-  return true;
 }
 
 // The latest compare result of every set, `order` first (the last compare stage's sets, so the
@@ -265,7 +264,7 @@ bool is_suite_file(const std::string& file) {
 int check_suite(const std::string& suite_file, Registry& registry) {
   try {
     const Suite suite = load_suite(suite_file, registry);
-    for (const Spec& spec : suite_case_specs(suite)) TrialFactory factory(spec, registry);
+    for (const ValidatedSpec& spec : suite_case_specs(suite)) TrialFactory factory(spec, registry);
     std::cout << suite_file << ": ok (suite, " << suite.cases.size() << " cases)\n";
     return kExitOk;
   } catch (const InputError& e) {
@@ -279,17 +278,17 @@ int cmd_check(const GlobalOptions& g, const std::string& spec_file) {
   auto registry_ptr = load_registry(g);
   Registry& registry = *registry_ptr;
   if (is_suite_file(spec_file)) return check_suite(spec_file, registry);
-  Spec spec;
-  if (!prepare(g, spec_file, registry, spec)) return kExitBadInput;
+  const std::optional<ValidatedSpec> spec = prepare(spec_file, registry);
+  if (!spec) return kExitBadInput;
   try {
     RunOptions options;
-    Study study(spec, registry, options);  // builds the plant and resolves joints
+    Study study(*spec, registry, options);  // builds the plant and resolves joints
   } catch (const InputError& e) {
     print_diagnostics(e);
     return kExitBadInput;
   }
-  std::cout << spec_file << ": ok (" << spec.study.size() << " stages, " << spec.controllers.size()
-            << " controller sets)\n";
+  std::cout << spec_file << ": ok (" << (*spec)->study.size() << " stages, "
+            << (*spec)->controllers.size() << " controller sets)\n";
   return kExitOk;
 }
 
@@ -297,13 +296,14 @@ int cmd_run(const GlobalOptions& g, const std::string& spec_file, const std::str
             bool resume, std::size_t jobs, bool traces, std::optional<std::uint64_t> seed) {
   auto registry_ptr = load_registry(g);
   Registry& registry = *registry_ptr;
-  Spec spec;
-  if (!prepare(g, spec_file, registry, spec)) return kExitBadInput;
+  std::optional<ValidatedSpec> prepared = prepare(spec_file, registry);
+  if (!prepared) return kExitBadInput;
+  ValidatedSpec& spec = *prepared;
   // Every seed of a run (episodes, calibration, optimisers, cases) is derived from this one when
   // the study starts, so replacing it here is the same as editing the spec's `seed:`.
-  if (seed) spec.seed = *seed;
+  if (seed) spec.reseed(*seed);
   RunOptions options;
-  options.out_dir = out_dir.empty() ? fs::path("out") / spec.name : fs::path(out_dir);
+  options.out_dir = out_dir.empty() ? fs::path("out") / spec->name : fs::path(out_dir);
   options.resume = resume;
   options.jobs = jobs;
   options.write_traces = traces;
@@ -312,7 +312,7 @@ int cmd_run(const GlobalOptions& g, const std::string& spec_file, const std::str
   options.make_executor = simtune::mpi::executor_factory();  // empty unless under mpirun
 #endif
   if (g.isolate)
-    options.make_executor = [timeout = spec.episode.trial_timeout](
+    options.make_executor = [timeout = spec->episode.trial_timeout](
                                 std::vector<const TrialFactory*> factories, std::size_t n) {
       return make_isolated_executor(std::move(factories), n, timeout);
     };
@@ -320,7 +320,7 @@ int cmd_run(const GlobalOptions& g, const std::string& spec_file, const std::str
   bool failed = false;
   try {
     Study study(spec, registry, options);
-    std::cerr << "simtune: running '" << terminal_safe(spec.name) << "' into "
+    std::cerr << "simtune: running '" << terminal_safe(spec->name) << "' into "
               << terminal_safe(options.out_dir.string()) << '\n';
     summary = study.run();
     failed = study.had_failures();
@@ -396,7 +396,7 @@ int cmd_bench(const GlobalOptions& g, const std::string& suite_file,
     suite = load_suite(suite_file, registry);
     traced = select_trace_cases(suite, trace_cases);
     // The first case's plant tells the controller sets which channels exist.
-    const std::vector<Spec> case_specs = suite_case_specs(suite);
+    const std::vector<ValidatedSpec> case_specs = suite_case_specs(suite);
     TrialFactory factory(case_specs.front(), registry);
     entries = load_bench_controllers(controllers, registry, factory.plant_info());
   } catch (const InputError& e) {
@@ -488,9 +488,8 @@ int serve_run_trials(mpi::Session& session, const GlobalOptions& g, const std::s
     mpi::WorkerLoad load;
     load.registry = std::make_unique<Registry>(g.registry);
     load.registry->discover();
-    Spec spec = load_spec(spec_file);
-    validate_spec(spec, *load.registry);
-    load.factories = std::make_unique<TrialFactories>(spec, *load.registry);
+    load.factories = std::make_unique<TrialFactories>(
+        validate_spec(load_spec(spec_file), *load.registry), *load.registry);
     return load;
   });
 }

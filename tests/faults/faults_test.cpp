@@ -87,10 +87,8 @@ class FaultyStudy : public ::testing::Test {
     const auto file = tmp_.write("spec.yaml", spec_text(faults));
     const auto out = into.empty() ? tmp_.path() / ("run" + std::to_string(runs_++)) : into;
     r.out = out;
-    Spec spec;
     try {
-      spec = load_spec(file);
-      validate_spec(spec, *registry_);
+      const ValidatedSpec spec = validate_spec(load_spec(file), *registry_);
       RunOptions options;
       options.out_dir = out;
       options.jobs = 1;

@@ -208,7 +208,7 @@ TEST(PluginLoading, UnknownPluginErrorNamesTheRefusedLibrary) {
       {testing::plugin_dir("bad_manifest").string(), testing::plugin_dir("faulty").string()}));
   registry.discover();
   Spec spec = load_spec(spec_file);
-  const auto e = testing::thrown<InputError>([&] { validate_spec(spec, registry); },
+  const auto e = testing::thrown<InputError>([&] { (void)validate_spec(spec, registry); },
                                              "unknown controller plugin 'absent\\.controller'");
   ASSERT_TRUE(e);
   const std::string what = e->what();

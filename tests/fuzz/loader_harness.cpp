@@ -88,8 +88,7 @@ bool check_spec(const std::uint8_t* data, std::size_t size) {
   write_file(file, data, size);
   // What `simtune check` does: structure, schemas, then the plant and every controller set.
   return expect_clean([&] {
-    Spec spec = load_spec(file);
-    validate_spec(spec, registry);
+    const ValidatedSpec spec = validate_spec(load_spec(file), registry);
     RunOptions options;
     options.jobs = 1;
     Study study(spec, registry, options);

@@ -102,14 +102,14 @@ TEST(HostileTrials, WildParametersEndInAFiniteCostOrAListedFailure) {
   ro.use_default_dirs = false;
   Registry registry(ro);
   registry.discover();
-  Spec spec = load_spec(fs::path(SIMTUNE_HOSTILE_DIR) / "hostile_spec.yaml");
-  validate_spec(spec, registry);
-  ASSERT_GT(spec.episode.trial_timeout, 0) << "the test relies on the loop's wall-time budget";
+  const ValidatedSpec spec =
+      validate_spec(load_spec(fs::path(SIMTUNE_HOSTILE_DIR) / "hostile_spec.yaml"), registry);
+  ASSERT_GT(spec->episode.trial_timeout, 0) << "the test relies on the loop's wall-time budget";
   TrialFactory factory(spec, registry);
   const std::size_t n = factory.plant_info().channels.size();
   ASSERT_EQ(n, 6u);
   auto set_named = [&](const std::string& name) -> const ControllerSetSpec& {
-    for (const auto& s : spec.controllers)
+    for (const auto& s : spec->controllers)
       if (s.name == name) return s;
     throw std::runtime_error("hostile_spec.yaml has no controller set " + name);
   };

@@ -120,7 +120,7 @@ std::shared_ptr<Problem> Plugins::make_problem(const std::string& argument,
 
 struct StudySpec::Impl {
   std::shared_ptr<Plugins::Impl> plugins;
-  Spec spec;
+  ValidatedSpec spec;
   [[nodiscard]] const Registry& registry() const { return *plugins->registry; }
 };
 
@@ -128,11 +128,12 @@ namespace {
 
 // What `simtune check` checks after loading: every component against its schema, then what the
 // study finds when it is built (the plant's joints, each set's controllers, the optimisers).
-void check_spec(Spec& spec, const Registry& registry) {
-  validate_spec(spec, registry);
+ValidatedSpec checked_spec(Spec spec, const Registry& registry) {
+  ValidatedSpec validated = validate_spec(std::move(spec), registry);
   RunOptions options;
   options.jobs = 1;
-  Study study(spec, registry, options);
+  Study study(validated, registry, options);
+  return validated;
 }
 
 const ControllerSetSpec* declared_set(const Spec& spec, const std::string& name) {
@@ -194,29 +195,23 @@ StudySpec::StudySpec(const StudySpec&) = default;
 StudySpec& StudySpec::operator=(const StudySpec&) = default;
 
 StudySpec StudySpec::load(const fs::path& file, const Plugins& plugins) {
-  auto impl = std::make_shared<Impl>();
-  impl->plugins = plugins.impl();
-  impl->spec = load_spec(file);
-  check_spec(impl->spec, impl->registry());
-  return StudySpec(std::move(impl));
+  return StudySpec(std::make_shared<Impl>(
+      Impl{plugins.impl(), checked_spec(load_spec(file), *plugins.impl()->registry)}));
 }
 
 StudySpec StudySpec::parse(const std::string& text, const fs::path& file, const Plugins& plugins) {
-  auto impl = std::make_shared<Impl>();
-  impl->plugins = plugins.impl();
-  impl->spec = load_spec_text(text, file);
-  check_spec(impl->spec, impl->registry());
-  return StudySpec(std::move(impl));
+  return StudySpec(std::make_shared<Impl>(
+      Impl{plugins.impl(), checked_spec(load_spec_text(text, file), *plugins.impl()->registry)}));
 }
 
-const std::string& StudySpec::name() const { return impl_->spec.name; }
-std::uint64_t StudySpec::seed() const { return impl_->spec.seed; }
-const std::string& StudySpec::hash() const { return impl_->spec.hash; }
-const fs::path& StudySpec::file() const { return impl_->spec.file; }
+const std::string& StudySpec::name() const { return impl_->spec->name; }
+std::uint64_t StudySpec::seed() const { return impl_->spec->seed; }
+const std::string& StudySpec::hash() const { return impl_->spec->hash; }
+const fs::path& StudySpec::file() const { return impl_->spec->file; }
 
 std::vector<std::string> StudySpec::sets() const {
   std::vector<std::string> out;
-  for (const auto& s : impl_->spec.controllers) out.push_back(s.name);
+  for (const auto& s : impl_->spec->controllers) out.push_back(s.name);
   return out;
 }
 
@@ -229,8 +224,8 @@ std::vector<std::string> StudySpec::joints() const {
 
 nlohmann::json StudySpec::stages() const {
   nlohmann::json out = nlohmann::json::array();
-  for (std::size_t i = 0; i < impl_->spec.study.size(); ++i) {
-    const StageSpec& st = impl_->spec.study[i];
+  for (std::size_t i = 0; i < impl_->spec->study.size(); ++i) {
+    const StageSpec& st = impl_->spec->study[i];
     nlohmann::json j = {{"index", i}, {"stage", st.kind_name()}};
     if (const auto* tune = std::any_cast<TuneStageSpec>(&st.body)) {
       j["from"] = tune->from;
@@ -259,11 +254,12 @@ nlohmann::json StudySpec::stages() const {
 }
 
 RunResult StudySpec::run(const RunRequest& request) const {
-  Spec spec = impl_->spec;  // Study and its factories keep references: this copy outlives them
+  // Study and its factories keep references: this copy outlives them.
+  ValidatedSpec spec = impl_->spec;
   // As `simtune run --seed`: every seed of the run derives from this one.
-  if (request.seed) spec.seed = *request.seed;
+  if (request.seed) spec.reseed(*request.seed);
   RunOptions options;
-  options.out_dir = request.out_dir.empty() ? fs::path("out") / spec.name : request.out_dir;
+  options.out_dir = request.out_dir.empty() ? fs::path("out") / spec->name : request.out_dir;
   options.resume = request.resume;
   options.jobs = request.jobs;
   options.progress = request.print_progress;
@@ -280,15 +276,15 @@ RunResult StudySpec::run(const RunRequest& request) const {
 
 EpisodeRecord StudySpec::episode(const std::string& set, std::optional<std::uint64_t> seed,
                                  bool calibrate) const {
-  const Spec& spec = impl_->spec;
+  const ValidatedSpec& spec = impl_->spec;
   if (!declared_set(spec, set))
     throw InputError(
-        {{{spec.file.string(), 0, 0},
+        {{{spec->file.string(), 0, 0},
           "controllers",
           "no controller set named '" + set + "'; the spec declares: " + joined(this->sets())}});
   const TrialFactory factory(spec, impl_->registry());
   const ResolvedSet resolved =
-      calibrated_set(spec, factory, set, calibrate ? spec.study.size() : 0);
+      calibrated_set(spec, factory, set, calibrate ? spec->study.size() : 0);
   EpisodeRecord out;
   const TrialResult res = factory.evaluate(resolved, seed.value_or(episode_seed(spec)), &out.trace);
   TrialRecord r;
@@ -302,8 +298,11 @@ EpisodeRecord StudySpec::episode(const std::string& set, std::optional<std::uint
 // StageProblem
 
 struct StageProblem::Impl {
+  Impl(std::shared_ptr<StudySpec::Impl> owner_in, ValidatedSpec spec_in)
+      : owner(std::move(owner_in)), spec(std::move(spec_in)) {}
+
   std::shared_ptr<StudySpec::Impl> owner;           // keeps the registry loaded
-  Spec spec;                                        // the spec, with the problem's seed
+  ValidatedSpec spec;                               // the spec, with the problem's seed
   std::unique_ptr<TrialFactories> trial_factories;  // numbered as a run numbers them
   const TrialFactory* factory = nullptr;            // the spec's own plant
   std::vector<const TrialFactory*> factories;
@@ -316,7 +315,7 @@ struct StageProblem::Impl {
   std::unique_ptr<Journal> journal;
   std::int64_t next_trial = 0;
 
-  [[nodiscard]] const StageSpec& stage() const { return spec.study[stage_index]; }
+  [[nodiscard]] const StageSpec& stage() const { return spec->study[stage_index]; }
   [[nodiscard]] const TuneStageSpec& tune() const { return stage().as<TuneStageSpec>(); }
 
   // The record a tune stage writes for trial `trial` at `x`, before its result.
@@ -429,11 +428,9 @@ StageProblem& StageProblem::operator=(StageProblem&&) noexcept = default;
 
 StageProblem StudySpec::problem(std::optional<std::size_t> stage_index, const std::string& joint,
                                 const ProblemOptions& options) const {
-  auto p = std::make_unique<StageProblem::Impl>();
-  p->owner = impl_;
-  p->spec = impl_->spec;
-  if (options.seed) p->spec.seed = *options.seed;
-  const Spec& spec = p->spec;
+  auto p = std::make_unique<StageProblem::Impl>(impl_, impl_->spec);
+  if (options.seed) p->spec.reseed(*options.seed);
+  const Spec& spec = *p->spec;
   const SourceMark at_file{spec.file.string(), 0, 0};
   // The stage.
   std::optional<std::size_t> found;

@@ -168,10 +168,9 @@ std::vector<BenchEntry> load_bench_controllers(const std::vector<std::string>& a
       }
     } else if (fs::is_regular_file(p, ec)) {
       try {
-        Spec spec = load_spec(p);
-        validate_spec(spec, registry);
+        const ValidatedSpec spec = validate_spec(load_spec(p), registry);
         TrialFactory factory(spec, registry);
-        for (const auto& s : spec.controllers) {
+        for (const auto& s : spec->controllers) {
           ResolvedSet set = factory.resolve(s);
           bool needs = false;
           for (const auto& m : set.members) {
@@ -221,10 +220,10 @@ std::vector<BenchEntry> load_bench_controllers(const std::vector<std::string>& a
   return out;
 }
 
-std::vector<Spec> suite_case_specs(const Suite& suite) {
-  std::vector<Spec> specs(suite.cases.size());
+std::vector<ValidatedSpec> suite_case_specs(const Suite& suite) {
+  std::vector<ValidatedSpec> specs;
   for (std::size_t i = 0; i < suite.cases.size(); ++i) {
-    Spec& s = specs[i];
+    Spec s;
     s.file = suite.file;
     s.dir = suite.dir;
     s.name = suite.name;
@@ -233,6 +232,7 @@ std::vector<Spec> suite_case_specs(const Suite& suite) {
     s.objective = suite.objective;
     s.episode = suite.episode;
     s.controller_overrides = suite.cases[i].controller_overrides;
+    specs.push_back(ValidatedSpec(std::move(s)));
   }
   return specs;
 }
@@ -343,11 +343,11 @@ BenchSummary run_bench(const Suite& suite, const std::vector<BenchEntry>& entrie
   const std::string key = fnv1a_hex(suite.hash + names);
   const fs::path journal_file = options.out_dir / "journal.sqlite";
   const RunFolderLock lock(options.out_dir);
-  const std::vector<Spec> specs = suite_case_specs(suite);
+  std::vector<ValidatedSpec> specs = suite_case_specs(suite);
   std::vector<InputComponent> components = {
       {"objective", suite.objective.record, &suite.objective.params}};
-  for (const Spec& s : specs)
-    components.push_back({s.plant.key_path, s.plant.record, &s.plant.params});
+  for (const ValidatedSpec& s : specs)
+    components.push_back({s->plant.key_path, s->plant.record, &s->plant.params});
   for (const auto& e : entries)
     for (std::size_t i = 0; i < e.set.members.size(); ++i)
       components.push_back({"sets." + e.set.name + "[" + std::to_string(i) + "]",
@@ -357,7 +357,7 @@ BenchSummary run_bench(const Suite& suite, const std::vector<BenchEntry>& entrie
           ? Journal::resume(journal_file, key, suite.seed, "bench", input_fingerprints(components))
           : Journal::create(journal_file, key, suite.seed, "bench", input_fingerprints(components));
 
-  const TrialFactories factories(specs, registry);  // factory i = case i
+  const TrialFactories factories(std::move(specs), registry);  // factory i = case i
   const PlantInfo& info = factories.front().plant_info();
 
   struct Job {

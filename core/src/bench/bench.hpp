@@ -39,7 +39,9 @@ SIMTUNE_API Suite load_suite(const std::filesystem::path& file, const Registry& 
 // One spec per case (that case's plant, the suite's objective and episode settings), from which a
 // TrialFactory builds the case's trials. run_bench and the MPI workers both build their factories
 // from it, so that factory i is the same case on every rank.
-SIMTUNE_API std::vector<Spec> suite_case_specs(const Suite& suite);
+// (Declared in spec/spec.hpp, beside ValidatedSpec, which only it and validation make: a Suite
+// comes from load_suite, which validated every case's plant and the objective.)
+SIMTUNE_API std::vector<ValidatedSpec> suite_case_specs(const Suite& suite);
 
 // The episode seed of repetition `seed_index` of a case: the same for every controller set, so
 // that the sets meet the same noise. run_bench uses it; `simtune bench --traces` re-runs an

@@ -697,11 +697,12 @@ Spec load_spec_text(const std::string& text, const fs::path& file) {
   return read_spec(file, &text);
 }
 
-std::vector<Spec> stage_case_specs(const Spec& spec) {
-  std::vector<Spec> out;
+std::vector<ValidatedSpec> stage_case_specs(const ValidatedSpec& validated) {
+  const Spec& spec = *validated;
+  std::vector<ValidatedSpec> out;
   for (const auto& st : spec.study)
     for (const auto& c : st.cases) {
-      Spec& s = out.emplace_back();
+      Spec s;
       s.file = spec.file;
       s.dir = spec.dir;
       s.hash = spec.hash;
@@ -711,6 +712,7 @@ std::vector<Spec> stage_case_specs(const Spec& spec) {
       s.objective = spec.objective;
       s.episode = spec.episode;
       s.controller_overrides = c.controller_overrides;
+      out.push_back(ValidatedSpec(std::move(s)));
     }
   return out;
 }
@@ -972,7 +974,7 @@ void check_held_out_cases(const Spec& spec, std::vector<Diagnostic>& problems) {
 }
 }  // namespace
 
-void validate_spec(Spec& spec, const Registry& registry) {
+ValidatedSpec validate_spec(Spec spec, const Registry& registry) {
   std::vector<Diagnostic> problems;
   validate_component(spec.plant, SIMTUNE_KIND_PLANT, registry, spec.dir, problems);
   if (spec.plant.record) {
@@ -1004,6 +1006,7 @@ void validate_spec(Spec& spec, const Registry& registry) {
   else
     validate_component(spec.objective, SIMTUNE_KIND_OBJECTIVE, registry, spec.dir, problems);
   if (!problems.empty()) throw InputError(std::move(problems));
+  return ValidatedSpec(std::move(spec));
 }
 
 void validate_tune_stage(const Spec& spec, StageSpec& st, const Registry& registry,

@@ -33,8 +33,9 @@ struct ComponentSpec {
   Parameters params;                     // filled by validate_spec
   const PluginRecord* record = nullptr;  // filled by validate_spec: read through plugin_record()
 
-  // The plugin validate_spec found; before it (or when it found none) a std::logic_error naming
-  // the component, never a null dereference.
+  // The plugin validate_spec found. Consumers take a ValidatedSpec, so from them the record is
+  // always set; kept as a defensive check for code that reads a plain Spec: before validation
+  // (or when it found none) a std::logic_error naming the component, never a null dereference.
   [[nodiscard]] SIMTUNE_API const PluginRecord& plugin_record() const;
 };
 
@@ -159,9 +160,40 @@ struct Spec {
   std::vector<ParameterOverride> controller_overrides;
 };
 
+struct Suite;
+class ValidatedSpec;
+// Checks plugins exist and parameters against their schemas, fills every component's params and
+// record, and gives the spec back as validated; throws InputError with every problem.
+[[nodiscard]] SIMTUNE_API ValidatedSpec validate_spec(Spec spec, const Registry& registry);
 // One spec per stage case, in the order of the stages and their cases (TrialFactories numbers
-// the factories built from them).
-SIMTUNE_API std::vector<Spec> stage_case_specs(const Spec& spec);
+// the factories built from them); validated, as their plants were with the spec.
+SIMTUNE_API std::vector<ValidatedSpec> stage_case_specs(const ValidatedSpec& spec);
+// bench/bench.hpp: one spec per suite case, whose plants load_suite validated.
+SIMTUNE_API std::vector<ValidatedSpec> suite_case_specs(const Suite& suite);
+
+// A spec whose components validate_spec resolved: every plugin record it needs is set and every
+// component's parameters are read against its plugin's schema. Only validation makes one
+// (validate_spec, and the case specs derived from a validated spec or a loaded suite), so a
+// consumer that takes one (TrialFactory, TrialFactories, Study, a stage's check and run) cannot be
+// handed a spec that was not validated. Read-only: the Spec inside is reached with -> or *, or
+// wherever a const Spec& is read.
+class ValidatedSpec {
+ public:
+  const Spec& operator*() const { return spec_; }
+  const Spec* operator->() const { return &spec_; }
+  // Implicit: a function that only reads a Spec (episode_seed, declared_set) takes it as it is.
+  operator const Spec&() const { return spec_; }
+  // The seed is not validated: a run with another seed (`simtune run --seed`) is as valid.
+  void reseed(std::uint64_t seed) { spec_.seed = seed; }
+
+ private:
+  explicit ValidatedSpec(Spec spec) : spec_(std::move(spec)) {}
+  friend ValidatedSpec validate_spec(Spec spec, const Registry& registry);
+  friend std::vector<ValidatedSpec> stage_case_specs(const ValidatedSpec& spec);
+  friend std::vector<ValidatedSpec> suite_case_specs(const Suite& suite);
+
+  Spec spec_;
+};
 
 // Reads an `episode:` block of a spec or a suite into `out`: a map with record_every (>= 1) and
 // max_saturation_time, divergence_margin, trial_timeout (>= 0 s); anything else, a value out of
@@ -174,8 +206,6 @@ SIMTUNE_API Spec load_spec(const std::filesystem::path& file);
 // The same for a spec given as text, read as if it were `file` (which need not exist): messages
 // name `file`, and paths inside the spec are relative to its folder.
 SIMTUNE_API Spec load_spec_text(const std::string& text, const std::filesystem::path& file);
-// Checks plugins exist and parameters against their schemas; fills params/record.
-SIMTUNE_API void validate_spec(Spec& spec, const Registry& registry);
 
 // Converts a component's raw YAML to Parameters against a schema; appends problems. Paths are
 // resolved relative to `base_dir`. Used for specs, suites and candidates.

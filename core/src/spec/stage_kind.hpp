@@ -25,6 +25,7 @@ class SpecReader;
 class TrialFactory;
 struct ComponentSpec;
 struct Spec;
+class ValidatedSpec;
 struct StageSpec;
 struct StageContext;
 struct StudyState;
@@ -45,7 +46,7 @@ struct StudyReader {
 // What a stage's check sees before anything runs: the validated spec, its plugins, the trial
 // factory of the spec's plant (its channels) and the stage's index.
 struct StageCheck {
-  const Spec& spec;
+  const ValidatedSpec& spec;
   const Registry& registry;
   const TrialFactory& factory;
   std::size_t index;

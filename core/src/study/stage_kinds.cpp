@@ -61,7 +61,7 @@ void print_tuning_coupled(std::ostream& out, const StageResult& result) {
 // Every joint a tune stage names is one of the plant's, and its optimiser can search the
 // stage's space within its budget.
 void check_tune_stage(const StageCheck& c, std::vector<Diagnostic>& problems) {
-  const StageSpec& st = c.spec.study[c.index];
+  const StageSpec& st = c.spec->study[c.index];
   const PlantInfo& info = c.factory.plant_info();
   for (const auto& j : st.as<TuneStageSpec>().joints)
     if (c.factory.channel_index(j) == info.channels.size()) {

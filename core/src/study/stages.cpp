@@ -21,7 +21,7 @@ std::string StageContext::tag(const std::string& detail) const {
   std::string out = "[";
   out += std::to_string(index + 1);
   out += '/';
-  out += std::to_string(spec.study.size());
+  out += std::to_string(spec->study.size());
   out += ' ';
   out += stage.kind_name();
   if (!detail.empty()) {

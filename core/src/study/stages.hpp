@@ -46,7 +46,7 @@ struct StudyState {
 // What a stage reads: the run's spec, plugins, trial factory, journal and executor, and which
 // stage of the spec it is.
 struct StageContext {
-  const Spec& spec;
+  const ValidatedSpec& spec;
   const Registry& registry;
   const TrialFactory& factory;  // the spec's own plant: factories.front()
   const TrialFactories& factories;

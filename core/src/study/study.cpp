@@ -15,7 +15,7 @@ namespace simtune {
 
 namespace fs = std::filesystem;
 
-Study::Study(const Spec& spec, const Registry& registry, RunOptions options)
+Study::Study(const ValidatedSpec& spec, const Registry& registry, RunOptions options)
     : spec_(spec),
       registry_(registry),
       options_(std::move(options)),
@@ -23,15 +23,15 @@ Study::Study(const Spec& spec, const Registry& registry, RunOptions options)
       factory_(factories_.front()) {
   if (options_.jobs == 0) options_.jobs = default_jobs();
   std::vector<Diagnostic> problems;
-  for (const auto& s : spec_.controllers) {
+  for (const auto& s : spec_->controllers) {
     try {
       state_.put(factory_.resolve(s));
     } catch (const InputError& e) {
       for (const auto& d : e.diagnostics()) problems.push_back(d);
     }
   }
-  for (std::size_t i = 0; i < spec_.study.size(); ++i)
-    if (const auto check = spec_.study[i].kind->check)
+  for (std::size_t i = 0; i < spec_->study.size(); ++i)
+    if (const auto check = spec_->study[i].kind->check)
       check({spec_, registry_, factory_, i}, problems);
   if (!problems.empty()) throw InputError(std::move(problems));
 }
@@ -84,21 +84,21 @@ void Study::open_run_directory() {
   const auto add = [&](const ComponentSpec& c) {
     components.push_back({c.key_path, c.record, &c.params});
   };
-  add(spec_.plant);
-  add(spec_.objective);
+  add(spec_->plant);
+  add(spec_->objective);
   for (std::size_t f = 1; f < factories_.size(); ++f) add(factories_[f].spec().plant);
-  for (const auto& set : spec_.controllers)
+  for (const auto& set : spec_->controllers)
     for (const auto& e : set.entries) add(e.component);
-  for (const auto& st : spec_.study)
+  for (const auto& st : spec_->study)
     if (st.kind->components)
       for (const ComponentSpec* c : st.kind->components(st)) add(*c);
   nlohmann::json inputs = input_fingerprints(components);
-  for (const auto& st : spec_.study)
+  for (const auto& st : spec_->study)
     for (const auto& [file, hash] : st.case_files)
       inputs[st.key_path + ".cases " + file] = {{"file", file}, {"hash", hash}};
   journal_ = std::make_unique<Journal>(
-      options_.resume ? Journal::resume(journal_file, spec_.hash, spec_.seed, "run", inputs)
-                      : Journal::create(journal_file, spec_.hash, spec_.seed, "run", inputs));
+      options_.resume ? Journal::resume(journal_file, spec_->hash, spec_->seed, "run", inputs)
+                      : Journal::create(journal_file, spec_->hash, spec_->seed, "run", inputs));
   if (options_.resume) summary_stages_on_disk_ = stages_in_summary(options_.out_dir);
   if (options_.write_traces) fs::create_directories(options_.out_dir / "traces", ec);
   const std::vector<const TrialFactory*> factories = factories_.pointers();
@@ -111,21 +111,21 @@ void Study::open_run_directory() {
 RunSummary Study::summary_header() const {
   const PlantInfo& info = factory_.plant_info();
   RunSummary summary;
-  summary.name = spec_.name;
-  summary.description = spec_.description;
-  summary.spec_file = spec_.file.string();
-  summary.spec_hash = spec_.hash;
-  summary.seed = spec_.seed;
+  summary.name = spec_->name;
+  summary.description = spec_->description;
+  summary.spec_file = spec_->file.string();
+  summary.spec_hash = spec_->hash;
+  summary.seed = spec_->seed;
   summary.simtune_version = kVersion;
   summary.abi_version = static_cast<int>(kAbiVersion);
-  summary.plant.plugin = spec_.plant.plugin;
-  summary.plant.parameters = to_json(spec_.plant.params);
+  summary.plant.plugin = spec_->plant.plugin;
+  summary.plant.parameters = to_json(spec_->plant.params);
   for (const auto& c : info.channels)
     summary.plant.channels.push_back({c.name, c.effort_limit, c.position_min, c.position_max});
   summary.plant.control_period = info.control_period;
   summary.plant.duration = info.duration;
   for (const auto& e : info.events) summary.plant.events.push_back({e.time, e.label});
-  summary.objective = {spec_.objective.plugin, to_json(spec_.objective.params)};
+  summary.objective = {spec_->objective.plugin, to_json(spec_->objective.params)};
   summary.sets = sets_summary();
   return summary;
 }
@@ -139,7 +139,7 @@ SetsSummary Study::sets_summary() const {
 }
 
 StageResult Study::run_stage(std::size_t index) {
-  const StageSpec& stage = spec_.study[index];
+  const StageSpec& stage = spec_->study[index];
   const StageContext context{spec_,      registry_, factory_, factories_, *journal_,
                              *executor_, options_,  index,    stage};
   StageResult result;
@@ -186,7 +186,7 @@ RunSummary Study::run_stages() {
   const auto t0 = Clock::now();
   open_run_directory();
   RunSummary summary = summary_header();
-  for (std::size_t i = 0; i < spec_.study.size(); ++i) {
+  for (std::size_t i = 0; i < spec_->study.size(); ++i) {
     try {
       summary.stages.push_back(run_stage(i));
     } catch (const ResumeRefused&) {
@@ -195,7 +195,7 @@ RunSummary Study::run_stages() {
       // The run stops, but its summary says how far it got and why (the journal keeps the rest).
       StageResult& failed = summary.stages.emplace_back();
       failed.index = i;
-      failed.stage = spec_.study[i].kind_name();
+      failed.stage = spec_->study[i].kind_name();
       failed.error = e.what();
       summary.failed = true;
       summary.trials = journal_->count();

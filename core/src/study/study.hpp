@@ -100,12 +100,12 @@ SIMTUNE_API std::vector<ResolvedController> candidate_controllers(const TuningCa
 // (a tune_coupled stage's: every search parameter once per joint) and budget, so that an
 // optimizer that cannot search that space (a Sobol' design beyond its dimensions, an initial
 // design above the budget) is an error with the optimizer's line before anything runs.
-SIMTUNE_API void check_optimizer_fits(const Registry& registry, const Spec& spec,
+SIMTUNE_API void check_optimizer_fits(const Registry& registry, const ValidatedSpec& spec,
                                       std::size_t stage_index, std::vector<Diagnostic>& problems);
 
 class SIMTUNE_API Study {
  public:
-  Study(const Spec& spec, const Registry& registry, RunOptions options);
+  Study(const ValidatedSpec& spec, const Registry& registry, RunOptions options);
   ~Study();
   // Runs every stage; returns the summary (also written to DIR/summary.json). Throws InputError
   // for bad input discovered late (e.g. an unknown joint) and RuntimeFailure for failures that
@@ -122,7 +122,7 @@ class SIMTUNE_API Study {
   [[nodiscard]] SetsSummary sets_summary() const;
   StageResult run_stage(std::size_t index);
 
-  const Spec& spec_;
+  const ValidatedSpec& spec_;
   const Registry& registry_;
   RunOptions options_;
   TrialFactories factories_;

@@ -98,10 +98,10 @@ struct Tally {
 
 // The stage's optimizer, begun on `space` with the stage's budget; its parameter and input errors
 // become diagnostics at the optimizer's line.
-Instance<Optimizer> begin_optimizer(const Registry& registry, const Spec& spec,
+Instance<Optimizer> begin_optimizer(const Registry& registry, const ValidatedSpec& spec,
                                     std::size_t stage_index, const SearchSpace& space,
                                     const std::string& label) {
-  const StageSpec& stage = spec.study[stage_index];
+  const StageSpec& stage = spec->study[stage_index];
   const TuneStageSpec& tune = stage.as<TuneStageSpec>();
   const std::string& name = tune.optimizer.plugin;
   auto optimizer = call_optimizer(name, "could not be built", [&] {
@@ -116,7 +116,7 @@ Instance<Optimizer> begin_optimizer(const Registry& registry, const Spec& spec,
   try {
     call_optimizer(name, "begin", [&] {
       optimizer->begin(space, static_cast<std::size_t>(tune.evaluations),
-                       derive_seed(spec.seed, {stage_index, hash_name(label), 7}));
+                       derive_seed(spec->seed, {stage_index, hash_name(label), 7}));
     });
   } catch (const ParameterError& e) {
     throw InputError(
@@ -547,10 +547,9 @@ std::vector<ResolvedController> candidate_controllers(const TuningCandidate& tc,
   return out;
 }
 
-void check_optimizer_fits(const Registry& registry, const Spec& spec, std::size_t stage_index,
-                          std::vector<Diagnostic>& problems) {
-  const TuneStageSpec& tune = spec.study[stage_index].as<TuneStageSpec>();
-  if (!tune.optimizer.record) return;
+void check_optimizer_fits(const Registry& registry, const ValidatedSpec& spec,
+                          std::size_t stage_index, std::vector<Diagnostic>& problems) {
+  const TuneStageSpec& tune = spec->study[stage_index].as<TuneStageSpec>();
   std::vector<Dimension> dims;
   if (tune.mode == TuneMode::kCoupled)
     for (const auto& j : tune.joints)

@@ -68,9 +68,10 @@ struct TrialTask {
 };
 
 // Builds plants, controller sets and objectives from a validated spec, and evaluates trials.
+// Keeps a reference to the spec: it must outlive the factory.
 class SIMTUNE_API TrialFactory {
  public:
-  TrialFactory(const Spec& spec, const Registry& registry);
+  TrialFactory(const ValidatedSpec& spec, const Registry& registry);
   [[nodiscard]] Instance<Plant> make_plant() const;
   [[nodiscard]] const PlantInfo& plant_info() const { return info_; }
   [[nodiscard]] ControllerSet make_controllers(const ResolvedSet& set) const;

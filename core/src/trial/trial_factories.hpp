@@ -16,9 +16,9 @@ class SIMTUNE_API TrialFactories {
  public:
   // A run's: the spec's plant and its stages' cases (the specs are copied and owned, so the
   // factories outlive the caller's spec).
-  TrialFactories(const Spec& spec, const Registry& registry);
+  TrialFactories(const ValidatedSpec& spec, const Registry& registry);
   // One factory per spec, in order (a bench's suite cases).
-  TrialFactories(std::vector<Spec> specs, const Registry& registry);
+  TrialFactories(std::vector<ValidatedSpec> specs, const Registry& registry);
 
   [[nodiscard]] const TrialFactory& operator[](std::size_t i) const { return *factories_.at(i); }
   [[nodiscard]] const TrialFactory& front() const { return *factories_.front(); }
@@ -31,7 +31,7 @@ class SIMTUNE_API TrialFactories {
   [[nodiscard]] std::vector<const TrialFactory*> pointers() const;
 
  private:
-  std::vector<std::unique_ptr<const Spec>> specs_;  // stable: the factories keep references
+  std::vector<std::unique_ptr<const ValidatedSpec>> specs_;  // stable: factories keep references
   std::vector<std::unique_ptr<TrialFactory>> factories_;
   std::vector<std::size_t> first_case_;  // per stage of a run
 };

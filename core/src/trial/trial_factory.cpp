@@ -7,8 +7,9 @@
 
 namespace simtune {
 
-TrialFactory::TrialFactory(const Spec& spec, const Registry& registry)
-    : spec_(spec), registry_(registry) {
+TrialFactory::TrialFactory(const ValidatedSpec& validated, const Registry& registry)
+    : spec_(*validated), registry_(registry) {
+  const Spec& spec = spec_;
   try {
     info_ = make_plant()->info();
   } catch (const ParameterError& e) {
