@@ -149,8 +149,7 @@ nlohmann::json run_two_loops(const fs::path& out, const std::string& optimizer, 
   if (at != std::string::npos) text.replace(at, shipped.size(), "optimizer: " + optimizer);
   const fs::path file = spec_dir.write("two_loops_batch1.yaml", text);
   auto registry = test_and_first_party_registry();
-  Spec spec = load_spec(file);
-  validate_spec(spec, *registry);
+  const ValidatedSpec spec = validate_spec(load_spec(file), *registry);
   RunOptions o;
   o.out_dir = out;
   o.jobs = jobs;
