@@ -20,6 +20,7 @@
 #include "simtune/study_api.hpp"
 #include "spec/spec.hpp"
 #include "study/study.hpp"
+#include "study_runner.hpp"
 #include "test_support.hpp"
 
 namespace simtune::testing {
@@ -139,7 +140,6 @@ class CountingExecutor final : public TrialExecutor {
 // of 4), on `jobs` threads, with the fixed asks together or one at a time.
 nlohmann::json run_two_loops(const fs::path& out, const std::string& optimizer, bool together,
                              std::size_t jobs, std::vector<std::size_t>* sizes) {
-  TempDir spec_dir;
   std::ifstream in(fs::path(SIMTUNE_SOURCE_ROOT) / "tests/specs/two_loops_gp_ei.yaml");
   std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   const std::string shipped =
@@ -147,9 +147,6 @@ nlohmann::json run_two_loops(const fs::path& out, const std::string& optimizer, 
   const auto at = text.find(shipped);
   EXPECT_NE(at, std::string::npos);
   if (at != std::string::npos) text.replace(at, shipped.size(), "optimizer: " + optimizer);
-  const fs::path file = spec_dir.write("two_loops_batch1.yaml", text);
-  auto registry = test_and_first_party_registry();
-  const ValidatedSpec spec = validate_spec(load_spec(file), *registry);
   RunOptions o;
   o.out_dir = out;
   o.jobs = jobs;
@@ -159,8 +156,7 @@ nlohmann::json run_two_loops(const fs::path& out, const std::string& optimizer, 
   o.make_executor = [sizes](std::vector<const TrialFactory*> factories, std::size_t j) {
     return std::make_unique<CountingExecutor>(std::move(factories), j, sizes);
   };
-  Study study(spec, *registry, o);
-  return comparable_summary(study.run());
+  return comparable_summary(run_study_text(text, o));
 }
 
 // The first `n` batch sizes the executor saw.

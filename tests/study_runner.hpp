@@ -12,19 +12,24 @@
 
 namespace simtune::testing {
 
-inline nlohmann::json run_study_text(const std::string& text, const std::filesystem::path& out,
-                                     std::size_t jobs, bool resume = false) {
+// With the run's options as given (out_dir, jobs, executor, ...).
+inline nlohmann::json run_study_text(const std::string& text, const RunOptions& options) {
   TempDir spec_dir;
   const auto file = spec_dir.write("study.yaml", text);
   auto registry = test_and_first_party_registry();
   const ValidatedSpec spec = validate_spec(load_spec(file), *registry);
+  Study study(spec, *registry, options);
+  return study.run();
+}
+
+inline nlohmann::json run_study_text(const std::string& text, const std::filesystem::path& out,
+                                     std::size_t jobs, bool resume = false) {
   RunOptions o;
   o.out_dir = out;
   o.jobs = jobs;
   o.resume = resume;
   o.progress = false;
-  Study study(spec, *registry, o);
-  return study.run();
+  return run_study_text(text, o);
 }
 
 }  // namespace simtune::testing
